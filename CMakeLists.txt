@@ -1,0 +1,45 @@
+# vmls: Volume MLS ray casting (Ledergerber et al. 2008) with Vulkan compute shaders.
+cmake_minimum_required(VERSION 3.25)
+project(vmls LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VMLS_WERROR "Treat warnings as errors" OFF)
+option(VMLS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(VMLS_BUILD_TESTS "Build the test suite" ON)
+
+add_library(vmls_warnings INTERFACE)
+target_compile_options(vmls_warnings INTERFACE -Wall -Wextra -Wconversion -Wno-sign-conversion
+                       $<$<BOOL:${VMLS_WERROR}>:-Werror>)
+if(VMLS_SANITIZE)
+  target_compile_options(vmls_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(vmls_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+
+add_subdirectory(src/core)
+add_subdirectory(src/io)
+add_subdirectory(src/volume)
+add_subdirectory(preint)
+add_subdirectory(src/reference)
+add_subdirectory(shaders)
+add_subdirectory(src/gpu)
+add_subdirectory(src/render)
+add_subdirectory(src/app)
+
+if(VMLS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,89 @@
+// Scene description read from a TOML file: every key has a default, unknown keys and wrong types
+// are errors naming the file, the line and the key. scenes/README.md documents every key.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/math.h"
+
+namespace vmls {
+
+/// [camera]: pinhole camera; see scenes/README.md for the exact ray formula.
+struct CameraDesc {
+    std::optional<dvec3> eye;     // world position; default: derived from the volume box
+    std::optional<dvec3> target;  // world position looked at; default: box centre
+    dvec3 up{0.0, 0.0, 1.0};      // world up hint
+    double fov = 30.0;            // vertical field of view, degrees, in (0, 180)
+    uint32_t width = 512;         // pixels, > 0
+    uint32_t height = 512;        // pixels, > 0
+};
+
+enum class VolumeSource { MarschnerLobb, Raw };
+enum class DType { U8, U16, I16, F32 };
+
+/// [volume]: a regular grid. Sample (i,j,k) sits at origin + (i,j,k)*spacing, stored x fastest.
+struct VolumeDesc {
+    VolumeSource source = VolumeSource::MarschnerLobb;
+    uvec3 dims{41, 41, 41};           // samples per axis, each >= 2
+    dvec3 origin{-1.0, -1.0, -1.0};   // world position of sample (0,0,0)
+    dvec3 spacing{0.05, 0.05, 0.05};  // world distance between samples per axis, each > 0
+    std::optional<dvec2> range;       // scalar range of the transfer function; default data min..max
+    std::filesystem::path file;       // raw: absolute path (resolved relative to the scene file)
+    DType dtype = DType::U8;          // raw: sample type
+    bool bigEndian = false;           // raw: byte_order = "little" | "big"
+    uint64_t headerBytes = 0;         // raw: bytes skipped at the start of the file
+};
+
+enum class Basis { Constant = 0, Linear = 1 };
+
+/// [reconstruction]: MLS with the (1-x^2)^4 weight (Eq. 6).
+struct ReconstructionDesc {
+    std::string method = "mls";   // only "mls" for now
+    Basis basis = Basis::Linear;  // "constant" | "linear"
+    double support = 2.4;         // support radius in grid spacings (per axis), >= 1
+};
+
+/// One control point of the piecewise-linear transfer function.
+struct TransferPoint {
+    double s = 0.0;            // scalar value
+    dvec3 color{0.0};          // emitted colour c(s), linear RGB
+    double tau = 0.0;          // extinction per unit length (sample-spacing units), >= 0
+};
+
+/// [transfer]: points = [[s, r, g, b, tau], ...], s ascending. Empty = default ramp over range.
+struct TransferDesc {
+    std::vector<TransferPoint> points;
+};
+
+enum class Scheme { Standard };
+
+/// [integration]: lengths in units of the smallest grid spacing.
+struct IntegrationDesc {
+    Scheme scheme = Scheme::Standard;
+    double step = 0.5;            // standard-scheme step, > 0
+    double opacityCutoff = 0.99;  // early ray termination threshold, in (0, 1]
+    uint32_t tableSize = 512;     // N of the N x N preintegration tables, >= 2
+};
+
+/// A whole rendering description. `file` is the scene file it was read from (for messages).
+struct Scene {
+    std::filesystem::path file;
+    CameraDesc camera;
+    VolumeDesc volume;
+    ReconstructionDesc reconstruction;
+    TransferDesc transfer;
+    IntegrationDesc integration;
+};
+
+/// Reads and validates a scene file; throws Error naming the file (and line and key) on any problem.
+Scene loadScene(const std::filesystem::path& path);
+
+/// Parses scene text; `path` is used for messages and to resolve relative paths.
+Scene parseScene(std::string_view text, const std::filesystem::path& path);
+
+}  // namespace vmls

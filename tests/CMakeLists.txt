@@ -1,0 +1,6 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(preint)
+add_subdirectory(io)
+add_subdirectory(reference)
+add_subdirectory(gpu)
