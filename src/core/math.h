@@ -2,6 +2,8 @@
 // float for buffers shared with the GPU.
 #pragma once
 
+#include <utility>
+
 #include <glm/glm.hpp>
 
 namespace vmls {

@@ -1,1 +1,2 @@
-# filled in by the renderer work
+add_library(vmls_gpu STATIC vulkan_context.cpp gpu_buffer.cpp compute_kernel.cpp)
+target_link_libraries(vmls_gpu PUBLIC vmls_core Vulkan::Vulkan PRIVATE vmls_warnings)

@@ -1,1 +1,6 @@
-# placeholder: replaced by the owner of this folder
+# Scene files (TOML) and the outputs of a render: EXR/PNG images and stats JSON.
+add_library(vmls_scene STATIC scene.cpp)
+target_link_libraries(vmls_scene PUBLIC vmls_core PRIVATE tomlplusplus::tomlplusplus vmls_warnings)
+
+add_library(vmls_io STATIC image_io.cpp stats_json.cpp)
+target_link_libraries(vmls_io PUBLIC vmls_core PRIVATE OpenEXR::OpenEXR PNG::PNG vmls_warnings)

@@ -2,6 +2,7 @@
 // are errors naming the file, the line and the key. scenes/README.md documents every key.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -85,5 +86,18 @@ Scene loadScene(const std::filesystem::path& path);
 
 /// Parses scene text; `path` is used for messages and to resolve relative paths.
 Scene parseScene(std::string_view text, const std::filesystem::path& path);
+
+/// The transfer function to use over scalar range [range.x, range.y]: desc.points, or when empty
+/// the default ramp from (colour 1, tau 0) at range.x to (colour 1, tau 1) at range.y.
+std::vector<TransferPoint> transferPoints(const TransferDesc& desc, dvec2 range);
+
+/// Bytes per sample of a raw dtype.
+size_t dtypeSize(DType dtype);
+
+/// The scene-file spelling of an enum value ("u16", "linear", "standard", "raw"), for messages.
+std::string_view toString(DType dtype);
+std::string_view toString(Basis basis);
+std::string_view toString(Scheme scheme);
+std::string_view toString(VolumeSource source);
 
 }  // namespace vmls

@@ -1,1 +1,3 @@
-# filled in by the renderer work
+add_library(vmls_render STATIC renderer.cpp)
+target_link_libraries(vmls_render PUBLIC vmls_gpu vmls_shaders vmls_reference vmls_io
+                      PRIVATE vmls_warnings)

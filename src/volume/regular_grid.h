@@ -1,7 +1,9 @@
 // Regular grids of scalar samples: the analytic Marschner-Lobb volume and raw files.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <filesystem>
 #include <vector>
 
 #include "core/math.h"
@@ -42,5 +44,10 @@ RegularGrid loadRegularGrid(const VolumeDesc& desc, const std::filesystem::path&
 /// The scalar range the transfer function is defined over: desc.range or data min..max
 /// (widened by 0.5 on each side when the data is constant).
 dvec2 transferRange(const VolumeDesc& desc, const RegularGrid& grid);
+
+/// Fills a missing camera target with the box centre and a missing eye with
+/// target + d * normalize(1, -1.6, 0.8), d = 1.1 * (half box diagonal) / sin(fov/2);
+/// throws Error when eye == target or up is parallel to the view direction.
+void resolveCamera(CameraDesc& camera, const RegularGrid& grid);
 
 }  // namespace vmls

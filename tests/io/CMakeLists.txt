@@ -1,1 +1,12 @@
-# placeholder: replaced by the owner of this folder
+# Tests of scene parsing, regular grids and image/stats output; none needs a Vulkan device.
+add_executable(io_test_scene test_scene.cpp)
+target_link_libraries(io_test_scene PRIVATE vmls_scene GTest::gtest_main vmls_warnings)
+gtest_discover_tests(io_test_scene PROPERTIES LABELS cpu)
+
+add_executable(io_test_volume test_volume.cpp)
+target_link_libraries(io_test_volume PRIVATE vmls_volume GTest::gtest_main vmls_warnings)
+gtest_discover_tests(io_test_volume PROPERTIES LABELS cpu)
+
+add_executable(io_test_image_io test_image_io.cpp)
+target_link_libraries(io_test_image_io PRIVATE vmls_io PNG::PNG GTest::gtest_main vmls_warnings)
+gtest_discover_tests(io_test_image_io PROPERTIES LABELS cpu)

@@ -1,1 +1,4 @@
-# placeholder: replaced by the owner of this folder
+# Preintegration tests: quadrature against brute force, tables, lookups, input validation.
+add_executable(test_preint test_preint.cpp)
+target_link_libraries(test_preint PRIVATE vmls_preint GTest::gtest_main vmls_warnings)
+gtest_discover_tests(test_preint PROPERTIES LABELS cpu)

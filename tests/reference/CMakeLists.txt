@@ -1,1 +1,3 @@
-# filled in by the renderer work
+add_executable(test_reference test_mls_reference.cpp)
+target_link_libraries(test_reference PRIVATE vmls_reference GTest::gtest_main)
+gtest_discover_tests(test_reference PROPERTIES LABELS cpu)

@@ -1,0 +1,286 @@
+// Preintegration of linear segments (Eq. 12, 13) by piecewise-exact quadrature, the per-length
+// tables built from it, and their lookups for table and clipped lengths (Sec. 5).
+#include "preint/preint_table.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cassert>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "core/error.h"
+
+namespace vmls {
+
+namespace {
+
+// Optical depth one quadrature sub-step may span, so that the exponential is resolved for large
+// tau: Gauss-Legendre-5 on exp(-x) over x in [0, 0.25] is exact to ~1e-13 relative.
+constexpr double kMaxDepthPerStep = 0.25;
+// Transmittance below which the rest of a segment cannot change C by more than this times |c|.
+constexpr double kNegligibleTransmittance = 1e-16;
+// Sub-steps per transfer-function piece are capped; kNegligibleTransmittance ends long ones early.
+constexpr double kMaxSubSteps = 1e9;
+
+// 5-point Gauss-Legendre rule on [0, 1] (nodes (1 +- xi)/2, weights w/2 of the [-1, 1] rule).
+constexpr std::array<double, 5> kGlNode = {
+    0.5 * (1.0 - 0.9061798459386639927976269), 0.5 * (1.0 - 0.5384693101056830910363144), 0.5,
+    0.5 * (1.0 + 0.5384693101056830910363144), 0.5 * (1.0 + 0.9061798459386639927976269)};
+constexpr std::array<double, 5> kGlWeight = {
+    0.5 * 0.2369268850561890875142640, 0.5 * 0.4786286704993664680412915, 0.5 * 128.0 / 225.0,
+    0.5 * 0.4786286704993664680412915, 0.5 * 0.2369268850561890875142640};
+
+// G = int_0^L exp(-(tauA u + (tauB - tauA) u^2 / (2L))) du: the transmittance, relative to the
+// start of a piece, integrated over a piece on which tau goes linearly from tauA to tauB. scale is
+// the transmittance at the piece start; the integral stops once scale * exp(...) is negligible.
+double transmittanceIntegral(double L, double tauA, double tauB, double maxStep, double scale) {
+    if (tauA == tauB) return tauA == 0.0 ? L : -std::expm1(-tauA * L) / tauA;
+    double depth = 0.5 * L * (tauA + tauB);
+    double n = std::ceil(std::max({1.0, L / maxStep, depth / kMaxDepthPerStep}));
+    n = std::min(n, kMaxSubSteps);
+    double h = L / n;
+    double a = tauA * h;  // depth per sub-step from tauA, in sub-step units y = u/h
+    double b = (tauB - tauA) / L * h * h;  // curvature of the depth in y
+    // Node y = m + x_k: E_k = exp(-(a y + b y^2 / 2)). Stepping m -> m+1 multiplies E_k by
+    // R_k = exp(-(a + b (y + 1/2))), and R_k by w = exp(-b): no exponential inside the loop.
+    std::array<double, 5> e{};
+    std::array<double, 5> r{};
+    for (size_t k = 0; k < 5; ++k) {
+        double x = kGlNode[k];
+        e[k] = std::exp(-(a * x + 0.5 * b * x * x));
+        r[k] = std::exp(-(a + b * (x + 0.5)));
+    }
+    double w = std::exp(-b);
+    double sum = 0.0;
+    auto steps = static_cast<int64_t>(n);
+    for (int64_t m = 0; m < steps; ++m) {
+        for (size_t k = 0; k < 5; ++k) {
+            sum += kGlWeight[k] * e[k];
+            e[k] *= r[k];
+            r[k] *= w;
+        }
+        if (scale * e[0] < kNegligibleTransmittance) break;
+    }
+    return h * sum;
+}
+
+// Integrates Eq. 12 and 13 over a linear segment, split where the scalar crosses transfer-function
+// control points. On each piece tau and c are linear in t, so the optical depth is an exact
+// quadratic, and integrating by parts, since c tau T = -d(c T)/dt + c' T with T = exp(-depth),
+//   C_piece = c(t_a) T(t_a) - c(t_b) T(t_b) + c' int T dt,
+// leaves only the scalar integral of T to quadrature, and none where c is constant.
+class SegmentIntegrator {
+public:
+    explicit SegmentIntegrator(const TransferFunction& tf) {
+        for (const TransferPoint& p : tf.points()) {
+            m_s.push_back(p.s);
+            m_v.emplace_back(p.color, p.tau);
+        }
+    }
+
+    dvec4 integrate(double sFront, double sBack, double length, double maxStep) const {
+        if (!(length > 0.0)) return dvec4(0.0);
+        if (sFront == sBack) {
+            dvec4 v = valueIn(intervalAt(sFront), sFront);
+            double alpha = -std::expm1(-v.w * length);
+            return {dvec3(v) * alpha, alpha};
+        }
+        State st{sFront, 0.0, 0.0, 1.0, dvec3(0.0)};
+        double tPerS = length / (sBack - sFront);
+        auto cross = [&](double sigma) {
+            return piece(st, sigma, (sigma - sFront) * tPerS, maxStep);
+        };
+        bool live = true;
+        if (sFront < sBack) {
+            auto it = std::upper_bound(m_s.begin(), m_s.end(), sFront);
+            for (; live && it != m_s.end() && *it < sBack; ++it) live = cross(*it);
+        } else {
+            auto it = std::lower_bound(m_s.begin(), m_s.end(), sFront);
+            while (live && it != m_s.begin() && *(it - 1) > sBack) live = cross(*--it);
+        }
+        if (live) piece(st, sBack, length, maxStep);
+        return {st.color, -std::expm1(-st.depth)};
+    }
+
+private:
+    struct State {
+        double s;      // scalar at the start of the next piece
+        double t;      // its distance from the segment front
+        double depth;  // optical depth from the front to t
+        double trans;  // exp(-depth)
+        dvec3 color;   // C accumulated over [0, t]
+    };
+
+    // Adds the piece from st.s to sigma (at distance t); false once the rest is negligible.
+    bool piece(State& st, double sigma, double t, double maxStep) const {
+        double L = t - st.t;
+        if (L > 0.0) {
+            int i = intervalAt(0.5 * (st.s + sigma));
+            dvec4 va = valueIn(i, st.s);
+            dvec4 vb = valueIn(i, sigma);
+            double depth = st.depth + 0.5 * L * (va.w + vb.w);
+            double trans = std::exp(-depth);
+            st.color += dvec3(va) * st.trans - dvec3(vb) * trans;
+            dvec3 dc = dvec3(vb) - dvec3(va);
+            if (dc != dvec3(0.0))
+                st.color +=
+                    dc / L * (st.trans * transmittanceIntegral(L, va.w, vb.w, maxStep, st.trans));
+            st.depth = depth;
+            st.trans = trans;
+        }
+        st.s = sigma;
+        st.t = t;
+        return st.trans >= kNegligibleTransmittance;
+    }
+
+    // Index i of the transfer-function interval [s_i, s_{i+1}) holding s; -1 below the first point.
+    int intervalAt(double s) const {
+        return int(std::upper_bound(m_s.begin(), m_s.end(), s) - m_s.begin()) - 1;
+    }
+
+    // (c, tau) of interval i's linear function at s; constant outside the control points.
+    dvec4 valueIn(int i, double s) const {
+        if (i < 0) return m_v.front();
+        if (size_t(i) + 1 >= m_s.size()) return m_v.back();
+        double f = (s - m_s[i]) / (m_s[i + 1] - m_s[i]);
+        return m_v[i] + f * (m_v[i + 1] - m_v[i]);
+    }
+
+    std::vector<double> m_s;
+    std::vector<dvec4> m_v;
+};
+
+}  // namespace
+
+dvec4 integrateSegment(const TransferFunction& tf, double sFront, double sBack, double length,
+                       double maxStep) {
+    if (!(maxStep > 0.0)) fail("integrateSegment: maxStep = ", maxStep, " must be positive");
+    return SegmentIntegrator(tf).integrate(sFront, sBack, length, maxStep);
+}
+
+PreintTables buildPreintTables(const TransferFunction& tf, uint32_t size,
+                               const std::vector<double>& lengths, double maxStep,
+                               const std::function<void(double, double)>& progress) {
+    if (size < 2)
+        fail("[integration] table_size = ", size,
+             ": a preintegration table needs at least 2 nodes");
+    if (lengths.empty()) fail("preintegration: no table lengths given; at least one is needed");
+    for (size_t j = 0; j < lengths.size(); ++j) {
+        if (!std::isfinite(lengths[j]) || lengths[j] <= 0.0)
+            fail("preintegration: lengths[", j, "] = ", lengths[j], " must be a positive number");
+        if (j > 0 && std::abs(lengths[j] - 0.5 * lengths[j - 1]) > 1e-12 * lengths[j - 1])
+            fail("preintegration: lengths[", j, "] = ", lengths[j], " is not half of lengths[",
+                 j - 1, "] = ", lengths[j - 1], "; each length must halve the previous");
+    }
+    if (!std::isfinite(maxStep) || maxStep <= 0.0)
+        fail("preintegration: maxStep = ", maxStep, " must be a positive number");
+
+    PreintTables tables;
+    tables.size = size;
+    tables.range = tf.range();
+    tables.lengths = lengths;
+    tables.texels.resize(size_t(size) * size * lengths.size());
+
+    std::vector<double> nodes(size);
+    for (uint32_t k = 0; k < size; ++k)
+        nodes[k] =
+            tables.range.x + double(k) * (tables.range.y - tables.range.x) / double(size - 1);
+
+    // A row is one (level, iBack): rows are handed out one at a time, so the longer (costlier)
+    // levels do not leave a thread idle at the end.
+    const SegmentIntegrator integrator(tf);
+    const size_t rows = lengths.size() * size;
+    std::atomic<size_t> next{0};
+    std::atomic<size_t> done{0};
+    std::atomic<bool> stop{false};
+    auto work = [&](bool report) {
+        for (size_t row; !stop && (row = next++) < rows;) {
+            double l = lengths[row / size];
+            double sBack = nodes[row % size];
+            vec4* out = &tables.texels[row * size];
+            for (uint32_t iF = 0; iF < size; ++iF)
+                out[iF] = vec4(integrator.integrate(nodes[iF], sBack, l, maxStep));
+            size_t d = ++done;
+            if (report && progress) progress(double(d), double(rows));
+        }
+    };
+    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    threads = unsigned(std::min<size_t>(threads, rows));
+    std::vector<std::thread> pool;
+    for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
+    // The calling thread works too and is the only one that calls progress.
+    std::exception_ptr error;
+    try {
+        work(true);
+    } catch (...) {
+        error = std::current_exception();
+        stop = true;
+    }
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+    if (progress) progress(double(rows), double(rows));
+    return tables;
+}
+
+dvec4 PreintTables::lookup(uint32_t level, double sFront, double sBack) const {
+    assert(level < levels() && size >= 2);
+    auto axis = [&](double s, uint32_t& i0, double& f) {
+        double u = (s - range.x) / (range.y - range.x);
+        u = u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0;  // clamp; NaN goes to 0
+        double x = u * double(size - 1);
+        i0 = std::min(uint32_t(std::floor(x)), size - 2);
+        f = x - double(i0);
+    };
+    uint32_t iF, iB;
+    double fF, fB;
+    axis(sFront, iF, fF);
+    axis(sBack, iB, fB);
+    return (1.0 - fF) * (1.0 - fB) * dvec4(texel(level, iF, iB)) +
+           fF * (1.0 - fB) * dvec4(texel(level, iF + 1, iB)) +
+           (1.0 - fF) * fB * dvec4(texel(level, iF, iB + 1)) +
+           fF * fB * dvec4(texel(level, iF + 1, iB + 1));
+}
+
+dvec4 PreintTables::lookupLength(double sFront, double sBack, double r) const {
+    if (r <= 0.0) return dvec4(0.0);
+    if (r >= lengths[0] * (1.0 - 1e-4)) return lookup(0, sFront, sBack);
+    // Greedy binary decomposition of r into l_1, l_2, ...: the scalar is linear along the
+    // segment, so each part is again a linear segment, composed front to back (Eq. 14, 15).
+    dvec4 acc(0.0);
+    double pos = 0.0;
+    double ds = sBack - sFront;
+    uint32_t L = levels();
+    for (uint32_t j = 1; j < L; ++j) {
+        double lj = lengths[j];
+        if (r - pos >= lj) {
+            double a = pos / r;
+            double b = (pos + lj) / r;
+            acc = compose(acc, lookup(j, sFront + ds * a, sFront + ds * b));
+            pos += lj;
+        }
+    }
+    double rem = r - pos;
+    if (rem > 0.0) {
+        // Below the smallest length: the smallest table's entry over the same scalar range has the
+        // same mean tau, so scaling its optical depth by k = rem / l_min (opacity correction)
+        // is exact for alpha (Eq. 12); C is scaled with alpha, exact for constant colour.
+        dvec4 p = lookup(L - 1, sFront + ds * (pos / r), sBack);
+        double k = rem / lengths[L - 1];
+        double alpha = 1.0 - std::pow(1.0 - p.w, k);
+        dvec3 c = p.w > 1e-12 ? dvec3(p) * (alpha / p.w) : dvec3(p) * k;
+        acc = compose(acc, dvec4(c, alpha));
+    }
+    return acc;
+}
+
+std::vector<double> standardLengths(double step) {
+    if (!std::isfinite(step) || step <= 0.0)
+        fail("[integration] step = ", step, " must be a positive number");
+    std::vector<double> lengths;
+    for (int j = 0; j < kClipLevels; ++j) lengths.push_back(std::ldexp(step, -j));
+    return lengths;
+}
+
+}  // namespace vmls

@@ -1,0 +1,13 @@
+// Declarations shared by the entry points: parameters, volume samples and specialization constants.
+#ifndef VMLS_BINDINGS_GLSL
+#define VMLS_BINDINGS_GLSL
+
+#include "shared/raycast_layout.h"
+
+layout(local_size_x_id = VMLS_SC_WORKGROUP_X, local_size_y_id = VMLS_SC_WORKGROUP_Y) in;
+layout(constant_id = VMLS_SC_BASIS) const int kBasis = 1;
+
+layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
+layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
+
+#endif

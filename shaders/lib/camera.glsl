@@ -1,0 +1,24 @@
+// Pinhole camera rays exactly as scenes/README.md defines them.
+#ifndef VMLS_CAMERA_GLSL
+#define VMLS_CAMERA_GLSL
+
+vec3 cameraRayDirection(uvec2 pixel) {
+    float w = float(params.image.x), h = float(params.image.y);
+    float tanHalf = params.forward.w;
+    float sx = (2.0 * (float(pixel.x) + 0.5) / w - 1.0) * tanHalf * params.right.w;
+    float sy = (1.0 - 2.0 * (float(pixel.y) + 0.5) / h) * tanHalf;
+    return normalize(params.forward.xyz + sx * params.right.xyz + sy * params.up.xyz);
+}
+
+// Slab test against the domain box; returns (tNear, tFar) with tNear >= 0, or tNear >= tFar on a miss.
+vec2 intersectDomain(vec3 origin, vec3 dir) {
+    vec3 inv = 1.0 / dir;  // +-inf for axis-parallel rays is handled by min/max
+    vec3 t0 = (params.boxLo.xyz - origin) * inv;
+    vec3 t1 = (params.boxHi.xyz - origin) * inv;
+    vec3 tMin = min(t0, t1), tMax = max(t0, t1);
+    float tNear = max(max(max(tMin.x, tMin.y), tMin.z), 0.0);
+    float tFar = min(min(tMax.x, tMax.y), tMax.z);
+    return vec2(tNear, tFar);
+}
+
+#endif

@@ -1,0 +1,116 @@
+// MLS evaluation on a regular grid (Sec. 3, 5.1): neighbours by index window, weight (1-x^2)^4
+// (Eq. 6), basis shifted to the evaluation point, LDL^T without square roots (Eq. 20, 21) and the
+// approximate gradient of the local fit (Eq. 10). Mirrors src/reference/mls_reference.cpp.
+#ifndef VMLS_MLS_GRID_GLSL
+#define VMLS_MLS_GRID_GLSL
+
+struct MlsResult {
+    float value;
+    vec3 gradient;  // world units
+    bool fallback;  // the neighbourhood did not determine the linear basis
+};
+
+// Grid coordinates are used inside: d = x_i - x in spacings, so the support is per axis and the
+// normal matrix is well scaled whatever the world units are.
+MlsResult mlsGrid(vec3 xWorld) {
+    vec3 g = (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz;
+    float h = params.gridOrigin.w;
+    float h2 = h * h;
+    float invH2 = 1.0 / h2;
+    ivec3 dims = ivec3(params.gridDims.xyz);
+
+    float sw = 0.0, swf = 0.0;
+    vec3 swd = vec3(0.0), swfd = vec3(0.0), swdDiag = vec3(0.0), swdOff = vec3(0.0);
+    vec3 sw3d = vec3(0.0), sw3fd = vec3(0.0);  // constant basis analytic gradient
+
+    int k0 = max(int(ceil(g.z - h)), 0);
+    int k1 = min(int(floor(g.z + h)), dims.z - 1);
+    for (int k = k0; k <= k1; ++k) {
+        float dz = float(k) - g.z;
+        float rz2 = h2 - dz * dz;
+        if (rz2 <= 0.0) continue;
+        float ry = sqrt(rz2);
+        int j0 = max(int(ceil(g.y - ry)), 0);
+        int j1 = min(int(floor(g.y + ry)), dims.y - 1);
+        for (int j = j0; j <= j1; ++j) {
+            float dy = float(j) - g.y;
+            float ry2 = rz2 - dy * dy;
+            if (ry2 <= 0.0) continue;
+            float rx = sqrt(ry2);
+            int i0 = max(int(ceil(g.x - rx)), 0);
+            int i1 = min(int(floor(g.x + rx)), dims.x - 1);
+            int row = (k * dims.y + j) * dims.x;
+            for (int i = i0; i <= i1; ++i) {
+                vec3 d = vec3(float(i) - g.x, dy, dz);
+                float q = dot(d, d) * invH2;
+                if (q >= 1.0) continue;
+                float om = 1.0 - q;
+                float om2 = om * om;
+                float w = om2 * om2;
+                float f = texelFetch(volumeSamples, row + i).r;
+                sw += w;
+                swf += w * f;
+                if (kBasis == 0) {
+                    float w3 = om2 * om;
+                    sw3d += w3 * d;
+                    sw3fd += (w3 * f) * d;
+                } else {
+                    vec3 wd = w * d;
+                    swd += wd;
+                    swfd += wd * f;
+                    swdDiag += wd * d;
+                    swdOff += wd * d.yzx;  // (xy, yz, zx)
+                }
+            }
+        }
+    }
+
+    MlsResult r;
+    r.fallback = false;
+    r.gradient = vec3(0.0);
+    if (sw <= 0.0) {
+        r.value = 0.0;
+        r.fallback = true;
+        return r;
+    }
+    float mean = swf / sw;
+    r.value = mean;
+    if (kBasis == 0) {
+        // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i, grad w_i = 8 (1-q)^3 d / h^2.
+        r.gradient = (8.0 * invH2) * (sw3fd - mean * sw3d) / sw * params.gridInvSpacing.xyz;
+        return r;
+    }
+
+    // A = [sw swd^T; swd S], S symmetric with diagonal swdDiag and off-diagonals swdOff.
+    float a00 = sw, a10 = swd.x, a20 = swd.y, a30 = swd.z;
+    float a11 = swdDiag.x, a22 = swdDiag.y, a33 = swdDiag.z;
+    float a21 = swdOff.x, a32 = swdOff.y, a31 = swdOff.z;
+    float tol = float(VMLS_PIVOT_RELATIVE);
+
+    float d0 = a00;
+    float l10 = a10 / d0, l20 = a20 / d0, l30 = a30 / d0;
+    float d1 = a11 - l10 * l10 * d0;
+    if (!(d1 > tol * a11)) { r.fallback = true; return r; }
+    float l21 = (a21 - l20 * l10 * d0) / d1;
+    float l31 = (a31 - l30 * l10 * d0) / d1;
+    float d2 = a22 - l20 * l20 * d0 - l21 * l21 * d1;
+    if (!(d2 > tol * a22)) { r.fallback = true; return r; }
+    float l32 = (a32 - l30 * l20 * d0 - l31 * l21 * d1) / d2;
+    float d3 = a33 - l30 * l30 * d0 - l31 * l31 * d1 - l32 * l32 * d2;
+    if (!(d3 > tol * a33)) { r.fallback = true; return r; }
+
+    // L y = b, z = D^-1 y, L^T c = z.
+    float y0 = swf;
+    float y1 = swfd.x - l10 * y0;
+    float y2 = swfd.y - l20 * y0 - l21 * y1;
+    float y3 = swfd.z - l30 * y0 - l31 * y1 - l32 * y2;
+    float c3 = y3 / d3;
+    float c2 = y2 / d2 - l32 * c3;
+    float c1 = y1 / d1 - l21 * c2 - l31 * c3;
+    float c0 = y0 / d0 - l10 * c1 - l20 * c2 - l30 * c3;
+    r.value = c0;
+    r.gradient = vec3(c1, c2, c3) * params.gridInvSpacing.xyz;
+    return r;
+}
+
+#endif

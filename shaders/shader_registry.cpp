@@ -1,0 +1,17 @@
+// Maps ShaderId to the SPIR-V arrays glslangValidator generated (--vn).
+#include "shader_registry.h"
+
+#include "shaders/mls_probe_spv.h"
+#include "shaders/raycast_standard_spv.h"
+
+namespace vmls {
+
+std::span<const uint32_t> shaderSpirv(ShaderId id) {
+    switch (id) {
+        case ShaderId::RaycastStandard: return raycast_standard_spv;
+        case ShaderId::MlsProbe: return mls_probe_spv;
+    }
+    return {};
+}
+
+}  // namespace vmls

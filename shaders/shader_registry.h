@@ -1,0 +1,14 @@
+// The SPIR-V of every compute entry point, embedded at build time.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+namespace vmls {
+
+enum class ShaderId { RaycastStandard, MlsProbe };
+
+/// SPIR-V words of a shader.
+std::span<const uint32_t> shaderSpirv(ShaderId id);
+
+}  // namespace vmls

@@ -1,0 +1,74 @@
+// GPU layout of the ray caster and the MLS probe: binding numbers, specialization-constant ids and
+// the structs in buffers. Every struct uses only 16-byte members so std140/std430 equal C++ layout.
+#ifndef VMLS_RAYCAST_LAYOUT_H
+#define VMLS_RAYCAST_LAYOUT_H
+
+#include "shared/prelude.h"
+
+// Descriptor set 0.
+#define VMLS_BINDING_VOLUME 0    // uniform texel buffer R32F: samples, index i + nx*(j + ny*k)
+#define VMLS_BINDING_TABLES 1    // uniform texel buffer RGBA32F: [(level*N + iBack)*N + iFront]
+#define VMLS_BINDING_PARAMS 2    // uniform buffer RenderParams
+#define VMLS_BINDING_RAYS 3      // storage buffer RayState[width*height]
+#define VMLS_BINDING_COUNTERS 4  // storage buffer PassCounters
+#define VMLS_BINDING_PROBE_IN 5  // storage buffer vec4[]: xyz world position
+#define VMLS_BINDING_PROBE_OUT 6 // storage buffer ProbeResult[]
+
+// Specialization constants.
+#define VMLS_SC_WORKGROUP_X 0  // local_size_x
+#define VMLS_SC_WORKGROUP_Y 1  // local_size_y
+#define VMLS_SC_BASIS 2        // 0 constant, 1 linear (Sec. 3.1.1)
+
+// Ray states.
+#define VMLS_RAY_LIVE 1u
+#define VMLS_RAY_DONE 2u
+
+// Relative LDL^T pivot threshold: a pivot D_k <= kPivot * A_kk means the neighbourhood does not
+// determine the basis, and the evaluation falls back to the constant basis (Sec. 5.1).
+#define VMLS_PIVOT_RELATIVE 1e-2
+
+VMLS_SHARED_BEGIN
+
+/// Per-render constants, uniform buffer at VMLS_BINDING_PARAMS.
+struct RenderParams {
+    vec4 eye;             // xyz camera position (world), w = length unit u (world, smallest spacing)
+    vec4 forward;         // xyz f = normalize(target - eye), w = tan(fov/2)
+    vec4 right;           // xyz r = normalize(f x up), w = aspect W/H
+    vec4 up;              // xyz u = r x f, w unused
+    vec4 boxLo;           // xyz domain min (world), w unused
+    vec4 boxHi;           // xyz domain max (world), w unused
+    vec4 gridOrigin;      // xyz world position of sample (0,0,0), w = support radius h (grid spacings)
+    vec4 gridInvSpacing;  // xyz 1/spacing (1/world), w unused
+    uvec4 gridDims;       // xyz samples per axis, w unused
+    vec4 tableRange;      // x = scalar lo, y = scalar hi, z = step (units), w = opacity cutoff
+    uvec4 tableInfo;      // x = N, y = number of levels (lengths step*2^-j), z = evaluations per pass
+    uvec4 image;          // x = width, y = height, z = probe point count, w unused
+};
+VMLS_ASSERT_SIZE(RenderParams, 192);
+
+/// State of one ray between passes (Sec. 5: a pass advances every live ray by a bounded amount).
+struct RayState {
+    vec4 color;     // premultiplied rgb and alpha accumulated front to back (Eq. 14, 15)
+    vec4 position;  // x = t of the last evaluated point (world, from the eye), y = scalar there,
+                    // z = t where the ray leaves the box, w unused
+    uvec4 info;     // x = VMLS_RAY_* state, y = index k of the next sample at k*step, z = MLS
+                    // evaluations, w = fallbacks to the constant basis
+};
+VMLS_ASSERT_SIZE(RayState, 48);
+
+/// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
+struct PassCounters {
+    uvec4 rays;  // x = rays still live after this pass, yzw unused
+};
+VMLS_ASSERT_SIZE(PassCounters, 16);
+
+/// One MLS evaluation of the probe kernel.
+struct ProbeResult {
+    vec4 valueGradient;  // x = f, yzw = gradient (world units)
+    uvec4 flags;         // x = 1 if the evaluation fell back to the constant basis
+};
+VMLS_ASSERT_SIZE(ProbeResult, 32);
+
+VMLS_SHARED_END
+
+#endif

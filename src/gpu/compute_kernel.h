@@ -1,0 +1,39 @@
+// A compute pipeline with its descriptor set: built from embedded SPIR-V, a binding list and
+// specialization constants; buffers and texel views are bound by binding number.
+#pragma once
+
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "gpu/vulkan_context.h"
+
+namespace vmls {
+
+struct KernelBinding {
+    uint32_t binding;
+    vk::DescriptorType type;
+};
+
+class ComputeKernel {
+public:
+    ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
+                  const std::vector<KernelBinding>& bindings,
+                  const std::vector<std::pair<uint32_t, uint32_t>>& specialization);
+
+    void bindBuffer(uint32_t binding, vk::DescriptorType type, vk::Buffer buffer);
+    void bindTexelView(uint32_t binding, vk::BufferView view);
+    /// Records bind + dispatch of `groups` workgroups.
+    void dispatch(const vk::raii::CommandBuffer& cmd, uint32_t gx, uint32_t gy, uint32_t gz) const;
+
+private:
+    const GpuContext& m_ctx;
+    vk::raii::DescriptorSetLayout m_setLayout{nullptr};
+    vk::raii::PipelineLayout m_pipelineLayout{nullptr};
+    vk::raii::ShaderModule m_module{nullptr};
+    vk::raii::Pipeline m_pipeline{nullptr};
+    vk::raii::DescriptorPool m_pool{nullptr};
+    vk::raii::DescriptorSet m_set{nullptr};
+};
+
+}  // namespace vmls

@@ -1,0 +1,421 @@
+// Scene parsing with toml++: every key is checked for type, length and range, and every message
+// starts with "file:line:" and names the table and key.
+#include "io/scene.h"
+
+#include <toml++/toml.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <initializer_list>
+#include <limits>
+#include <utility>
+
+#include "core/error.h"
+
+namespace vmls {
+namespace {
+
+std::string_view typeName(const toml::node& node) {
+    switch (node.type()) {
+        case toml::node_type::table: return "table";
+        case toml::node_type::array: return "array";
+        case toml::node_type::string: return "string";
+        case toml::node_type::integer: return "integer";
+        case toml::node_type::floating_point: return "float";
+        case toml::node_type::boolean: return "boolean";
+        case toml::node_type::date: return "date";
+        case toml::node_type::time: return "time";
+        case toml::node_type::date_time: return "date-time";
+        default: return "nothing";
+    }
+}
+
+std::string formatVec(const double* v, size_t n) {
+    std::string s = "[";
+    for (size_t i = 0; i < n; ++i) s += cat(i ? ", " : "", v[i]);
+    return s + "]";
+}
+std::string formatVec(const dvec3& v) { return formatVec(&v.x, 3); }
+
+constexpr int64_t kMaxImageSize = 16384;
+constexpr int64_t kMaxDim = 65536;
+constexpr int64_t kMaxTableSize = 4096;
+
+/// Turns one parsed TOML document into a Scene; `what` strings read "[table] key".
+class SceneParser {
+public:
+    explicit SceneParser(std::filesystem::path file) : m_file(std::move(file)) {}
+
+    Scene parse(std::string_view text) {
+        toml::table root;
+        try {
+            root = toml::parse(text, m_file.string());
+        } catch (const toml::parse_error& e) {
+            failAt(e.source(), "TOML syntax error: ", e.description(), " (column ",
+                   e.source().begin.column, ")");
+        }
+        Scene scene;
+        scene.file = m_file;
+        for (auto&& [key, node] : root) {
+            const std::string_view name = key.str();
+            const bool known = name == "camera" || name == "volume" || name == "reconstruction" ||
+                               name == "transfer" || name == "integration";
+            if (!known) {
+                if (node.is_table())
+                    failAt(key.source(), "unknown table [", name,
+                           "] (known tables: [camera], [volume], [reconstruction], [transfer], "
+                           "[integration])");
+                failAt(key.source(), "unknown key '", name,
+                       "' at top level (every key belongs to one of the tables [camera], "
+                       "[volume], [reconstruction], [transfer], [integration])");
+            }
+            const toml::table* table = node.as_table();
+            if (!table)
+                failAt(key.source(), "[", name, "] must be a table, got ", typeName(node));
+            if (name == "camera") parseCamera(*table, scene.camera);
+            if (name == "volume") parseVolume(*table, key.source(), scene.volume);
+            if (name == "reconstruction") parseReconstruction(*table, scene.reconstruction);
+            if (name == "transfer") parseTransfer(*table, scene.transfer);
+            if (name == "integration") parseIntegration(*table, scene.integration);
+        }
+        return scene;
+    }
+
+private:
+    template <class... Args>
+    [[noreturn]] void failAt(const toml::source_region& where, Args&&... args) const {
+        fail(m_file.string(), ":", where.begin.line, ": ", std::forward<Args>(args)...);
+    }
+    template <class... Args>
+    [[noreturn]] void failAt(const toml::node& node, Args&&... args) const {
+        failAt(node.source(), std::forward<Args>(args)...);
+    }
+    [[noreturn]] void unknownKey(const toml::key& key, std::string_view table,
+                                 std::string_view known) const {
+        failAt(key.source(), "unknown key '", key.str(), "' in [", table, "] (known keys: ", known,
+               ")");
+    }
+
+    double number(const toml::node& node, const std::string& what) const {
+        double v = 0.0;
+        if (const auto* i = node.as_integer())
+            v = double(i->get());
+        else if (const auto* f = node.as_floating_point())
+            v = f->get();
+        else
+            failAt(node, what, " must be a number, got ", typeName(node));
+        if (!std::isfinite(v)) failAt(node, what, " = ", v, " must be finite");
+        return v;
+    }
+
+    int64_t integer(const toml::node& node, const std::string& what) const {
+        const auto* i = node.as_integer();
+        if (!i) failAt(node, what, " must be an integer, got ", typeName(node));
+        return i->get();
+    }
+
+    /// An integer in [lo, hi].
+    int64_t integerIn(const toml::node& node, const std::string& what, int64_t lo,
+                      int64_t hi) const {
+        const int64_t v = integer(node, what);
+        if (v < lo || v > hi) failAt(node, what, " = ", v, " must be in [", lo, ", ", hi, "]");
+        return v;
+    }
+
+    std::string string(const toml::node& node, const std::string& what) const {
+        const auto* s = node.as_string();
+        if (!s) failAt(node, what, " must be a string, got ", typeName(node));
+        return s->get();
+    }
+
+    /// The index of the string value among `options`.
+    size_t choice(const toml::node& node, const std::string& what,
+                  std::initializer_list<std::string_view> options) const {
+        const std::string value = string(node, what);
+        size_t index = 0;
+        std::string list;
+        for (std::string_view option : options) {
+            if (value == option) return index;
+            list += cat(index ? ", " : "", "\"", option, "\"");
+            ++index;
+        }
+        failAt(node, what, " = \"", value, "\" must be one of ", list);
+    }
+
+    const toml::array& arrayOf(const toml::node& node, const std::string& what, size_t n,
+                               std::string_view elements) const {
+        const auto* a = node.as_array();
+        if (!a) failAt(node, what, " must be an array of ", n, " ", elements, ", got ", typeName(node));
+        if (a->size() != n)
+            failAt(node, what, " must be an array of ", n, " ", elements, ", got ", a->size(),
+                   a->size() == 1 ? " element" : " elements");
+        return *a;
+    }
+
+    template <size_t N>
+    std::array<double, N> numbers(const toml::node& node, const std::string& what) const {
+        const toml::array& a = arrayOf(node, what, N, "numbers");
+        std::array<double, N> v{};
+        for (size_t i = 0; i < N; ++i) v[i] = number(a[i], cat(what, "[", i, "]"));
+        return v;
+    }
+    dvec3 vector3(const toml::node& node, const std::string& what) const {
+        const auto v = numbers<3>(node, what);
+        return {v[0], v[1], v[2]};
+    }
+
+    void parseCamera(const toml::table& table, CameraDesc& camera) const {
+        const toml::node* upNode = nullptr;
+        const toml::node* targetNode = nullptr;
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[camera] ", name);
+            if (name == "eye") {
+                camera.eye = vector3(node, what);
+            } else if (name == "target") {
+                camera.target = vector3(node, what);
+                targetNode = &node;
+            } else if (name == "up") {
+                camera.up = vector3(node, what);
+                upNode = &node;
+                if (camera.up == dvec3(0.0))
+                    failAt(node, what, " = ", formatVec(camera.up), " must not be zero");
+            } else if (name == "fov") {
+                camera.fov = number(node, what);
+                if (!(camera.fov > 0.0 && camera.fov < 180.0))
+                    failAt(node, what, " = ", camera.fov, " must be in (0, 180) degrees");
+            } else if (name == "width") {
+                camera.width = uint32_t(integerIn(node, what, 1, kMaxImageSize));
+            } else if (name == "height") {
+                camera.height = uint32_t(integerIn(node, what, 1, kMaxImageSize));
+            } else {
+                unknownKey(key, "camera", "eye, target, up, fov, width, height");
+            }
+        }
+        if (camera.eye && camera.target) {
+            const dvec3 forward = *camera.target - *camera.eye;
+            if (forward == dvec3(0.0))
+                failAt(*targetNode, "[camera] eye and target must differ (both are ",
+                       formatVec(*camera.eye), ")");
+            if (glm::length(glm::cross(glm::normalize(forward), glm::normalize(camera.up))) < 1e-6)
+                failAt(upNode ? *upNode : *targetNode, "[camera] up = ", formatVec(camera.up),
+                       " is parallel to the view direction target - eye = ", formatVec(forward),
+                       "; choose another up");
+        }
+    }
+
+    void parseVolume(const toml::table& table, const toml::source_region& tableKey,
+                     VolumeDesc& volume) const {
+        const toml::node* rawOnly = nullptr;  // first raw-only key, to reject it for other sources
+        std::string_view rawOnlyName;
+        bool haveFile = false;
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[volume] ", name);
+            if (name == "file" || name == "dtype" || name == "byte_order" ||
+                name == "header_bytes") {
+                if (!rawOnly) {
+                    rawOnly = &node;
+                    rawOnlyName = name;
+                }
+            }
+            if (name == "source") {
+                volume.source = VolumeSource(choice(node, what, {"marschner_lobb", "raw"}));
+            } else if (name == "dims") {
+                const toml::array& a = arrayOf(node, what, 3, "integers");
+                for (size_t i = 0; i < 3; ++i) {
+                    const std::string element = cat(what, "[", i, "]");
+                    const int64_t d = integer(a[i], element);
+                    if (d < 2)
+                        failAt(a[i], element, " = ", d,
+                               " must be >= 2: a grid needs at least two samples per axis");
+                    if (d > kMaxDim) failAt(a[i], element, " = ", d, " must be <= ", kMaxDim);
+                    volume.dims[int(i)] = uint32_t(d);
+                }
+            } else if (name == "origin") {
+                volume.origin = vector3(node, what);
+            } else if (name == "spacing") {
+                const toml::array& a = arrayOf(node, what, 3, "numbers");
+                for (size_t i = 0; i < 3; ++i) {
+                    const std::string element = cat(what, "[", i, "]");
+                    const double s = number(a[i], element);
+                    if (!(s > 0.0)) failAt(a[i], element, " = ", s, " must be > 0");
+                    volume.spacing[int(i)] = s;
+                }
+            } else if (name == "range") {
+                const auto r = numbers<2>(node, what);
+                if (!(r[0] < r[1]))
+                    failAt(node, what, " = ", formatVec(r.data(), 2),
+                           " must be increasing: [lo, hi] with lo < hi");
+                volume.range = dvec2(r[0], r[1]);
+            } else if (name == "file") {
+                const std::string file = string(node, what);
+                if (file.empty()) failAt(node, what, " must not be empty");
+                volume.file =
+                    std::filesystem::absolute(m_file.parent_path() / std::filesystem::path(file))
+                        .lexically_normal();
+                haveFile = true;
+            } else if (name == "dtype") {
+                volume.dtype = DType(choice(node, what, {"u8", "u16", "i16", "f32"}));
+            } else if (name == "byte_order") {
+                volume.bigEndian = choice(node, what, {"little", "big"}) == 1;
+            } else if (name == "header_bytes") {
+                volume.headerBytes =
+                    uint64_t(integerIn(node, what, 0, std::numeric_limits<int64_t>::max()));
+            } else {
+                unknownKey(key, "volume",
+                           "source, dims, origin, spacing, range, file, dtype, byte_order, "
+                           "header_bytes");
+            }
+        }
+        if (volume.source == VolumeSource::Raw && !haveFile)
+            failAt(tableKey, "[volume] source = \"raw\" needs file = \"...\" (the raw sample file, "
+                             "relative to the scene file's folder)");
+        if (volume.source != VolumeSource::Raw && rawOnly)
+            failAt(*rawOnly, "[volume] ", rawOnlyName, " is only used with source = \"raw\", but "
+                   "source is \"", toString(volume.source), "\"");
+    }
+
+    void parseReconstruction(const toml::table& table, ReconstructionDesc& rec) const {
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[reconstruction] ", name);
+            if (name == "method") {
+                choice(node, what, {"mls"});
+                rec.method = "mls";
+            } else if (name == "basis") {
+                rec.basis = Basis(choice(node, what, {"constant", "linear"}));
+            } else if (name == "support") {
+                rec.support = number(node, what);
+                if (!(rec.support >= 1.0))
+                    failAt(node, what, " = ", rec.support,
+                           " must be >= 1 (grid spacings): below one spacing a point may see "
+                           "too few samples and the linear basis is undetermined");
+            } else {
+                unknownKey(key, "reconstruction", "method, basis, support");
+            }
+        }
+    }
+
+    void parseTransfer(const toml::table& table, TransferDesc& transfer) const {
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            if (name != "points") unknownKey(key, "transfer", "points");
+            const std::string what = "[transfer] points";
+            const auto* points = node.as_array();
+            if (!points)
+                failAt(node, what, " must be an array of [s, r, g, b, tau] arrays, got ",
+                       typeName(node));
+            if (points->empty())
+                failAt(node, what,
+                       " must not be empty (leave the key out for the default ramp over the range)");
+            transfer.points.clear();
+            for (size_t i = 0; i < points->size(); ++i) {
+                const toml::node& p = (*points)[i];
+                const std::string pointWhat = cat(what, "[", i, "]");
+                const toml::array& a = arrayOf(p, pointWhat, 5, "numbers [s, r, g, b, tau]");
+                std::array<double, 5> v{};
+                for (size_t c = 0; c < 5; ++c) v[c] = number(a[c], cat(pointWhat, "[", c, "]"));
+                TransferPoint point{v[0], dvec3(v[1], v[2], v[3]), v[4]};
+                for (size_t c = 1; c < 4; ++c)
+                    if (v[c] < 0.0)
+                        failAt(a[c], pointWhat, " colour ", "rgb"[c - 1], " = ", v[c],
+                               " must be >= 0");
+                if (point.tau < 0.0)
+                    failAt(a[4], pointWhat, " tau = ", point.tau, " must be >= 0");
+                if (i > 0 && !(point.s > transfer.points.back().s))
+                    failAt(a[0], pointWhat, " s = ", point.s, " must be greater than s = ",
+                           transfer.points.back().s, " of the previous point (s must be ascending)");
+                transfer.points.push_back(point);
+            }
+        }
+    }
+
+    void parseIntegration(const toml::table& table, IntegrationDesc& integration) const {
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[integration] ", name);
+            if (name == "scheme") {
+                integration.scheme = Scheme(choice(node, what, {"standard"}));
+            } else if (name == "step") {
+                integration.step = number(node, what);
+                if (!(integration.step > 0.0))
+                    failAt(node, what, " = ", integration.step,
+                           " must be > 0 (units of the smallest grid spacing)");
+            } else if (name == "opacity_cutoff") {
+                integration.opacityCutoff = number(node, what);
+                if (!(integration.opacityCutoff > 0.0 && integration.opacityCutoff <= 1.0))
+                    failAt(node, what, " = ", integration.opacityCutoff, " must be in (0, 1]");
+            } else if (name == "table_size") {
+                integration.tableSize = uint32_t(integerIn(node, what, 2, kMaxTableSize));
+            } else {
+                unknownKey(key, "integration", "scheme, step, opacity_cutoff, table_size");
+            }
+        }
+    }
+
+    std::filesystem::path m_file;
+};
+
+}  // namespace
+
+Scene loadScene(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        fail("cannot open scene file '", path.string(), "': it is a directory");
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) fail("cannot open scene file '", path.string(), "': ", std::strerror(errno));
+    std::string text;
+    char buffer[65536];
+    size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+    const bool bad = std::ferror(f) != 0;
+    const int err = errno;
+    std::fclose(f);
+    if (bad) fail("cannot read scene file '", path.string(), "': ", std::strerror(err));
+    return parseScene(text, path);
+}
+
+Scene parseScene(std::string_view text, const std::filesystem::path& path) {
+    return SceneParser(path).parse(text);
+}
+
+std::vector<TransferPoint> transferPoints(const TransferDesc& desc, dvec2 range) {
+    if (!desc.points.empty()) return desc.points;
+    return {TransferPoint{range.x, dvec3(1.0), 0.0}, TransferPoint{range.y, dvec3(1.0), 1.0}};
+}
+
+size_t dtypeSize(DType dtype) {
+    switch (dtype) {
+        case DType::U8: return 1;
+        case DType::U16: return 2;
+        case DType::I16: return 2;
+        case DType::F32: return 4;
+    }
+    return 0;
+}
+
+std::string_view toString(DType dtype) {
+    switch (dtype) {
+        case DType::U8: return "u8";
+        case DType::U16: return "u16";
+        case DType::I16: return "i16";
+        case DType::F32: return "f32";
+    }
+    return "?";
+}
+
+std::string_view toString(Basis basis) {
+    return basis == Basis::Constant ? "constant" : "linear";
+}
+
+std::string_view toString(Scheme) { return "standard"; }
+
+std::string_view toString(VolumeSource source) {
+    return source == VolumeSource::Raw ? "raw" : "marschner_lobb";
+}
+
+}  // namespace vmls

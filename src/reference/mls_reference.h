@@ -1,0 +1,31 @@
+// CPU reference MLS on regular grids in double precision (Sec. 3, 5.1): the oracle of the GPU tests.
+#pragma once
+
+#include "core/math.h"
+#include "io/scene.h"
+#include "volume/regular_grid.h"
+
+namespace vmls {
+
+/// Result of one MLS evaluation.
+struct MlsSample {
+    double value = 0.0;
+    dvec3 gradient{0.0};  // world units: approximate gradient (Eq. 10) for the linear basis,
+                          // analytic Shepard gradient for the constant basis
+    bool fallback = false;  // the linear basis was undetermined; constant basis used instead
+};
+
+/// MLS parameters of a regular grid.
+struct MlsGridParams {
+    Basis basis = Basis::Linear;
+    double support = 2.4;  // radius in grid spacings, per axis
+};
+
+/// f(x) and its gradient at world position x: neighbours within the support (index window),
+/// weight (1 - (d/h)^2)^4, basis shifted to x, LDL^T solve with a relative pivot threshold.
+MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dvec3& x);
+
+/// Relative LDL^T pivot threshold shared with the shaders (VMLS_PIVOT_RELATIVE).
+double mlsPivotThreshold();
+
+}  // namespace vmls

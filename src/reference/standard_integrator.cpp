@@ -1,0 +1,40 @@
+// The standard scheme on the CPU, making the same decisions as shaders/raycast_standard.comp.
+#include "reference/standard_integrator.h"
+
+#include <cmath>
+
+namespace vmls {
+
+RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
+                            const PreintTables& tables, const StandardSettings& settings,
+                            const dvec3& eye, const dvec3& dir) {
+    RayResult out;
+    double tEnter, tExit;
+    if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
+    const double unit = grid.unit();
+    const double stepWorld = settings.step * unit;
+
+    MlsSample m = mlsGrid(grid, mls, eye + tEnter * dir);
+    out.evaluations = 1;
+    out.fallbacks = m.fallback ? 1 : 0;
+    double t = tEnter;
+    double sPrev = m.value;
+    uint64_t k = uint64_t(std::floor(tEnter / stepWorld)) + 1;
+    if (double(k) * stepWorld <= tEnter) ++k;
+    dvec4 acc(0.0);
+    while (true) {
+        double tNext = std::min(double(k) * stepWorld, tExit);
+        m = mlsGrid(grid, mls, eye + tNext * dir);
+        out.evaluations++;
+        out.fallbacks += m.fallback ? 1 : 0;
+        acc = compose(acc, tables.lookupLength(sPrev, m.value, (tNext - t) / unit));
+        t = tNext;
+        sPrev = m.value;
+        ++k;
+        if (acc.w >= settings.opacityCutoff || t >= tExit) break;
+    }
+    out.color = acc;
+    return out;
+}
+
+}  // namespace vmls

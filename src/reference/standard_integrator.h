@@ -1,0 +1,32 @@
+// CPU reference of the standard (constant-step) preintegrated scheme (Sec. 4.1, 5).
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+#include "preint/preint_table.h"
+#include "reference/mls_reference.h"
+
+namespace vmls {
+
+/// Settings of a standard-scheme ray.
+struct StandardSettings {
+    double step = 0.5;            // units
+    double opacityCutoff = 0.99;  // early termination
+};
+
+/// What one ray accumulated.
+struct RayResult {
+    dvec4 color{0.0};  // premultiplied rgb, alpha
+    uint64_t evaluations = 0;
+    uint64_t fallbacks = 0;
+};
+
+/// Integrates one ray through the grid's box: samples at k*step (units) from the eye, clipped first
+/// and last intervals through PreintTables::lookupLength, front-to-back compositing (Eq. 14, 15).
+/// tables.lengths must be standardLengths(settings.step). `dir` is normalized.
+RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
+                            const PreintTables& tables, const StandardSettings& settings,
+                            const dvec3& eye, const dvec3& dir);
+
+}  // namespace vmls

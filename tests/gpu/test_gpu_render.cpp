@@ -1,0 +1,151 @@
+// GPU standard-scheme renders against the CPU reference and analytic truth, including rays that
+// need far more loop trips than lavapipe allows one invocation.
+#include <cmath>
+#include <random>
+
+#include "gpu_fixture.h"
+#include "reference/reference_renderer.h"
+#include "render/renderer.h"
+
+using namespace vmls;
+using vmls::testing::GpuTest;
+
+namespace {
+
+struct RenderCase {
+    RegularGrid grid;
+    MlsGridParams mls{Basis::Linear, 2.4};
+    StandardSettings settings{0.5, 0.99};
+    PreintTables tables;
+    CameraBasis camera;
+};
+
+// Marschner-Lobb with a TF that has a narrow peak (an isosurface-like spike) and a faint ramp.
+RenderCase marschnerLobb(uint32_t size, double step) {
+    RenderCase s;
+    VolumeDesc desc;
+    s.grid = loadRegularGrid(desc, "marschner_lobb.toml");
+    s.settings.step = step;
+    TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
+                         {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
+                         {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
+                         {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
+                         {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
+                        {0.0, 1.0});
+    s.tables = buildPreintTables(tf, 128, standardLengths(step), standardLengths(step).back() / 4);
+    CameraDesc cam;
+    cam.eye = dvec3(2.6, -3.9, 2.2);
+    cam.target = dvec3(0.0);
+    cam.fov = 32.0;
+    cam.width = size;
+    cam.height = size;
+    s.camera = makeCameraBasis(cam);
+    return s;
+}
+
+double rmse(const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        vec4 d = a.pixels[i] - b.pixels[i];
+        sum += double(glm::dot(d, d));
+    }
+    return std::sqrt(sum / double(4 * a.pixels.size()));
+}
+
+}  // namespace
+
+class GpuRender : public GpuTest {};
+
+TEST_F(GpuRender, MatchesCpuReference64) {
+    RenderCase s = marschnerLobb(64, 0.5);
+    RenderStats gpuStats, cpuStats;
+    Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+    Image gpu = renderer.render(s.camera, gpuStats);
+    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    double e = rmse(gpu, cpu);
+    std::printf("64x64 GPU vs CPU reference: RMSE %.3g, evaluations %llu vs %llu\n", e,
+                (unsigned long long)gpuStats.mlsEvaluations, (unsigned long long)cpuStats.mlsEvaluations);
+    EXPECT_LE(e, 1e-3);
+    EXPECT_EQ(gpuStats.unfinishedRays, 0u);
+    // The image is not empty: the comparison is meaningful.
+    double alpha = 0.0;
+    for (const auto& p : cpu.pixels) alpha += p.w;
+    EXPECT_GT(alpha / double(cpu.pixels.size()), 0.2);
+    // Same sampling decisions: evaluation counts agree to a few rays' worth of float rounding.
+    EXPECT_NEAR(double(gpuStats.mlsEvaluations), double(cpuStats.mlsEvaluations),
+                1e-3 * double(cpuStats.mlsEvaluations));
+}
+
+TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
+    // step 0.02 units: ~3,500 evaluations of ~150 loop trips each on the longest rays, i.e.
+    // ~500,000 trips per ray, far beyond the 65,535 one lavapipe invocation may take.
+    RenderCase s = marschnerLobb(16, 0.02);
+    s.settings.opacityCutoff = 1.0;  // no early termination: every ray runs to the far side
+    RenderStats gpuStats, cpuStats;
+    Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+    Image gpu = renderer.render(s.camera, gpuStats);
+    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    uint64_t maxTrips = cpuStats.mlsEvaluations / cpuStats.rays * loopTripsPerEvaluation(s.mls.support);
+    std::printf("loop cap: %llu evaluations/ray on average (~%llu trips), %u passes, RMSE %.3g\n",
+                (unsigned long long)(cpuStats.mlsEvaluations / cpuStats.rays),
+                (unsigned long long)maxTrips, gpuStats.passes, rmse(gpu, cpu));
+    EXPECT_GT(maxTrips, 2u * 65535u);
+    EXPECT_GT(gpuStats.passes, 4u);
+    EXPECT_EQ(gpuStats.unfinishedRays, 0u);
+    // float vs double may place a sample on the other side of the exit point on a few rays.
+    EXPECT_NEAR(double(gpuStats.mlsEvaluations), double(cpuStats.mlsEvaluations),
+                1e-4 * double(cpuStats.mlsEvaluations));
+    EXPECT_LE(rmse(gpu, cpu), 1e-3);
+
+    // Negative control, on lavapipe only: with the pass budget lifted above the loop cap the same
+    // render is cut short, so this test would catch a renderer that ignored the cap.
+    if (ctx().deviceName().find("llvmpipe") != std::string::npos) {
+        renderer.setTripBudget(50'000'000u);
+        RenderStats capped;
+        Image cut = renderer.render(s.camera, capped);
+        std::printf("loop cap ignored: %llu of %llu rays unfinished, RMSE vs reference %.3g\n",
+                    (unsigned long long)capped.unfinishedRays, (unsigned long long)capped.rays,
+                    rmse(cut, cpu));
+        EXPECT_TRUE(capped.unfinishedRays > 0 || rmse(cut, cpu) > 1e-2);
+    }
+}
+
+TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
+    const double tau = 0.35;
+    RenderCase s;
+    s.grid.dims = {9, 7, 6};
+    s.grid.origin = dvec3(0.0);
+    s.grid.spacing = dvec3(0.5);
+    s.grid.values.assign(9 * 7 * 6, 0.5f);
+    s.settings = {0.7, 1.0};
+    TransferFunction tf({{0.0, dvec3(1.0, 0.5, 0.25), tau}, {1.0, dvec3(1.0, 0.5, 0.25), tau}},
+                        {0.0, 1.0});
+    s.tables = buildPreintTables(tf, 16, standardLengths(s.settings.step), 0.01);
+    CameraDesc cam;
+    cam.eye = dvec3(-3.0, -2.5, 5.0);
+    cam.target = dvec3(2.0, 1.5, 1.2);
+    cam.fov = 40.0;
+    cam.width = 48;
+    cam.height = 40;
+    s.camera = makeCameraBasis(cam);
+    RenderStats stats;
+    Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+    Image gpu = renderer.render(s.camera, stats);
+    double worst = 0.0;
+    int hits = 0;
+    for (uint32_t j = 0; j < cam.height; ++j)
+        for (uint32_t i = 0; i < cam.width; ++i) {
+            double t0, t1;
+            dvec3 dir = s.camera.rayDirection(i, j);
+            double expected = 1.0;
+            if (intersectBox(s.grid.box(), s.camera.eye, dir, t0, t1)) {
+                expected = std::exp(-tau * (t1 - t0) / s.grid.unit());
+                ++hits;
+            }
+            double transmittance = 1.0 - double(gpu.pixels[j * cam.width + i].w);
+            worst = std::max(worst, std::abs(transmittance - expected));
+        }
+    std::printf("constant slab, GPU: max |T - exp(-tau l)| = %.3g over %d rays in the box\n", worst, hits);
+    EXPECT_GT(hits, 500);
+    EXPECT_LE(worst, 1e-5);
+}

@@ -1,0 +1,353 @@
+// Scene parsing: defaults, every key, and every error naming the file, the line and the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "io/scene.h"
+
+namespace vmls {
+namespace {
+
+const std::filesystem::path kPath = "scenes/x.toml";
+
+/// The message of the Error that parsing `text` throws ("" when none is thrown).
+std::string errorOf(const std::string& text) {
+    try {
+        parseScene(text, kPath);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+#define EXPECT_ERROR(text, ...)                                                      \
+    do {                                                                             \
+        const std::string message = errorOf(text);                                   \
+        ASSERT_FALSE(message.empty()) << "no error for:\n" << (text);                \
+        for (const char* part : {__VA_ARGS__})                                       \
+            EXPECT_NE(message.find(part), std::string::npos)                         \
+                << "message '" << message << "' lacks '" << part << "'";             \
+    } while (0)
+
+TEST(Scene, EmptyFileGivesDefaults) {
+    const Scene s = parseScene("", kPath);
+    EXPECT_EQ(s.file, kPath);
+    EXPECT_FALSE(s.camera.eye);
+    EXPECT_FALSE(s.camera.target);
+    EXPECT_EQ(s.camera.up, dvec3(0, 0, 1));
+    EXPECT_EQ(s.camera.fov, 30.0);
+    EXPECT_EQ(s.camera.width, 512u);
+    EXPECT_EQ(s.camera.height, 512u);
+    EXPECT_EQ(s.volume.source, VolumeSource::MarschnerLobb);
+    EXPECT_EQ(s.volume.dims, uvec3(41));
+    EXPECT_EQ(s.volume.origin, dvec3(-1.0));
+    EXPECT_EQ(s.volume.spacing, dvec3(0.05));
+    EXPECT_FALSE(s.volume.range);
+    EXPECT_TRUE(s.volume.file.empty());
+    EXPECT_EQ(s.volume.dtype, DType::U8);
+    EXPECT_FALSE(s.volume.bigEndian);
+    EXPECT_EQ(s.volume.headerBytes, 0u);
+    EXPECT_EQ(s.reconstruction.method, "mls");
+    EXPECT_EQ(s.reconstruction.basis, Basis::Linear);
+    EXPECT_EQ(s.reconstruction.support, 2.4);
+    EXPECT_TRUE(s.transfer.points.empty());
+    EXPECT_EQ(s.integration.scheme, Scheme::Standard);
+    EXPECT_EQ(s.integration.step, 0.5);
+    EXPECT_EQ(s.integration.opacityCutoff, 0.99);
+    EXPECT_EQ(s.integration.tableSize, 512u);
+}
+
+TEST(Scene, EmptyTablesGiveDefaults) {
+    const Scene s = parseScene("[camera]\n[volume]\n[reconstruction]\n[transfer]\n[integration]\n",
+                               kPath);
+    EXPECT_EQ(s.camera.fov, 30.0);
+    EXPECT_EQ(s.volume.dims, uvec3(41));
+    EXPECT_TRUE(s.transfer.points.empty());
+}
+
+TEST(Scene, EveryKeyParsed) {
+    const std::string text = R"(
+[camera]
+eye = [3, -4.5, 2]
+target = [0.5, 0, 0]
+up = [0, 1, 0]
+fov = 45
+width = 64
+height = 48
+
+[volume]
+source = "raw"
+dims = [10, 20, 30]
+origin = [1, 2, 3]
+spacing = [0.5, 1, 2.0]
+range = [0, 255]
+file = "../data/vol.raw"
+dtype = "i16"
+byte_order = "big"
+header_bytes = 12
+
+[reconstruction]
+method = "mls"
+basis = "constant"
+support = 3
+
+[transfer]
+points = [[0, 0, 0, 0, 0], [0.5, 1, 0.5, 0.25, 2], [1, 1, 1, 1, 10.5]]
+
+[integration]
+scheme = "standard"
+step = 0.25
+opacity_cutoff = 1
+table_size = 256
+)";
+    const Scene s = parseScene(text, "/scenes/sub/x.toml");
+    EXPECT_EQ(*s.camera.eye, dvec3(3, -4.5, 2));
+    EXPECT_EQ(*s.camera.target, dvec3(0.5, 0, 0));
+    EXPECT_EQ(s.camera.up, dvec3(0, 1, 0));
+    EXPECT_EQ(s.camera.fov, 45.0);
+    EXPECT_EQ(s.camera.width, 64u);
+    EXPECT_EQ(s.camera.height, 48u);
+    EXPECT_EQ(s.volume.source, VolumeSource::Raw);
+    EXPECT_EQ(s.volume.dims, uvec3(10, 20, 30));
+    EXPECT_EQ(s.volume.origin, dvec3(1, 2, 3));
+    EXPECT_EQ(s.volume.spacing, dvec3(0.5, 1, 2));
+    ASSERT_TRUE(s.volume.range);
+    EXPECT_EQ(*s.volume.range, dvec2(0, 255));
+    EXPECT_EQ(s.volume.file, std::filesystem::path("/scenes/data/vol.raw"));
+    EXPECT_EQ(s.volume.dtype, DType::I16);
+    EXPECT_TRUE(s.volume.bigEndian);
+    EXPECT_EQ(s.volume.headerBytes, 12u);
+    EXPECT_EQ(s.reconstruction.basis, Basis::Constant);
+    EXPECT_EQ(s.reconstruction.support, 3.0);
+    ASSERT_EQ(s.transfer.points.size(), 3u);
+    EXPECT_EQ(s.transfer.points[1].s, 0.5);
+    EXPECT_EQ(s.transfer.points[1].color, dvec3(1, 0.5, 0.25));
+    EXPECT_EQ(s.transfer.points[1].tau, 2.0);
+    EXPECT_EQ(s.transfer.points[2].tau, 10.5);
+    EXPECT_EQ(s.integration.scheme, Scheme::Standard);
+    EXPECT_EQ(s.integration.step, 0.25);
+    EXPECT_EQ(s.integration.opacityCutoff, 1.0);
+    EXPECT_EQ(s.integration.tableSize, 256u);
+}
+
+TEST(Scene, EnumsAndByteOrder) {
+    for (auto [name, dtype] : {std::pair{"u8", DType::U8}, std::pair{"u16", DType::U16},
+                               std::pair{"i16", DType::I16}, std::pair{"f32", DType::F32}}) {
+        const Scene s = parseScene(
+            cat("[volume]\nsource = \"raw\"\nfile = \"v.raw\"\ndtype = \"", name, "\"\n"), kPath);
+        EXPECT_EQ(s.volume.dtype, dtype);
+        EXPECT_EQ(toString(dtype), name);
+    }
+    const Scene s = parseScene(
+        "[volume]\nsource = \"raw\"\nfile = \"v.raw\"\nbyte_order = \"little\"\n"
+        "[reconstruction]\nbasis = \"linear\"\n",
+        kPath);
+    EXPECT_FALSE(s.volume.bigEndian);
+    EXPECT_EQ(s.reconstruction.basis, Basis::Linear);
+    EXPECT_TRUE(s.volume.file.is_absolute());
+    EXPECT_EQ(s.volume.file.filename(), "v.raw");
+    EXPECT_EQ(s.volume.file.parent_path().filename(), "scenes");
+}
+
+TEST(Scene, InlineTablesAndDottedKeys) {
+    const Scene s = parseScene("camera = { fov = 20 }\nintegration.step = 2\n", kPath);
+    EXPECT_EQ(s.camera.fov, 20.0);
+    EXPECT_EQ(s.integration.step, 2.0);
+}
+
+TEST(SceneErrors, Syntax) { EXPECT_ERROR("[camera]\nfov = = 3\n", "scenes/x.toml:2:", "syntax"); }
+
+TEST(SceneErrors, DuplicateKey) {
+    EXPECT_ERROR("[camera]\nfov = 3\nfov = 4\n", "scenes/x.toml:3:", "syntax");
+}
+
+TEST(SceneErrors, UnknownKey) {
+    EXPECT_ERROR("# c\n\n\n\n[camera]\nfov = 3\nfvo = 30\n",
+                 "scenes/x.toml:7: unknown key 'fvo' in [camera]");
+    EXPECT_ERROR("[integration]\nstep = 1\nstpe = 1\n", "x.toml:3:", "'stpe'", "[integration]");
+    EXPECT_ERROR("[volume]\ndim = [2, 2, 2]\n", "x.toml:2:", "'dim'", "[volume]");
+    EXPECT_ERROR("[reconstruction]\nsuport = 2\n", "x.toml:2:", "'suport'");
+    EXPECT_ERROR("[transfer]\npoint = []\n", "x.toml:2:", "'point'");
+    EXPECT_ERROR("fov = 3\n", "x.toml:1:", "unknown key 'fov' at top level");
+}
+
+TEST(SceneErrors, UnknownTable) {
+    EXPECT_ERROR("[camera]\n[cmaera]\nfov = 3\n", "x.toml:2:", "unknown table [cmaera]");
+}
+
+TEST(SceneErrors, TableNotATable) {
+    EXPECT_ERROR("camera = 3\n", "x.toml:1:", "[camera] must be a table, got integer");
+}
+
+TEST(SceneErrors, WrongType) {
+    EXPECT_ERROR("\n\n[camera]\nfov = \"30\"\n",
+                 "scenes/x.toml:4: [camera] fov must be a number, got string");
+    EXPECT_ERROR("[camera]\nwidth = 64.0\n", "x.toml:2:", "[camera] width must be an integer",
+                 "got float");
+    EXPECT_ERROR("[camera]\neye = [1, \"a\", 2]\n", "x.toml:2:", "[camera] eye[1] must be a number",
+                 "got string");
+    EXPECT_ERROR("[volume]\nsource = 1\n", "x.toml:2:", "[volume] source must be a string");
+    EXPECT_ERROR("[volume]\ndims = [2, 2.5, 2]\n", "x.toml:2:", "[volume] dims[1] must be an integer");
+    EXPECT_ERROR("[transfer]\npoints = 3\n", "x.toml:2:", "[transfer] points must be an array");
+    EXPECT_ERROR("[integration]\nstep = true\n", "x.toml:2:", "got boolean");
+}
+
+TEST(SceneErrors, WrongArrayLength) {
+    EXPECT_ERROR("[camera]\nup = [0, 1]\n", "x.toml:2:", "[camera] up must be an array of 3",
+                 "got 2 elements");
+    EXPECT_ERROR("[volume]\nrange = [0, 1, 2]\n", "x.toml:2:", "[volume] range", "array of 2");
+    EXPECT_ERROR("[transfer]\npoints = [[0, 1, 1, 1, 0],\n  [1, 1, 1, 1]]\n", "x.toml:3:",
+                 "[transfer] points[1] must be an array of 5", "got 4 elements");
+}
+
+TEST(SceneErrors, UnknownEnum) {
+    EXPECT_ERROR("[volume]\nsource = \"nrrd\"\n", "x.toml:2:", "[volume] source = \"nrrd\"",
+                 "\"marschner_lobb\", \"raw\"");
+    EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\ndtype = \"u32\"\n", "x.toml:4:",
+                 "[volume] dtype");
+    EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\nbyte_order = \"middle\"\n",
+                 "x.toml:4:", "[volume] byte_order");
+    EXPECT_ERROR("[reconstruction]\nmethod = \"rbf\"\n", "x.toml:2:", "[reconstruction] method");
+    EXPECT_ERROR("[reconstruction]\nbasis = \"quadratic\"\n", "x.toml:2:",
+                 "[reconstruction] basis");
+    EXPECT_ERROR("[integration]\nscheme = \"preintegrated\"\n", "x.toml:2:",
+                 "[integration] scheme");
+}
+
+TEST(SceneErrors, Fov) {
+    EXPECT_ERROR("[camera]\n\n\nfov = -5\n", "scenes/x.toml:4: [camera] fov = -5 must be in (0, 180)");
+    EXPECT_ERROR("[camera]\nfov = 0\n", "x.toml:2:", "[camera] fov = 0 must be in (0, 180)");
+    EXPECT_ERROR("[camera]\nfov = 180\n", "x.toml:2:", "[camera] fov = 180");
+}
+
+TEST(SceneErrors, ImageSize) {
+    EXPECT_ERROR("[camera]\nwidth = 0\n", "x.toml:2:", "[camera] width = 0", "[1, 16384]");
+    EXPECT_ERROR("[camera]\nheight = 16385\n", "x.toml:2:", "[camera] height = 16385");
+    EXPECT_NO_THROW(parseScene("[camera]\nwidth = 16384\nheight = 1\n", kPath));
+}
+
+TEST(SceneErrors, ZeroDims) {
+    EXPECT_ERROR("[volume]\ndims = [41, 0, 41]\n", "x.toml:2:", "[volume] dims[1] = 0",
+                 "at least two samples per axis");
+    EXPECT_ERROR("[volume]\ndims = [1, 2, 2]\n", "x.toml:2:", "[volume] dims[0] = 1");
+    EXPECT_ERROR("[volume]\ndims = [2, 2, -3]\n", "x.toml:2:", "[volume] dims[2] = -3");
+}
+
+TEST(SceneErrors, Spacing) {
+    EXPECT_ERROR("[volume]\nspacing = [1, 0, 1]\n", "x.toml:2:", "[volume] spacing[1] = 0",
+                 "> 0");
+    EXPECT_ERROR("[volume]\nspacing = [1, 1, -1]\n", "x.toml:2:", "[volume] spacing[2] = -1");
+}
+
+TEST(SceneErrors, RangeReversed) {
+    EXPECT_ERROR("[volume]\nrange = [1, 0]\n", "x.toml:2:", "[volume] range = [1, 0]",
+                 "lo < hi");
+    EXPECT_ERROR("[volume]\nrange = [1, 1]\n", "x.toml:2:", "[volume] range");
+}
+
+TEST(SceneErrors, Support) {
+    EXPECT_ERROR("[reconstruction]\nsupport = 0.5\n", "x.toml:2:",
+                 "[reconstruction] support = 0.5 must be >= 1", "linear basis is undetermined");
+    EXPECT_NO_THROW(parseScene("[reconstruction]\nsupport = 1\n", kPath));
+}
+
+TEST(SceneErrors, Integration) {
+    EXPECT_ERROR("[integration]\nstep = 0\n", "x.toml:2:", "[integration] step = 0 must be > 0");
+    EXPECT_ERROR("[integration]\nopacity_cutoff = 0\n", "x.toml:2:",
+                 "[integration] opacity_cutoff = 0 must be in (0, 1]");
+    EXPECT_ERROR("[integration]\nopacity_cutoff = 1.5\n", "x.toml:2:", "opacity_cutoff = 1.5");
+    EXPECT_ERROR("[integration]\ntable_size = 1\n", "x.toml:2:", "[integration] table_size = 1",
+                 "[2, 4096]");
+    EXPECT_ERROR("[integration]\ntable_size = 4097\n", "x.toml:2:", "table_size = 4097");
+}
+
+TEST(SceneErrors, TransferPoints) {
+    EXPECT_ERROR("[transfer]\npoints = [[0, 1, 1, 1, -1]]\n", "x.toml:2:",
+                 "[transfer] points[0] tau = -1 must be >= 0");
+    EXPECT_ERROR("[transfer]\npoints = [\n[0.5, 1, 1, 1, 1],\n[0.2, 1, 1, 1, 1]]\n", "x.toml:4:",
+                 "[transfer] points[1] s = 0.2", "ascending");
+    EXPECT_ERROR("[transfer]\npoints = [[0, 1, 1, 1, 1], [0, 1, 1, 1, 1]]\n", "x.toml:2:",
+                 "points[1] s = 0");
+    EXPECT_ERROR("[transfer]\npoints = []\n", "x.toml:2:", "[transfer] points must not be empty");
+    EXPECT_ERROR("[transfer]\npoints = [[0, 1, -1, 1, 1]]\n", "x.toml:2:", "colour g = -1");
+}
+
+TEST(SceneErrors, NonFinite) {
+    EXPECT_ERROR("[camera]\nfov = nan\n", "x.toml:2:", "[camera] fov = nan must be finite");
+    EXPECT_ERROR("[camera]\neye = [inf, 0, 0]\n", "x.toml:2:", "[camera] eye[0]", "finite");
+    EXPECT_ERROR("[volume]\norigin = [0, -inf, 0]\n", "x.toml:2:", "[volume] origin[1]", "finite");
+    EXPECT_ERROR("[volume]\nrange = [0, nan]\n", "x.toml:2:", "[volume] range[1]", "finite");
+    EXPECT_ERROR("[reconstruction]\nsupport = inf\n", "x.toml:2:", "support", "finite");
+    EXPECT_ERROR("[transfer]\npoints = [[0, 1, 1, 1, nan]]\n", "x.toml:2:", "points[0][4]",
+                 "finite");
+    EXPECT_ERROR("[integration]\nstep = inf\n", "x.toml:2:", "[integration] step", "finite");
+}
+
+TEST(SceneErrors, CameraGeometry) {
+    EXPECT_ERROR("[camera]\neye = [1, 2, 3]\ntarget = [1, 2, 3]\n", "x.toml:3:",
+                 "[camera] eye and target must differ");
+    EXPECT_ERROR("[camera]\nup = [0, 0, 2]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n", "x.toml:2:",
+                 "[camera] up = [0, 0, 2] is parallel to the view direction");
+    EXPECT_ERROR("[camera]\nup = [0, 0, 0]\n", "x.toml:2:", "[camera] up = [0, 0, 0] must not be zero");
+}
+
+TEST(SceneErrors, RawKeys) {
+    EXPECT_ERROR("\n[volume]\nsource = \"raw\"\n", "x.toml:2:", "needs file");
+    EXPECT_ERROR("[volume]\nfile = \"a.raw\"\n", "x.toml:2:",
+                 "[volume] file is only used with source = \"raw\"");
+    EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\nheader_bytes = -1\n", "x.toml:4:",
+                 "[volume] header_bytes = -1");
+    EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"\"\n", "x.toml:3:",
+                 "[volume] file must not be empty");
+}
+
+TEST(SceneFile, MissingFile) {
+    try {
+        loadScene("/nonexistent/scene.toml");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(),
+                     "cannot open scene file '/nonexistent/scene.toml': No such file or directory");
+    }
+}
+
+TEST(SceneFile, LoadsAndResolvesRelativeToFile) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     cat("vmls_test_scene_", ::getpid()) / "sub";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "s.toml";
+    std::ofstream(file) << "[volume]\nsource = \"raw\"\nfile = \"../v.raw\"\n[camera]\nfov = 12\n";
+    const Scene s = loadScene(file);
+    EXPECT_EQ(s.file, file);
+    EXPECT_EQ(s.camera.fov, 12.0);
+    EXPECT_EQ(s.volume.file, dir.parent_path() / "v.raw");
+    std::ofstream(file) << "[camera]\n\nfov = \"x\"\n";
+    try {
+        loadScene(file);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).find(cat(file.string(), ":3: [camera] fov")), 0u)
+            << e.what();
+    }
+    std::filesystem::remove_all(dir.parent_path());
+}
+
+TEST(Transfer, DefaultRamp) {
+    const auto points = transferPoints(TransferDesc{}, dvec2(-1, 3));
+    ASSERT_EQ(points.size(), 2u);
+    EXPECT_EQ(points[0].s, -1.0);
+    EXPECT_EQ(points[0].color, dvec3(1.0));
+    EXPECT_EQ(points[0].tau, 0.0);
+    EXPECT_EQ(points[1].s, 3.0);
+    EXPECT_EQ(points[1].color, dvec3(1.0));
+    EXPECT_EQ(points[1].tau, 1.0);
+    TransferDesc given;
+    given.points = {TransferPoint{0.5, dvec3(0.2), 4.0}};
+    EXPECT_EQ(transferPoints(given, dvec2(0, 1)).size(), 1u);
+}
+
+}  // namespace
+}  // namespace vmls
