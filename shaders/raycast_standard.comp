@@ -11,10 +11,12 @@
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { RayState rays[]; };
 layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
+layout(push_constant) uniform Band { BandPush band; };
 
 void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy;
+    uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
     if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
+    if (gl_GlobalInvocationID.y >= band.rows.y) return;
     uint index = pixel.y * params.image.x + pixel.x;
     RayState ray = rays[index];
     if (ray.info.x == VMLS_RAY_DONE) return;

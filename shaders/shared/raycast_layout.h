@@ -62,6 +62,13 @@ struct PassCounters {
 };
 VMLS_ASSERT_SIZE(PassCounters, 16);
 
+/// Push constants of one ray-casting dispatch: a pass is split into bands of rows so that long
+/// renders report progress and no single submission runs for long.
+struct BandPush {
+    uvec4 rows;  // x = first image row of this dispatch, y = number of rows, zw unused
+};
+VMLS_ASSERT_SIZE(BandPush, 16);
+
 /// One MLS evaluation of the probe kernel.
 struct ProbeResult {
     vec4 valueGradient;  // x = f, yzw = gradient (world units)

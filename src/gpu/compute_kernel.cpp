@@ -5,8 +5,9 @@ namespace vmls {
 
 ComputeKernel::ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
                              const std::vector<KernelBinding>& bindings,
-                             const std::vector<std::pair<uint32_t, uint32_t>>& specialization)
-    : m_ctx(ctx) {
+                             const std::vector<std::pair<uint32_t, uint32_t>>& specialization,
+                             uint32_t pushConstantBytes)
+    : m_ctx(ctx), m_pushBytes(pushConstantBytes) {
     std::vector<vk::DescriptorSetLayoutBinding> layoutBindings;
     std::vector<vk::DescriptorPoolSize> poolSizes;
     for (const auto& b : bindings) {
@@ -16,8 +17,10 @@ ComputeKernel::ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> sp
     m_setLayout = vk::raii::DescriptorSetLayout(
         ctx.device(), vk::DescriptorSetLayoutCreateInfo({}, layoutBindings));
     vk::DescriptorSetLayout setLayout = *m_setLayout;
-    m_pipelineLayout =
-        vk::raii::PipelineLayout(ctx.device(), vk::PipelineLayoutCreateInfo({}, setLayout));
+    vk::PushConstantRange pushRange(vk::ShaderStageFlagBits::eCompute, 0, m_pushBytes);
+    vk::PipelineLayoutCreateInfo layoutInfo({}, setLayout);
+    if (m_pushBytes > 0) layoutInfo.setPushConstantRanges(pushRange);
+    m_pipelineLayout = vk::raii::PipelineLayout(ctx.device(), layoutInfo);
     m_module = vk::raii::ShaderModule(
         ctx.device(), vk::ShaderModuleCreateInfo({}, spirv.size_bytes(), spirv.data()));
 
@@ -51,6 +54,12 @@ void ComputeKernel::bindTexelView(uint32_t binding, vk::BufferView view) {
     vk::WriteDescriptorSet write(*m_set, binding, 0, 1, vk::DescriptorType::eUniformTexelBuffer,
                                  nullptr, nullptr, &view);
     m_ctx.device().updateDescriptorSets(write, {});
+}
+
+void ComputeKernel::pushConstants(const vk::raii::CommandBuffer& cmd, const void* data) const {
+    cmd.pushConstants<uint8_t>(
+        *m_pipelineLayout, vk::ShaderStageFlagBits::eCompute, 0,
+        vk::ArrayProxy<const uint8_t>(m_pushBytes, static_cast<const uint8_t*>(data)));
 }
 
 void ComputeKernel::dispatch(const vk::raii::CommandBuffer& cmd, uint32_t gx, uint32_t gy,

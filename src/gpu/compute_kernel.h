@@ -19,15 +19,19 @@ class ComputeKernel {
 public:
     ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
                   const std::vector<KernelBinding>& bindings,
-                  const std::vector<std::pair<uint32_t, uint32_t>>& specialization);
+                  const std::vector<std::pair<uint32_t, uint32_t>>& specialization,
+                  uint32_t pushConstantBytes = 0);
 
     void bindBuffer(uint32_t binding, vk::DescriptorType type, vk::Buffer buffer);
     void bindTexelView(uint32_t binding, vk::BufferView view);
     /// Records bind + dispatch of `groups` workgroups.
     void dispatch(const vk::raii::CommandBuffer& cmd, uint32_t gx, uint32_t gy, uint32_t gz) const;
+    /// Records push constants (pushConstantBytes of them, compute stage) before a dispatch.
+    void pushConstants(const vk::raii::CommandBuffer& cmd, const void* data) const;
 
 private:
     const GpuContext& m_ctx;
+    uint32_t m_pushBytes = 0;
     vk::raii::DescriptorSetLayout m_setLayout{nullptr};
     vk::raii::PipelineLayout m_pipelineLayout{nullptr};
     vk::raii::ShaderModule m_module{nullptr};

@@ -104,7 +104,8 @@ Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
     ComputeKernel kernel(m_ctx, shaderSpirv(ShaderId::RaycastStandard), raycastBindings(),
                          {{VMLS_SC_WORKGROUP_X, kWorkgroup},
                           {VMLS_SC_WORKGROUP_Y, kWorkgroup},
-                          {VMLS_SC_BASIS, uint32_t(m_mls.basis)}});
+                          {VMLS_SC_BASIS, uint32_t(m_mls.basis)}},
+                         sizeof(shared::BandPush));
     kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
@@ -116,6 +117,9 @@ Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
     if (timestamps)
         queries = vk::raii::QueryPool(m_ctx.device(),
                                       vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
+    // Bands of about 64k rays per submission: progress, and no submission runs for long.
+    const uint32_t bandRows =
+        std::max(kWorkgroup, (65536u / std::max(camera.width, 1u)) / kWorkgroup * kWorkgroup);
 
     // Every ray needs at most (diagonal / step + 2) evaluations; the pass limit allows for that.
     Box box = m_grid.box();
@@ -130,28 +134,36 @@ Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
     stats.evaluationsPerPass = budget;
     stats.device = m_ctx.deviceName();
     uint32_t gx = (camera.width + kWorkgroup - 1) / kWorkgroup;
-    uint32_t gy = (camera.height + kWorkgroup - 1) / kWorkgroup;
     Progress progress("render", double(rayCount));
     double hostStart = nowMs();
     uint32_t live = uint32_t(rayCount);
+    auto* c = static_cast<shared::PassCounters*>(counters.mapped());
     for (uint32_t pass = 0; pass < maxPasses && live > 0; ++pass) {
-        auto* c = static_cast<shared::PassCounters*>(counters.mapped());
         c->rays = glm::uvec4(0u);
-        m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
+        uint32_t liveBefore = live;
+        for (uint32_t row = 0; row < camera.height; row += bandRows) {
+            shared::BandPush push{glm::uvec4(row, std::min(bandRows, camera.height - row), 0u, 0u)};
+            m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
+                if (timestamps) {
+                    cmd.resetQueryPool(*queries, 0, 2);
+                    cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
+                }
+                kernel.pushConstants(cmd, &push);
+                kernel.dispatch(cmd, gx, (push.rows.y + kWorkgroup - 1) / kWorkgroup, 1);
+                if (timestamps)
+                    cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
+                barrierToHost(cmd);
+            });
             if (timestamps) {
-                cmd.resetQueryPool(*queries, 0, 2);
-                cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
+                auto [result, ticks] = queries.getResults<uint64_t>(
+                    0, 2, 2 * sizeof(uint64_t), sizeof(uint64_t),
+                    vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+                if (result == vk::Result::eSuccess)
+                    stats.renderMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
             }
-            kernel.dispatch(cmd, gx, gy, 1);
-            if (timestamps) cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
-            barrierToHost(cmd);
-        });
-        if (timestamps) {
-            auto [result, ticks] = queries.getResults<uint64_t>(
-                0, 2, 2 * sizeof(uint64_t), sizeof(uint64_t),
-                vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
-            if (result == vk::Result::eSuccess)
-                stats.renderMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
+            // Progress within a pass: the share of the rays live at its start already visited.
+            double bandShare = double(std::min(row + bandRows, camera.height)) / camera.height;
+            progress.update(double(rayCount - liveBefore) + bandShare * double(liveBefore));
         }
         live = c->rays.x;
         stats.passes = pass + 1;
