@@ -43,3 +43,8 @@ vmls_cli_test(render_reference ok "ml_small_ref.exr: 48x40" cpu
               FILES ${CLI_OUT}/ml_small_ref.exr ${CLI_OUT}/ml_small_ref.png ${CLI_OUT}/ml_small_ref.json)
 vmls_cli_test(devices ok "usable" gpu ARGS devices)
 vmls_cli_test(info ok "length unit: +0.05" cpu ARGS info ${DATA}/ml_small.toml)
+
+# Every scene shipped in scenes/ parses, and its data file is there with the right size.
+foreach(scene marschner_lobb bucky headsq)
+  vmls_cli_test(scene_${scene} ok "length unit" cpu ARGS info ${PROJECT_SOURCE_DIR}/scenes/${scene}.toml)
+endforeach()

@@ -76,6 +76,30 @@ TEST_F(GpuRender, MatchesCpuReference64) {
                 1e-3 * double(cpuStats.mlsEvaluations));
 }
 
+TEST_F(GpuRender, MatchesCpuReferenceOnBuckyBall) {
+    // Real data: the 32^3 bucky ball from ../shared/data, through the same path as a scene file.
+    const std::filesystem::path scene = VMLS_SOURCE_DIR "/scenes/bucky.toml";
+    Scene sc = loadScene(scene);
+    if (!std::filesystem::exists(sc.volume.file)) GTEST_SKIP() << "missing " << sc.volume.file;
+    RenderCase s;
+    s.grid = loadRegularGrid(sc.volume, sc.file);
+    sc.camera.width = 48;
+    sc.camera.height = 48;
+    resolveCamera(sc.camera, s.grid);
+    s.camera = makeCameraBasis(sc.camera);
+    s.settings = {sc.integration.step, sc.integration.opacityCutoff};
+    TransferFunction tf(sc.transfer.points, transferRange(sc.volume, s.grid));
+    s.tables = buildPreintTables(tf, 256, standardLengths(s.settings.step),
+                                 standardLengths(s.settings.step).back() / 4);
+    RenderStats gpuStats, cpuStats;
+    Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+    Image gpu = renderer.render(s.camera, gpuStats);
+    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    std::printf("bucky 48x48 GPU vs CPU reference: RMSE %.3g\n", rmse(gpu, cpu));
+    EXPECT_LE(rmse(gpu, cpu), 1e-3);
+    EXPECT_EQ(gpuStats.unfinishedRays, 0u);
+}
+
 TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
     // step 0.02 units: ~3,500 evaluations of ~150 loop trips each on the longest rays, i.e.
     // ~500,000 trips per ray, far beyond the 65,535 one lavapipe invocation may take.
