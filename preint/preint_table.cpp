@@ -275,6 +275,15 @@ dvec4 PreintTables::lookupLength(double sFront, double sBack, double r) const {
     return acc;
 }
 
+std::vector<double> adaptiveLengths(double lMax, double lMin) {
+    if (!(lMax > 0.0) || !(lMin > 0.0) || lMin > lMax)
+        fail("adaptive lengths: need 0 < l_min <= l_max, got l_min = ", lMin, ", l_max = ", lMax);
+    std::vector<double> lengths{lMax};
+    // The relative slack keeps l_max / l_min = 2^k exact ratios at k + 1 levels despite rounding.
+    while (lengths.back() * 0.5 >= lMin * (1.0 - 1e-9)) lengths.push_back(lengths.back() * 0.5);
+    return lengths;
+}
+
 std::vector<double> standardLengths(double step) {
     if (!std::isfinite(step) || step <= 0.0)
         fail("[integration] step = ", step, " must be a positive number");

@@ -51,4 +51,8 @@ PreintTables buildPreintTables(const TransferFunction& tf, uint32_t size,
 std::vector<double> standardLengths(double step);
 constexpr int kClipLevels = 7;
 
+/// Lengths the adaptive subdivision can use (Sec. 5): l_max * 2^-j for every j with
+/// l_max * 2^-j >= l_min (so at least one, at most 13 for l_max/l_min <= 2^12).
+std::vector<double> adaptiveLengths(double lMax, double lMin);
+
 }  // namespace vmls

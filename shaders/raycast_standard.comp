@@ -15,9 +15,8 @@ layout(push_constant) uniform Band { BandPush band; };
 
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
-    if (pixel.x >= params.image.x || pixel.y >= params.image.y) return;
-    if (gl_GlobalInvocationID.y >= band.rows.y) return;
-    uint index = pixel.y * params.image.x + pixel.x;
+    if (pixel.x >= params.image.x || gl_GlobalInvocationID.y >= band.rows.y) return;
+    uint index = gl_GlobalInvocationID.y * params.image.x + pixel.x;  // within the tile
     RayState ray = rays[index];
     if (ray.info.x == VMLS_RAY_DONE) return;
 
@@ -26,7 +25,7 @@ void main() {
     float unit = params.eye.w;
     float stepWorld = params.tableRange.z * unit;
     float cutoff = params.tableRange.w;
-    uint budget = params.tableInfo.z;
+    uint budget = params.tableInfo.z;  // MLS evaluations this pass
 
     if (ray.info.x == 0u) {
         // First pass: enter the box and evaluate the entry point.

@@ -2,6 +2,7 @@
 #include "shader_registry.h"
 
 #include "shaders/mls_probe_spv.h"
+#include "shaders/raycast_adaptive_spv.h"
 #include "shaders/raycast_standard_spv.h"
 
 namespace vmls {
@@ -9,6 +10,7 @@ namespace vmls {
 std::span<const uint32_t> shaderSpirv(ShaderId id) {
     switch (id) {
         case ShaderId::RaycastStandard: return raycast_standard_spv;
+        case ShaderId::RaycastAdaptive: return raycast_adaptive_spv;
         case ShaderId::MlsProbe: return mls_probe_spv;
     }
     return {};

@@ -6,7 +6,7 @@
 
 namespace vmls {
 
-enum class ShaderId { RaycastStandard, MlsProbe };
+enum class ShaderId { RaycastStandard, RaycastAdaptive, MlsProbe };
 
 /// SPIR-V words of a shader.
 std::span<const uint32_t> shaderSpirv(ShaderId id);

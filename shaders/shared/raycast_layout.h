@@ -23,6 +23,9 @@
 #define VMLS_RAY_LIVE 1u
 #define VMLS_RAY_DONE 2u
 
+// Deepest adaptive subdivision: l_max / l_min <= 2^12 gives levels 0..12.
+#define VMLS_MAX_LEVELS 13
+
 // Relative LDL^T pivot threshold: a pivot D_k <= kPivot * A_kk means the neighbourhood does not
 // determine the basis, and the evaluation falls back to the constant basis (Sec. 5.1).
 #define VMLS_PIVOT_RELATIVE 1e-2
@@ -40,11 +43,14 @@ struct RenderParams {
     vec4 gridOrigin;      // xyz world position of sample (0,0,0), w = support radius h (grid spacings)
     vec4 gridInvSpacing;  // xyz 1/spacing (1/world), w unused
     uvec4 gridDims;       // xyz samples per axis, w unused
-    vec4 tableRange;      // x = scalar lo, y = scalar hi, z = step (units), w = opacity cutoff
-    uvec4 tableInfo;      // x = N, y = number of levels (lengths step*2^-j), z = evaluations per pass
+    vec4 tableRange;      // x = scalar lo, y = scalar hi, z = l_0 (units: the standard step or
+                          // l_max), w = opacity cutoff
+    uvec4 tableInfo;      // x = N, y = number of levels (lengths l_0*2^-j), z = loop iterations
+                          // per pass, w unused
     uvec4 image;          // x = width, y = height, z = probe point count, w unused
+    vec4 adaptive;        // x = l_min (units), y = epsilon (Eq. 17), z = 1 to test extrema (Eq. 18)
 };
-VMLS_ASSERT_SIZE(RenderParams, 192);
+VMLS_ASSERT_SIZE(RenderParams, 208);
 
 /// State of one ray between passes (Sec. 5: a pass advances every live ray by a bounded amount).
 struct RayState {
@@ -56,16 +62,32 @@ struct RayState {
 };
 VMLS_ASSERT_SIZE(RayState, 48);
 
+/// State of one ray of the adaptive scheme between passes: the position inside the current l_max
+/// interval and the stack of pending interval ends (Sec. 4.2: left halves first).
+struct AdaptiveRayState {
+    vec4 color;    // premultiplied rgb and alpha accumulated front to back
+    vec4 segment;  // x = start of the current l_max interval (world t), y = exit t, z = its length
+                   // r0 (units), w = 1 if r0 = l_max (tables) or 0 if clipped (composed lengths)
+    vec4 start;    // x = scalar at the current interval's start, y = its derivative along the ray
+                   // (per unit), zw unused
+    uvec4 info;    // x = VMLS_RAY_* state, y = start offset in units of r0*2^-J, z = MLS
+                   // evaluations, w = fallbacks
+    uvec4 depth;   // x = stack size, yzw unused
+    vec4 stack[VMLS_MAX_LEVELS];  // pending ends: x = scalar, y = derivative, z = level of the
+                                  // interval ending there, w unused
+};
+VMLS_ASSERT_SIZE(AdaptiveRayState, 288);
+
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {
     uvec4 rays;  // x = rays still live after this pass, yzw unused
 };
 VMLS_ASSERT_SIZE(PassCounters, 16);
 
-/// Push constants of one ray-casting dispatch: a pass is split into bands of rows so that long
-/// renders report progress and no single submission runs for long.
+/// Push constants of one ray-casting dispatch: the image is rendered in tiles (bands of rows),
+/// each with its own ray states, so memory is bounded and long renders report progress.
 struct BandPush {
-    uvec4 rows;  // x = first image row of this dispatch, y = number of rows, zw unused
+    uvec4 rows;  // x = first image row of the tile, y = number of rows, zw unused
 };
 VMLS_ASSERT_SIZE(BandPush, 16);
 

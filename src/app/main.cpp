@@ -12,6 +12,8 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/vulkan_context.h"
+#include "io/heatmap.h"
+#include "io/image_compare.h"
 #include "io/image_io.h"
 #include "io/scene.h"
 #include "io/stats_json.h"
@@ -26,9 +28,15 @@ using namespace vmls;
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  vmls render SCENE [-o OUT.exr] [--reference] [--device N] [--validate]
+  vmls render SCENE [-o OUT.exr] [--reference] [--truth] [--heatmap FILE.png] [--device N]
+              [--validate]
       Renders SCENE (TOML) to OUT.exr (float RGBA), OUT.png (preview) and OUT.json (stats).
-      Default OUT: out/<scene name>.exr. --reference uses the CPU reference renderer.
+      Default OUT: out/<scene name>.exr. --reference uses the CPU reference renderer; --truth
+      integrates with the scene's truth_step (ground truth); --heatmap writes MLS evaluations
+      per pixel as a colour-mapped PNG.
+  vmls compare A.exr B.exr [--diff FILE.png] [--gain G]
+      RMSE over premultiplied RGB, max abs error and the share of pixels differing by more than
+      1/255; --diff writes |A - B| * G (default 10) as a PNG.
   vmls info SCENE        Prints what the scene resolves to (volume, units, camera, tables).
   vmls devices           Lists Vulkan devices and why any is rejected.
 Options: --device N picks a device from 'vmls devices'; --validate enables the Vulkan validation
@@ -37,9 +45,13 @@ layer and fails on any message (also VMLS_VALIDATION=1).
 
 struct Args {
     std::string command;
-    std::optional<fs::path> scene;
+    std::vector<fs::path> inputs;  // scene, or the two images of compare
     std::optional<fs::path> output;
+    std::optional<fs::path> heatmap;
+    std::optional<fs::path> diff;
+    double gain = 10.0;
     bool reference = false;
+    bool truth = false;
     GpuOptions gpu;
 };
 
@@ -57,6 +69,18 @@ Args parseArgs(int argc, char** argv) {
             a.output = value("an output path");
         } else if (s == "--reference") {
             a.reference = true;
+        } else if (s == "--truth") {
+            a.truth = true;
+        } else if (s == "--heatmap") {
+            a.heatmap = value("a PNG path");
+        } else if (s == "--diff") {
+            a.diff = value("a PNG path");
+        } else if (s == "--gain") {
+            std::string v = value("a number");
+            char* end = nullptr;
+            a.gain = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(a.gain > 0.0) || !std::isfinite(a.gain))
+                fail("--gain needs a positive number, got '", v, "'");
         } else if (s == "--validate") {
             a.gpu.validation = true;
         } else if (s == "--device") {
@@ -67,13 +91,18 @@ Args parseArgs(int argc, char** argv) {
             a.gpu.device = int(n);
         } else if (!s.empty() && s[0] == '-') {
             fail("unknown option '", s, "'\n", kUsage);
-        } else if (!a.scene) {
-            a.scene = s;
         } else {
-            fail("unexpected argument '", s, "'\n", kUsage);
+            a.inputs.push_back(s);
         }
     }
     return a;
+}
+
+/// The one scene file a command takes.
+fs::path sceneArgument(const Args& args) {
+    if (args.inputs.size() != 1)
+        fail("vmls ", args.command, " needs exactly one scene file\n", kUsage);
+    return args.inputs[0];
 }
 
 /// Everything a render needs, resolved from the scene file.
@@ -82,25 +111,25 @@ struct Prepared {
     RegularGrid grid;
     dvec2 range;
     MlsGridParams mls;
-    StandardSettings settings;
+    IntegratorSettings settings;
 };
 
-Prepared prepare(const fs::path& path) {
+Prepared prepare(const fs::path& path, bool truth = false) {
     Prepared p;
     p.scene = loadScene(path);
+    if (truth) p.scene.integration.scheme = Scheme::Truth;
     p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
     resolveCamera(p.scene.camera, p.grid);
     p.range = transferRange(p.scene.volume, p.grid);
     p.mls.basis = p.scene.reconstruction.basis;
     p.mls.support = p.scene.reconstruction.support;
-    p.settings.step = p.scene.integration.step;
-    p.settings.opacityCutoff = p.scene.integration.opacityCutoff;
+    p.settings = integratorSettings(p.scene.integration);
     return p;
 }
 
 PreintTables buildTables(const Prepared& p, double& ms) {
     TransferFunction tf(p.scene.transfer.points, p.range);
-    std::vector<double> lengths = standardLengths(p.settings.step);
+    std::vector<double> lengths = tableLengths(p.settings);
     double start = nowMs();
     Progress progress("preintegration tables", 1.0);
     PreintTables tables =
@@ -128,9 +157,20 @@ int cmdDevices() {
     return 0;
 }
 
+std::string describeIntegration(const Prepared& p) {
+    const auto& s = p.settings;
+    std::vector<double> lengths = tableLengths(s);
+    std::string tables = cat("tables ", p.scene.integration.tableSize, "^2 x ", lengths.size(),
+                             " lengths ", lengths.front(), " .. ", lengths.back());
+    if (s.scheme == Scheme::Adaptive)
+        return cat("adaptive, l_min ", s.adaptive.lMin, ", l_max ", s.adaptive.lMax, ", epsilon ",
+                   s.adaptive.epsilon, ", extrema test ", s.adaptive.extrema ? "on" : "off", ", ",
+                   tables);
+    return cat(toString(s.scheme), ", step ", s.standard.step, " units, ", tables);
+}
+
 int cmdInfo(const Args& args) {
-    if (!args.scene) fail("vmls info needs a scene file\n", kUsage);
-    Prepared p = prepare(*args.scene);
+    Prepared p = prepare(sceneArgument(args));
     const auto& g = p.grid;
     Box box = g.box();
     std::cout << "scene:        " << p.scene.file.string() << "\n"
@@ -142,8 +182,7 @@ int cmdInfo(const Args& args) {
               << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
               << "mls:          " << (p.mls.basis == Basis::Linear ? "linear" : "constant")
               << " basis, support " << p.mls.support << " spacings, neighbours by index window\n"
-              << "integration:  standard, step " << p.settings.step << " units, tables "
-              << p.scene.integration.tableSize << "^2 x " << kClipLevels << " lengths\n"
+              << "integration:  " << describeIntegration(p) << "\n"
               << "camera:       eye (" << p.scene.camera.eye->x << ", " << p.scene.camera.eye->y
               << ", " << p.scene.camera.eye->z << "), " << p.scene.camera.width << " x "
               << p.scene.camera.height << "\n"
@@ -152,22 +191,36 @@ int cmdInfo(const Args& args) {
     return 0;
 }
 
+int cmdCompare(const Args& args) {
+    if (args.inputs.size() != 2) fail("vmls compare needs two EXR images\n", kUsage);
+    Image a = readExr(args.inputs[0]);
+    Image b = readExr(args.inputs[1]);
+    ImageDiff d = compareImages(a, b);
+    std::cout << "rmse " << d.rmse << "\nmax_abs " << d.maxAbs << "\nalpha_rmse " << d.alphaRmse
+              << "\npixels_over_1/255 " << d.pixelsOver << " of " << d.pixels << " ("
+              << 100.0 * d.fractionOver << "%)\n";
+    if (args.diff) {
+        writePng(*args.diff, differenceImage(a, b, args.gain));
+        std::cout << "diff " << args.diff->string() << " (|A - B| x " << args.gain << ")\n";
+    }
+    return 0;
+}
+
 int cmdRender(const Args& args) {
-    if (!args.scene) fail("vmls render needs a scene file\n", kUsage);
-    Prepared p = prepare(*args.scene);
+    Prepared p = prepare(sceneArgument(args), args.truth);
     fs::path out = args.output ? *args.output : fs::path("out") / (p.scene.file.stem().string() + ".exr");
 
-    RenderStats stats;
     double tableMs = 0.0;
     PreintTables tables = buildTables(p, tableMs);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
-    Image image;
+    Rendering rendering;
     if (args.reference) {
-        image = renderReference(p.grid, p.mls, tables, p.settings, camera, stats);
+        rendering = renderReference(p.grid, p.mls, tables, p.settings, camera);
     } else {
         GpuContext ctx(args.gpu);
         Renderer renderer(ctx, p.grid, p.mls, tables, p.settings);
-        image = renderer.render(camera, stats);
+        rendering = renderer.render(camera);
+        const RenderStats& stats = rendering.stats;
         if (ctx.validation().errors + ctx.validation().warnings > 0)
             fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
                  " errors and ", ctx.validation().warnings.load(), " warnings");
@@ -175,6 +228,8 @@ int cmdRender(const Args& args) {
             fail(stats.unfinishedRays, " rays did not finish within ", stats.passes,
                  " passes; this is a bug, please report it");
     }
+    Image& image = rendering.image;
+    RenderStats& stats = rendering.stats;
     stats.tableMs = tableMs;
     for (size_t i = 0; i < image.pixels.size(); ++i) {
         const vec4& v = image.pixels[i];
@@ -187,21 +242,35 @@ int cmdRender(const Args& args) {
     fs::path json = fs::path(out).replace_extension(".json");
     writeExr(out, image);
     writePng(png, image);
+    if (args.heatmap)
+        writeHeatmapPng(*args.heatmap, image.width, image.height, rendering.evaluations,
+                        "MLS evaluations per pixel");
     JsonObject j;
     j.set("scene", p.scene.file.string());
     j.set("renderer", std::string(args.reference ? "cpu-reference" : "gpu"));
+    j.set("scheme", std::string(toString(p.settings.scheme)));
+    if (p.settings.scheme == Scheme::Adaptive) {
+        j.set("l_min", p.settings.adaptive.lMin);
+        j.set("l_max", p.settings.adaptive.lMax);
+        j.set("epsilon", p.settings.adaptive.epsilon);
+        j.set("extrema", p.settings.adaptive.extrema);
+    } else {
+        j.set("step", p.settings.standard.step);
+    }
     j.set("width", uint64_t(stats.width));
     j.set("height", uint64_t(stats.height));
     j.set("rays", stats.rays);
     j.set("mls_evaluations", stats.mlsEvaluations);
     j.set("evaluations_per_ray", stats.rays ? double(stats.mlsEvaluations) / double(stats.rays) : 0.0);
+    j.set("evaluations_per_ray_max", uint64_t(stats.evaluationsMaxPerRay));
     j.set("fallbacks", stats.fallbacks);
     j.set("table_ms", stats.tableMs);
     j.set("render_ms", stats.renderMs);
     j.set("evaluations_per_second",
           stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
     j.set("passes", uint64_t(stats.passes));
-    j.set("evaluations_per_pass", uint64_t(stats.evaluationsPerPass));
+    j.set("tiles", uint64_t(stats.tiles));
+    j.set("steps_per_pass", uint64_t(stats.stepsPerPass));
     j.set("unfinished_rays", stats.unfinishedRays);
     j.set("device", stats.device);
     j.write(json);
@@ -219,6 +288,7 @@ int main(int argc, char** argv) {
         Args args = parseArgs(argc, argv);
         if (args.command == "render") return cmdRender(args);
         if (args.command == "info") return cmdInfo(args);
+        if (args.command == "compare") return cmdCompare(args);
         if (args.command == "devices") return cmdDevices();
         if (args.command == "-h" || args.command == "--help" || args.command == "help") {
             std::cout << kUsage;

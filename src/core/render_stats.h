@@ -10,10 +10,12 @@ struct RenderStats {
     uint32_t width = 0, height = 0;
     uint64_t rays = 0;
     uint64_t mlsEvaluations = 0;
+    uint32_t evaluationsMaxPerRay = 0;
     uint64_t fallbacks = 0;          // evaluations that fell back to the constant basis
     uint64_t unfinishedRays = 0;     // rays still live when the pass limit ran out (must be 0)
-    uint32_t passes = 0;             // dispatches of the ray-casting kernel
-    uint32_t evaluationsPerPass = 0; // bound on MLS evaluations of one invocation in one pass
+    uint32_t passes = 0;             // dispatches of the ray-casting kernel (all tiles)
+    uint32_t tiles = 0;              // row bands rendered one after the other
+    uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
     double tableMs = 0.0;            // preintegration table build, host wall time
     double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)
     std::string device;

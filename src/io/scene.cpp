@@ -335,11 +335,31 @@ private:
     }
 
     void parseIntegration(const toml::table& table, IntegrationDesc& integration) const {
+        const toml::node* lMinNode = nullptr;
+        const toml::node* lMaxNode = nullptr;
         for (auto&& [key, node] : table) {
             const std::string_view name = key.str();
             const std::string what = cat("[integration] ", name);
+            auto positive = [&](double& value, const char* unit) {
+                value = number(node, what);
+                if (!(value > 0.0)) failAt(node, what, " = ", value, " must be > 0", unit);
+            };
             if (name == "scheme") {
-                integration.scheme = Scheme(choice(node, what, {"standard"}));
+                integration.scheme = Scheme(choice(node, what, {"standard", "adaptive", "truth"}));
+            } else if (name == "l_min") {
+                positive(integration.lMin, " (units of the smallest grid spacing)");
+                lMinNode = &node;
+            } else if (name == "l_max") {
+                positive(integration.lMax, " (units of the smallest grid spacing)");
+                lMaxNode = &node;
+            } else if (name == "epsilon") {
+                positive(integration.epsilon, " (the relative error threshold of Eq. 17)");
+            } else if (name == "truth_step") {
+                positive(integration.truthStep, " (units of the smallest grid spacing)");
+            } else if (name == "extrema") {
+                const auto* b = node.as_boolean();
+                if (!b) failAt(node, what, " must be true or false, got ", typeName(node));
+                integration.extrema = b->get();
             } else if (name == "step") {
                 integration.step = number(node, what);
                 if (!(integration.step > 0.0))
@@ -352,9 +372,20 @@ private:
             } else if (name == "table_size") {
                 integration.tableSize = uint32_t(integerIn(node, what, 2, kMaxTableSize));
             } else {
-                unknownKey(key, "integration", "scheme, step, opacity_cutoff, table_size");
+                unknownKey(key, "integration",
+                           "scheme, step, opacity_cutoff, table_size, l_min, l_max, epsilon, "
+                           "extrema, truth_step");
             }
         }
+        // Cross-key checks name the line of whichever key is given (l_max's when both are).
+        const toml::node* at = lMaxNode ? lMaxNode : lMinNode;
+        if (at && integration.lMin > integration.lMax)
+            failAt(*at, "[integration] l_min = ", integration.lMin, " is greater than l_max = ",
+                   integration.lMax, "; the shortest interval must not exceed the longest");
+        if (at && integration.lMax / integration.lMin > kMaxAdaptiveRatio)
+            failAt(*at, "[integration] l_max / l_min = ", integration.lMax / integration.lMin,
+                   " exceeds ", kMaxAdaptiveRatio,
+                   " (2^12): the subdivision would need more than 13 levels");
     }
 
     std::filesystem::path m_file;
@@ -412,7 +443,14 @@ std::string_view toString(Basis basis) {
     return basis == Basis::Constant ? "constant" : "linear";
 }
 
-std::string_view toString(Scheme) { return "standard"; }
+std::string_view toString(Scheme scheme) {
+    switch (scheme) {
+        case Scheme::Standard: return "standard";
+        case Scheme::Adaptive: return "adaptive";
+        case Scheme::Truth: return "truth";
+    }
+    return "?";
+}
 
 std::string_view toString(VolumeSource source) {
     return source == VolumeSource::Raw ? "raw" : "marschner_lobb";

@@ -61,7 +61,11 @@ struct TransferDesc {
     std::vector<TransferPoint> points;
 };
 
-enum class Scheme { Standard };
+/// Standard: constant step; Adaptive: Sec. 4 subdivision; Truth: constant step truthStep.
+enum class Scheme { Standard, Adaptive, Truth };
+
+/// Largest l_max / l_min: the subdivision stack is log2 of it + 1 deep (and one table per level).
+constexpr double kMaxAdaptiveRatio = 4096.0;
 
 /// [integration]: lengths in units of the smallest grid spacing.
 struct IntegrationDesc {
@@ -69,6 +73,11 @@ struct IntegrationDesc {
     double step = 0.5;            // standard-scheme step, > 0
     double opacityCutoff = 0.99;  // early ray termination threshold, in (0, 1]
     uint32_t tableSize = 512;     // N of the N x N preintegration tables, >= 2
+    double lMin = 0.16;           // adaptive: shortest interval, > 0
+    double lMax = 2.6;            // adaptive: longest interval, >= lMin, lMax/lMin <= 4096
+    double epsilon = 0.03;        // adaptive: error threshold of Eq. 17, > 0
+    bool extrema = true;          // adaptive: subdivide on a derivative sign change (Eq. 18)
+    double truthStep = 0.01;      // truth: the very small constant step, > 0
 };
 
 /// A whole rendering description. `file` is the scene file it was read from (for messages).

@@ -1,31 +1,47 @@
 // Row-parallel CPU rendering with std::thread.
 #include "reference/reference_renderer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <thread>
-#include <vector>
 
 #include "core/progress.h"
 
 namespace vmls {
 
-Image renderReference(const RegularGrid& grid, const MlsGridParams& mls, const PreintTables& tables,
-                      const StandardSettings& settings, const CameraBasis& camera,
-                      RenderStats& stats) {
-    Image image;
-    image.width = camera.width;
-    image.height = camera.height;
-    image.pixels.assign(size_t(camera.width) * camera.height, vec4(0.0f));
-    std::vector<RayResult> results(image.pixels.size());
+void summarizeEvaluations(const std::vector<uint32_t>& evaluations, RenderStats& stats) {
+    stats.rays = evaluations.size();
+    stats.mlsEvaluations = 0;
+    stats.evaluationsMaxPerRay = 0;
+    for (uint32_t e : evaluations) {
+        stats.mlsEvaluations += e;
+        stats.evaluationsMaxPerRay = std::max(stats.evaluationsMaxPerRay, e);
+    }
+}
+
+Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
+                          const PreintTables& tables, const IntegratorSettings& settings,
+                          const CameraBasis& camera) {
+    Rendering out;
+    const size_t count = size_t(camera.width) * camera.height;
+    out.image.width = camera.width;
+    out.image.height = camera.height;
+    out.image.pixels.assign(count, vec4(0.0f));
+    out.evaluations.assign(count, 0);
+    std::vector<uint64_t> fallbacks(count, 0);
     std::atomic<uint32_t> nextRow{0}, rowsDone{0};
     double start = nowMs();
     Progress progress("reference render", camera.height);
     auto worker = [&] {
         for (uint32_t j = nextRow++; j < camera.height; j = nextRow++) {
-            for (uint32_t i = 0; i < camera.width; ++i)
-                results[size_t(j) * camera.width + i] =
-                    integrateStandard(grid, mls, tables, settings, camera.eye,
-                                      camera.rayDirection(i, j));
+            for (uint32_t i = 0; i < camera.width; ++i) {
+                size_t p = size_t(j) * camera.width + i;
+                RayResult r = integrateRay(grid, mls, tables, settings, camera.eye,
+                                           camera.rayDirection(i, j));
+                out.image.pixels[p] = vec4(r.color);
+                out.evaluations[p] = uint32_t(r.evaluations);
+                fallbacks[p] = r.fallbacks;
+            }
             rowsDone++;
         }
     };
@@ -39,18 +55,13 @@ Image renderReference(const RegularGrid& grid, const MlsGridParams& mls, const P
     for (auto& t : threads) t.join();
     progress.finish();
 
-    stats = {};
-    stats.width = camera.width;
-    stats.height = camera.height;
-    stats.rays = results.size();
-    for (size_t p = 0; p < results.size(); ++p) {
-        image.pixels[p] = vec4(results[p].color);
-        stats.mlsEvaluations += results[p].evaluations;
-        stats.fallbacks += results[p].fallbacks;
-    }
-    stats.renderMs = nowMs() - start;
-    stats.device = "CPU reference (double precision)";
-    return image;
+    out.stats.width = camera.width;
+    out.stats.height = camera.height;
+    summarizeEvaluations(out.evaluations, out.stats);
+    for (uint64_t f : fallbacks) out.stats.fallbacks += f;
+    out.stats.renderMs = nowMs() - start;
+    out.stats.device = "CPU reference (double precision)";
+    return out;
 }
 
 }  // namespace vmls

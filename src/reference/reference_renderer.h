@@ -2,17 +2,28 @@
 // in double precision, multithreaded over rows.
 #pragma once
 
-#include "io/image_io.h"
-#include "preint/preint_table.h"
-#include "reference/camera.h"
-#include "reference/standard_integrator.h"
+#include <vector>
+
 #include "core/render_stats.h"
+#include "io/image_io.h"
+#include "reference/camera.h"
+#include "reference/integrator.h"
 
 namespace vmls {
 
-/// Renders every pixel with integrateStandard; stats.renderMs is host wall time.
-Image renderReference(const RegularGrid& grid, const MlsGridParams& mls, const PreintTables& tables,
-                      const StandardSettings& settings, const CameraBasis& camera,
-                      RenderStats& stats);
+/// An image with what it cost: MLS evaluations per pixel (row-major like the image) and totals.
+struct Rendering {
+    Image image;
+    std::vector<uint32_t> evaluations;
+    RenderStats stats;
+};
+
+/// Renders every pixel with integrateRay; stats.renderMs is host wall time.
+Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
+                          const PreintTables& tables, const IntegratorSettings& settings,
+                          const CameraBasis& camera);
+
+/// Fills the totals of stats (rays, evaluations, mean/max per ray) from per-pixel counts.
+void summarizeEvaluations(const std::vector<uint32_t>& evaluations, RenderStats& stats);
 
 }  // namespace vmls

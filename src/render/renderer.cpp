@@ -1,4 +1,5 @@
-// Uploads, pass loop with a live-ray counter, timestamps, read-back into an Image and RenderStats.
+// Uploads, the tile and pass loops with a live-ray counter, timestamps, and read-back into a
+// Rendering.
 #include "render/renderer.h"
 
 #include <cmath>
@@ -29,6 +30,12 @@ void barrierToHost(const vk::raii::CommandBuffer& cmd) {
                         {}, barrier, {}, {});
 }
 
+// What the host needs to know of a ray's final state, whatever the scheme's state struct.
+struct FinalRay {
+    vec4 color;
+    glm::uvec4 info;  // x = state, z = evaluations, w = fallbacks
+};
+
 }  // namespace
 
 GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
@@ -42,11 +49,12 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
 
 uint32_t loopTripsPerEvaluation(double support) {
     uint32_t w = uint32_t(std::floor(2.0 * support)) + 1;  // window width per axis
-    return w + w * w + w * w * w + uint32_t(kClipLevels) + 4;
+    return w + w * w + w * w * w + 4;
 }
 
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridParams& mls,
-                                      const PreintTables* tables, const StandardSettings& settings,
+                                      const PreintTables* tables,
+                                      const IntegratorSettings& settings,
                                       const CameraBasis& camera) {
     shared::RenderParams p{};
     Box box = grid.box();
@@ -60,16 +68,21 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridPara
     p.gridInvSpacing = vec4(vec3(1.0 / grid.spacing), 0.0f);
     p.gridDims = glm::uvec4(grid.dims, 0u);
     if (tables) {
-        p.tableRange = vec4(float(tables->range.x), float(tables->range.y), float(settings.step),
-                            float(settings.opacityCutoff));
+        p.tableRange = vec4(float(tables->range.x), float(tables->range.y),
+                            float(tables->lengths[0]), float(settings.standard.opacityCutoff));
         p.tableInfo = glm::uvec4(tables->size, tables->levels(), 1u, 0u);
+    }
+    if (settings.scheme == Scheme::Adaptive) {
+        p.tableRange.w = float(settings.adaptive.opacityCutoff);
+        p.adaptive = vec4(float(settings.adaptive.lMin), float(settings.adaptive.epsilon),
+                          settings.adaptive.extrema ? 1.0f : 0.0f, 0.0f);
     }
     p.image = glm::uvec4(camera.width, camera.height, 0u, 0u);
     return p;
 }
 
 Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGridParams& mls,
-                   const PreintTables& tables, const StandardSettings& settings)
+                   const PreintTables& tables, const IntegratorSettings& settings)
     : m_ctx(ctx),
       m_grid(grid),
       m_mls(mls),
@@ -77,9 +90,10 @@ Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGrid
       m_settings(settings),
       m_gpuGrid(ctx, grid),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
-    if (std::abs(tables.lengths.at(0) - settings.step) > 1e-12 * settings.step)
-        fail("internal: preintegration tables were built for step ", tables.lengths[0],
-             ", the renderer was given ", settings.step);
+    std::vector<double> expected = tableLengths(settings);
+    if (tables.lengths.size() != expected.size() ||
+        std::abs(tables.lengths[0] - expected[0]) > 1e-12 * expected[0])
+        fail("internal: the preintegration tables do not have the lengths the scheme uses");
     if (tables.texels.size() > ctx.limits().maxTexelBufferElements)
         fail("the preintegration tables need ", tables.texels.size(),
              " texels, more than the device's ", ctx.limits().maxTexelBufferElements);
@@ -87,21 +101,41 @@ Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGrid
     m_tableView = m_tableBuffer.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
 }
 
-Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
+Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
-    const size_t rayCount = size_t(camera.width) * camera.height;
+    const bool adaptive = m_settings.scheme == Scheme::Adaptive;
+    const size_t stateBytes = adaptive ? sizeof(shared::AdaptiveRayState) : sizeof(shared::RayState);
     shared::RenderParams params = makeRenderParams(m_grid, m_mls, &m_tables, m_settings, camera);
+
+    // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
+    // plus a clipped-length lookup. Adaptive: loop iterations, each at most one evaluation and
+    // three interval lookups; the first pass adds the entry point's evaluation.
     uint32_t perEval = loopTripsPerEvaluation(m_mls.support);
-    uint32_t budget = std::max(1u, m_tripBudget / perEval - 1u);
+    uint32_t perIteration = perEval + (adaptive ? 3u : 1u) * uint32_t(kClipLevels) + 4u;
+    uint32_t budget = m_tripBudget > 2 * perIteration ? m_tripBudget / perIteration - 1u : 1u;
     params.tableInfo.z = budget;
+
+    // Upper bound of the passes a ray needs: its evaluations (adaptive: every l_min sub-interval
+    // split, twice the iterations) over the budget.
+    Box box = m_grid.box();
+    double diagonalUnits = glm::length(box.hi - box.lo) / m_grid.unit();
+    double iterations = adaptive ? 2.0 * (diagonalUnits / m_tables.lengths.back() + 2.0) + 2.0
+                                 : diagonalUnits / m_tables.lengths[0] + 3.0;
+    uint32_t maxPasses = uint32_t(std::ceil(iterations / budget)) + 2;
+
+    const uint32_t width = camera.width;
+    const uint32_t tileRows = std::max(kWorkgroup, m_tileRays / std::max(width, 1u) / kWorkgroup * kWorkgroup);
+    const size_t tileRays = size_t(tileRows) * width;
+    if (tileRays * stateBytes > m_ctx.limits().maxStorageBufferRange)
+        fail("an image row of ", width, " pixels needs more ray state than one storage buffer holds");
 
     GpuBuffer paramBuffer(m_ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
-    GpuBuffer rays(m_ctx, rayCount * sizeof(shared::RayState), vk::BufferUsageFlagBits::eStorageBuffer);
-    rays.fill(0);
+    GpuBuffer rays(m_ctx, tileRays * stateBytes, vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer counters(m_ctx, sizeof(shared::PassCounters), vk::BufferUsageFlagBits::eStorageBuffer);
-
-    ComputeKernel kernel(m_ctx, shaderSpirv(ShaderId::RaycastStandard), raycastBindings(),
+    ComputeKernel kernel(m_ctx,
+                         shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
+                         raycastBindings(),
                          {{VMLS_SC_WORKGROUP_X, kWorkgroup},
                           {VMLS_SC_WORKGROUP_Y, kWorkgroup},
                           {VMLS_SC_BASIS, uint32_t(m_mls.basis)}},
@@ -117,39 +151,37 @@ Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
     if (timestamps)
         queries = vk::raii::QueryPool(m_ctx.device(),
                                       vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
-    // Bands of about 64k rays per submission: progress, and no submission runs for long.
-    const uint32_t bandRows =
-        std::max(kWorkgroup, (65536u / std::max(camera.width, 1u)) / kWorkgroup * kWorkgroup);
 
-    // Every ray needs at most (diagonal / step + 2) evaluations; the pass limit allows for that.
-    Box box = m_grid.box();
-    double stepWorld = m_settings.step * m_grid.unit();
-    double maxEvaluations = glm::length(box.hi - box.lo) / stepWorld + 3.0;
-    uint32_t maxPasses = uint32_t(std::ceil(maxEvaluations / budget)) + 2;
-
-    stats = {};
-    stats.width = camera.width;
+    Rendering out;
+    RenderStats& stats = out.stats;
+    stats.width = width;
     stats.height = camera.height;
-    stats.rays = rayCount;
-    stats.evaluationsPerPass = budget;
+    stats.stepsPerPass = budget;
     stats.device = m_ctx.deviceName();
-    uint32_t gx = (camera.width + kWorkgroup - 1) / kWorkgroup;
-    Progress progress("render", double(rayCount));
+    out.image.width = width;
+    out.image.height = camera.height;
+    out.image.pixels.resize(size_t(width) * camera.height);
+    out.evaluations.resize(out.image.pixels.size());
+
+    Progress progress("render", double(out.image.pixels.size()));
     double hostStart = nowMs();
-    uint32_t live = uint32_t(rayCount);
-    auto* c = static_cast<shared::PassCounters*>(counters.mapped());
-    for (uint32_t pass = 0; pass < maxPasses && live > 0; ++pass) {
-        c->rays = glm::uvec4(0u);
-        uint32_t liveBefore = live;
-        for (uint32_t row = 0; row < camera.height; row += bandRows) {
-            shared::BandPush push{glm::uvec4(row, std::min(bandRows, camera.height - row), 0u, 0u)};
+    auto* live = static_cast<shared::PassCounters*>(counters.mapped());
+    const uint32_t gx = (width + kWorkgroup - 1) / kWorkgroup;
+    for (uint32_t row0 = 0; row0 < camera.height; row0 += tileRows) {
+        const uint32_t rows = std::min(tileRows, camera.height - row0);
+        const size_t rayCount = size_t(rows) * width;
+        rays.fill(0);
+        shared::BandPush push{glm::uvec4(row0, rows, 0u, 0u)};
+        uint32_t liveRays = uint32_t(rayCount);
+        for (uint32_t pass = 0; pass < maxPasses && liveRays > 0; ++pass) {
+            live->rays = glm::uvec4(0u);
             m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
                 if (timestamps) {
                     cmd.resetQueryPool(*queries, 0, 2);
                     cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
                 }
                 kernel.pushConstants(cmd, &push);
-                kernel.dispatch(cmd, gx, (push.rows.y + kWorkgroup - 1) / kWorkgroup, 1);
+                kernel.dispatch(cmd, gx, (rows + kWorkgroup - 1) / kWorkgroup, 1);
                 if (timestamps)
                     cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
                 barrierToHost(cmd);
@@ -161,30 +193,31 @@ Image Renderer::render(const CameraBasis& camera, RenderStats& stats) {
                 if (result == vk::Result::eSuccess)
                     stats.renderMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
             }
-            // Progress within a pass: the share of the rays live at its start already visited.
-            double bandShare = double(std::min(row + bandRows, camera.height)) / camera.height;
-            progress.update(double(rayCount - liveBefore) + bandShare * double(liveBefore));
+            liveRays = live->rays.x;
+            stats.passes++;
+            progress.update(double(size_t(row0) * width + rayCount - liveRays));
         }
-        live = c->rays.x;
-        stats.passes = pass + 1;
-        progress.update(double(rayCount - live));
+        stats.tiles++;
+        // The colour comes first and the counters in `info` sit at the same place in both states.
+        const auto* base = static_cast<const char*>(rays.mapped());
+        const size_t infoOffset = adaptive ? offsetof(shared::AdaptiveRayState, info)
+                                           : offsetof(shared::RayState, info);
+        for (size_t r = 0; r < rayCount; ++r) {
+            const char* s = base + r * stateBytes;
+            FinalRay f;
+            std::memcpy(&f.color, s, sizeof(vec4));
+            std::memcpy(&f.info, s + infoOffset, sizeof(glm::uvec4));
+            size_t p = size_t(row0) * width + r;
+            out.image.pixels[p] = f.color;
+            out.evaluations[p] = f.info.z;
+            stats.fallbacks += f.info.w;
+            if (f.info.x != VMLS_RAY_DONE) stats.unfinishedRays++;
+        }
     }
     progress.finish();
     if (!timestamps) stats.renderMs = nowMs() - hostStart;
-
-    Image image;
-    image.width = camera.width;
-    image.height = camera.height;
-    image.pixels.resize(rayCount);
-    auto states = rays.download<shared::RayState>(rayCount);
-    for (size_t p = 0; p < rayCount; ++p) {
-        const auto& s = states[p];
-        image.pixels[p] = s.color;
-        stats.mlsEvaluations += s.info.z;
-        stats.fallbacks += s.info.w;
-        if (s.info.x != VMLS_RAY_DONE) stats.unfinishedRays++;
-    }
-    return image;
+    summarizeEvaluations(out.evaluations, stats);
+    return out;
 }
 
 std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,

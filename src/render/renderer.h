@@ -1,8 +1,8 @@
-// GPU renderer of a regular-grid MLS volume with the standard preintegrated scheme: owns the GPU
-// resources of one scene and dispatches bounded passes until every ray is finished.
+// GPU renderer of a regular-grid MLS volume with the standard, truth or adaptive preintegrated
+// scheme: owns the GPU resources of one scene and renders the image in tiles of rows, each in
+// bounded passes until every ray of the tile is finished.
 #pragma once
 
-#include <memory>
 #include <vector>
 
 #include "core/render_stats.h"
@@ -11,7 +11,8 @@
 #include "io/image_io.h"
 #include "preint/preint_table.h"
 #include "reference/camera.h"
-#include "reference/standard_integrator.h"
+#include "reference/integrator.h"
+#include "reference/reference_renderer.h"
 #include "shared/raycast_layout.h"
 
 namespace vmls {
@@ -27,9 +28,10 @@ private:
     vk::raii::BufferView m_view{nullptr};
 };
 
-/// Fills the uniform parameters shared by the ray caster and the probe.
+/// Fills the uniform parameters shared by the ray casters and the probe.
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridParams& mls,
-                                      const PreintTables* tables, const StandardSettings& settings,
+                                      const PreintTables* tables,
+                                      const IntegratorSettings& settings,
                                       const CameraBasis& camera);
 
 /// Loop trips one MLS evaluation may take (index window rows and candidates), for the pass budget.
@@ -38,27 +40,30 @@ uint32_t loopTripsPerEvaluation(double support);
 class Renderer {
 public:
     Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGridParams& mls,
-             const PreintTables& tables, const StandardSettings& settings);
+             const PreintTables& tables, const IntegratorSettings& settings);
 
-    /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over passes.
-    Image render(const CameraBasis& camera, RenderStats& stats);
+    /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over all passes.
+    Rendering render(const CameraBasis& camera);
 
-    /// Trip budget of one invocation in one pass (below lavapipe's 65,535); tests may lower it.
+    /// Loop-trip budget of one invocation in one pass (below lavapipe's 65,535); tests may change it.
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
+    /// Rays per tile (ray states are allocated for one tile); tests may lower it.
+    void setTileRays(uint32_t rays) { m_tileRays = rays; }
 
 private:
     const GpuContext& m_ctx;
     const RegularGrid& m_grid;
     MlsGridParams m_mls;
     const PreintTables& m_tables;
-    StandardSettings m_settings;
+    IntegratorSettings m_settings;
     GpuGrid m_gpuGrid;
     GpuBuffer m_tableBuffer;
     vk::raii::BufferView m_tableView{nullptr};
     uint32_t m_tripBudget = 60000;
+    uint32_t m_tileRays = 65536;
 };
 
-/// Evaluates MLS at given points on the GPU with the same code the ray caster uses.
+/// Evaluates MLS at given points on the GPU with the same code the ray casters use.
 std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
                                           const MlsGridParams& mls,
                                           const std::vector<dvec3>& points);

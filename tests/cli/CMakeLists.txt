@@ -48,3 +48,34 @@ vmls_cli_test(info ok "length unit: +0.05" cpu ARGS info ${DATA}/ml_small.toml)
 foreach(scene marschner_lobb bucky headsq)
   vmls_cli_test(scene_${scene} ok "length unit" cpu ARGS info ${PROJECT_SOURCE_DIR}/scenes/${scene}.toml)
 endforeach()
+
+# Adaptive scheme: bad parameters, and the truth / heatmap / compare paths end to end.
+vmls_cli_test(lmin_above_lmax fail "lmin_above_lmax.toml:[0-9]+:.*l_min = 3 is greater than l_max = 2" cpu
+              ARGS render ${DATA}/bad/lmin_above_lmax.toml -o ${CLI_OUT}/x.exr)
+vmls_cli_test(lmin_not_positive fail "lmin_zero.toml:[0-9]+:.*l_min = 0 must be > 0" cpu
+              ARGS render ${DATA}/bad/lmin_zero.toml -o ${CLI_OUT}/x.exr)
+vmls_cli_test(epsilon_not_positive fail "epsilon_negative.toml:[0-9]+:.*epsilon = -0.1 must be > 0" cpu
+              ARGS render ${DATA}/bad/epsilon_negative.toml -o ${CLI_OUT}/x.exr)
+vmls_cli_test(ratio_too_large fail "ratio_too_large.toml:[0-9]+:.*l_max / l_min = 8000 exceeds 4096" cpu
+              ARGS render ${DATA}/bad/ratio_too_large.toml -o ${CLI_OUT}/x.exr)
+vmls_cli_test(render_adaptive ok "ml_small_adaptive.exr: 48x40" gpu
+              ARGS render ${DATA}/ml_small_adaptive.toml --validate -o ${CLI_OUT}/ml_small_adaptive.exr
+                   --heatmap ${CLI_OUT}/ml_small_adaptive_evaluations.png
+              FILES ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_small_adaptive_evaluations.png)
+vmls_cli_test(render_truth ok "ml_small_truth.exr: 48x40" gpu
+              ARGS render ${DATA}/ml_small_adaptive.toml --truth --validate -o ${CLI_OUT}/ml_small_truth.exr
+              FILES ${CLI_OUT}/ml_small_truth.exr ${CLI_OUT}/ml_small_truth.json)
+vmls_cli_test(compare ok "rmse [0-9.e-]+.*max_abs.*pixels_over_1/255" gpu
+              ARGS compare ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_small_truth.exr
+                   --diff ${CLI_OUT}/adaptive_vs_truth.png
+              FILES ${CLI_OUT}/adaptive_vs_truth.png)
+set_tests_properties(cli.render_adaptive cli.render_truth PROPERTIES FIXTURES_SETUP cli_adaptive_images)
+set_tests_properties(cli.compare PROPERTIES FIXTURES_REQUIRED cli_adaptive_images)
+vmls_cli_test(render_tiny_reference ok "ml_tiny.exr: 16x16" cpu
+              ARGS render ${DATA}/ml_tiny.toml --reference -o ${CLI_OUT}/ml_tiny.exr FILES ${CLI_OUT}/ml_tiny.exr)
+vmls_cli_test(compare_size_mismatch fail "48.*40.*16.*16|16.*16.*48.*40" gpu
+              ARGS compare ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_tiny.exr)
+set_tests_properties(cli.render_tiny_reference PROPERTIES FIXTURES_SETUP cli_tiny_image)
+set_tests_properties(cli.compare_size_mismatch PROPERTIES FIXTURES_REQUIRED "cli_adaptive_images;cli_tiny_image")
+vmls_cli_test(compare_missing_file fail "no_such.exr" cpu
+              ARGS compare ${CLI_OUT}/no_such.exr ${CLI_OUT}/no_such.exr)

@@ -15,7 +15,7 @@ namespace {
 struct RenderCase {
     RegularGrid grid;
     MlsGridParams mls{Basis::Linear, 2.4};
-    StandardSettings settings{0.5, 0.99};
+    IntegratorSettings settings;
     PreintTables tables;
     CameraBasis camera;
 };
@@ -25,7 +25,7 @@ RenderCase marschnerLobb(uint32_t size, double step) {
     RenderCase s;
     VolumeDesc desc;
     s.grid = loadRegularGrid(desc, "marschner_lobb.toml");
-    s.settings.step = step;
+    s.settings.standard = {step, 0.99};
     TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
                          {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
                          {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
@@ -58,10 +58,13 @@ class GpuRender : public GpuTest {};
 
 TEST_F(GpuRender, MatchesCpuReference64) {
     RenderCase s = marschnerLobb(64, 0.5);
-    RenderStats gpuStats, cpuStats;
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
-    Image gpu = renderer.render(s.camera, gpuStats);
-    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    Rendering g = renderer.render(s.camera);
+    Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
+    const Image& gpu = g.image;
+    const Image& cpu = c.image;
+    const RenderStats& gpuStats = g.stats;
+    const RenderStats& cpuStats = c.stats;
     double e = rmse(gpu, cpu);
     std::printf("64x64 GPU vs CPU reference: RMSE %.3g, evaluations %llu vs %llu\n", e,
                 (unsigned long long)gpuStats.mlsEvaluations, (unsigned long long)cpuStats.mlsEvaluations);
@@ -87,14 +90,16 @@ TEST_F(GpuRender, MatchesCpuReferenceOnBuckyBall) {
     sc.camera.height = 48;
     resolveCamera(sc.camera, s.grid);
     s.camera = makeCameraBasis(sc.camera);
-    s.settings = {sc.integration.step, sc.integration.opacityCutoff};
+    s.settings = integratorSettings(sc.integration);
     TransferFunction tf(sc.transfer.points, transferRange(sc.volume, s.grid));
-    s.tables = buildPreintTables(tf, 256, standardLengths(s.settings.step),
-                                 standardLengths(s.settings.step).back() / 4);
-    RenderStats gpuStats, cpuStats;
+    s.tables = buildPreintTables(tf, 256, tableLengths(s.settings), tableLengths(s.settings).back() / 4);
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
-    Image gpu = renderer.render(s.camera, gpuStats);
-    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    Rendering g = renderer.render(s.camera);
+    Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
+    const Image& gpu = g.image;
+    const Image& cpu = c.image;
+    const RenderStats& gpuStats = g.stats;
+    const RenderStats& cpuStats = c.stats;
     std::printf("bucky 48x48 GPU vs CPU reference: RMSE %.3g\n", rmse(gpu, cpu));
     EXPECT_LE(rmse(gpu, cpu), 1e-3);
     EXPECT_EQ(gpuStats.unfinishedRays, 0u);
@@ -104,11 +109,14 @@ TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
     // step 0.02 units: ~3,500 evaluations of ~150 loop trips each on the longest rays, i.e.
     // ~500,000 trips per ray, far beyond the 65,535 one lavapipe invocation may take.
     RenderCase s = marschnerLobb(16, 0.02);
-    s.settings.opacityCutoff = 1.0;  // no early termination: every ray runs to the far side
-    RenderStats gpuStats, cpuStats;
+    s.settings.standard.opacityCutoff = 1.0;  // no early termination: rays run to the far side
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
-    Image gpu = renderer.render(s.camera, gpuStats);
-    Image cpu = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera, cpuStats);
+    Rendering g = renderer.render(s.camera);
+    Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
+    const Image& gpu = g.image;
+    const Image& cpu = c.image;
+    const RenderStats& gpuStats = g.stats;
+    const RenderStats& cpuStats = c.stats;
     uint64_t maxTrips = cpuStats.mlsEvaluations / cpuStats.rays * loopTripsPerEvaluation(s.mls.support);
     std::printf("loop cap: %llu evaluations/ray on average (~%llu trips), %u passes, RMSE %.3g\n",
                 (unsigned long long)(cpuStats.mlsEvaluations / cpuStats.rays),
@@ -125,8 +133,9 @@ TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
     // render is cut short, so this test would catch a renderer that ignored the cap.
     if (ctx().deviceName().find("llvmpipe") != std::string::npos) {
         renderer.setTripBudget(50'000'000u);
-        RenderStats capped;
-        Image cut = renderer.render(s.camera, capped);
+        Rendering cutShort = renderer.render(s.camera);
+        const Image& cut = cutShort.image;
+        const RenderStats& capped = cutShort.stats;
         std::printf("loop cap ignored: %llu of %llu rays unfinished, RMSE vs reference %.3g\n",
                     (unsigned long long)capped.unfinishedRays, (unsigned long long)capped.rays,
                     rmse(cut, cpu));
@@ -141,10 +150,10 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
     s.grid.origin = dvec3(0.0);
     s.grid.spacing = dvec3(0.5);
     s.grid.values.assign(9 * 7 * 6, 0.5f);
-    s.settings = {0.7, 1.0};
+    s.settings.standard = {0.7, 1.0};
     TransferFunction tf({{0.0, dvec3(1.0, 0.5, 0.25), tau}, {1.0, dvec3(1.0, 0.5, 0.25), tau}},
                         {0.0, 1.0});
-    s.tables = buildPreintTables(tf, 16, standardLengths(s.settings.step), 0.01);
+    s.tables = buildPreintTables(tf, 16, standardLengths(0.7), 0.01);
     CameraDesc cam;
     cam.eye = dvec3(-3.0, -2.5, 5.0);
     cam.target = dvec3(2.0, 1.5, 1.2);
@@ -152,9 +161,8 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
     cam.width = 48;
     cam.height = 40;
     s.camera = makeCameraBasis(cam);
-    RenderStats stats;
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
-    Image gpu = renderer.render(s.camera, stats);
+    Image gpu = renderer.render(s.camera).image;
     double worst = 0.0;
     int hits = 0;
     for (uint32_t j = 0; j < cam.height; ++j)

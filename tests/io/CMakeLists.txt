@@ -10,3 +10,11 @@ gtest_discover_tests(io_test_volume PROPERTIES LABELS cpu)
 add_executable(io_test_image_io test_image_io.cpp)
 target_link_libraries(io_test_image_io PRIVATE vmls_io PNG::PNG GTest::gtest_main vmls_warnings)
 gtest_discover_tests(io_test_image_io PROPERTIES LABELS cpu)
+
+add_executable(io_test_image_compare test_image_compare.cpp)
+target_link_libraries(io_test_image_compare PRIVATE vmls_io GTest::gtest_main vmls_warnings)
+gtest_discover_tests(io_test_image_compare PROPERTIES LABELS cpu)
+
+add_executable(io_test_heatmap test_heatmap.cpp)
+target_link_libraries(io_test_heatmap PRIVATE vmls_io PNG::PNG GTest::gtest_main vmls_warnings)
+gtest_discover_tests(io_test_heatmap PROPERTIES LABELS cpu)

@@ -1,0 +1,30 @@
+// CPU reference of the adaptive preintegration scheme (Sec. 4.2, 4.3, 5), written as the same state
+// machine as shaders/raycast_adaptive.comp so that both take the same subdivision decisions.
+#pragma once
+
+#include "reference/standard_integrator.h"
+
+namespace vmls {
+
+/// Parameters of the adaptive scheme (lengths in units).
+struct AdaptiveSettings {
+    double lMin = 0.16;
+    double lMax = 2.6;
+    double epsilon = 0.03;        // Eq. 17 threshold
+    double opacityCutoff = 0.99;  // early termination
+    bool extrema = true;          // Eq. 18: subdivide where the directional derivative changes sign
+};
+
+/// Integrates one ray: the segment inside the box is cut into l_max intervals from the entry point
+/// (the last one clipped); an interval is split while Eq. 17 or Eq. 18 asks for it, down to l_min.
+/// tables.lengths must be adaptiveLengths(lMax, lMin).
+RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
+                            const PreintTables& tables, const AdaptiveSettings& settings,
+                            const dvec3& eye, const dvec3& dir);
+
+/// Colour and opacity of one interval of `length` units whose subdivision level is `level`:
+/// a table lookup for full (unclipped) intervals, composed table lengths for clipped ones.
+dvec4 intervalLookup(const PreintTables& tables, bool full, uint32_t level, double sFront,
+                     double sBack, double length);
+
+}  // namespace vmls

@@ -1,0 +1,31 @@
+// One entry point for the integration schemes of a scene (standard, adaptive, truth), shared by the
+// CPU reference renderer and the GPU renderer's set-up.
+#pragma once
+
+#include <vector>
+
+#include "io/scene.h"
+#include "reference/adaptive_integrator.h"
+#include "reference/standard_integrator.h"
+
+namespace vmls {
+
+/// The scheme with its parameters; Truth runs the standard scheme at step truthStep.
+struct IntegratorSettings {
+    Scheme scheme = Scheme::Standard;
+    StandardSettings standard;  // standard and truth (step = truth step)
+    AdaptiveSettings adaptive;
+};
+
+/// Settings from a scene's [integration] table.
+IntegratorSettings integratorSettings(const IntegrationDesc& desc);
+
+/// The preintegration lengths the scheme can use (and nothing more).
+std::vector<double> tableLengths(const IntegratorSettings& settings);
+
+/// Integrates one ray with the scheme.
+RayResult integrateRay(const RegularGrid& grid, const MlsGridParams& mls,
+                       const PreintTables& tables, const IntegratorSettings& settings,
+                       const dvec3& eye, const dvec3& dir);
+
+}  // namespace vmls
