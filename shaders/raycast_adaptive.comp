@@ -1,10 +1,13 @@
 #version 460
 // One pass of the adaptive preintegration scheme (Sec. 4.2, 4.3): l_max intervals from the entry
-// point, split while Eq. 17 or Eq. 18 asks, left half first, down to l_min. The stack of pending
-// interval ends lives in the ray's state buffer, so a pass can stop between any two steps and the
-// next pass resumes there. Every loop iteration ends with at most one MLS evaluation, so the lanes
-// of a subgroup meet at the expensive part whatever their subdivision. Mirrors
-// src/reference/adaptive_integrator.cpp decision for decision (see the comment there).
+// point, split while Eq. 17 or Eq. 18 asks, left half first, down to l_min; the clipped last
+// interval is cut into table lengths. The stack of pending interval ends lives in the ray's state
+// buffer, so a pass can stop between any two steps and the next pass resumes there.
+//
+// Shaped for lavapipe, where the lanes of a subgroup run every side of a branch: each loop
+// iteration first judges intervals with plain table lookups (no composed-length lookup anywhere in
+// the loop) until one needs an MLS evaluation, then makes that one evaluation at a single call
+// site. Mirrors src/reference/adaptive_integrator.cpp decision for decision (see the comment there).
 #extension GL_GOOGLE_include_directive : require
 
 #include "lib/bindings.glsl"
@@ -15,10 +18,6 @@
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
 layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
 layout(push_constant) uniform Band { BandPush band; };
-
-vec4 intervalLookup(bool full, int level, float sFront, float sBack, float len) {
-    return full ? tableLookup(level, sFront, sBack) : segmentLookup(sFront, sBack, len);
-}
 
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
@@ -33,14 +32,18 @@ void main() {
     float lMax = params.tableRange.z;
     float cutoff = params.tableRange.w;
     int finest = int(params.tableInfo.y) - 1;
-    float lMin = params.adaptive.x;
+    int tail = finest + 1;
+    float lFinest = ldexp(lMax, -finest);
     float epsilon = params.adaptive.y;
     bool extrema = params.adaptive.z != 0.0;
 
-    vec4 acc;
-    float tTop, tExit, r0, sA, dA;
-    bool full;
-    uint offset, evaluations, fallbacks, n;
+    vec4 acc = vec4(0.0);
+    vec4 segment = vec4(0.0);  // see AdaptiveRayState
+    vec4 start = vec4(0.0);
+    vec4 clipEnd = vec4(0.0);
+    uint offset = 0u, evaluations = 0u, fallbacks = 0u, n = 0u;
+    int piece = 0;
+    bool toExit = false, virtualEnd = false;
     if (state == 0u) {
         vec2 span = intersectDomain(eye, dir);
         if (!(span.x < span.y)) {
@@ -48,92 +51,141 @@ void main() {
             rays[index].color = vec4(0.0);
             return;
         }
-        MlsResult m = mlsGrid(eye + span.x * dir);
-        acc = vec4(0.0);
-        tTop = span.x;
-        tExit = span.y;
-        r0 = lMax;
-        full = true;
-        sA = m.value;
-        dA = dot(m.gradient, dir) * unit;
-        offset = 0u;
-        evaluations = 1u;
-        fallbacks = m.fallback ? 1u : 0u;
-        n = 0u;
+        segment = vec4(span.x, span.y, 0.0, 0.0);
     } else {
         acc = rays[index].color;
-        tTop = rays[index].segment.x;
-        tExit = rays[index].segment.y;
-        r0 = rays[index].segment.z;
-        full = rays[index].segment.w != 0.0;
-        sA = rays[index].start.x;
-        dA = rays[index].start.y;
+        segment = rays[index].segment;
+        start = rays[index].start;
+        clipEnd = rays[index].clipEnd;
         offset = rays[index].info.y;
         evaluations = rays[index].info.z;
         fallbacks = rays[index].info.w;
-        n = rays[index].depth.x;
+        uvec4 depth = rays[index].depth;
+        n = depth.x;
+        piece = int(depth.y);
+        toExit = depth.z != 0u;
+        virtualEnd = depth.w != 0u;
     }
 
+    // What the next MLS evaluation is for.
+    const uint kNone = 0u, kEntry = 1u, kEnd = 2u, kClipEnd = 3u, kRealize = 4u, kMid = 5u;
     bool done = false;
-    for (uint it = 0u; it < params.tableInfo.z; ++it) {
-        if (n == 0u) {
-            // A new l_max interval, the last one clipped to the exit.
-            float remaining = (tExit - tTop) / unit;
-            if (remaining <= 1e-5 || acc.a >= cutoff) {
+    for (uint it = 0u; it < params.tableInfo.z && !done; ++it) {
+        uint kind = kNone;
+        float tEval = segment.x;
+        int j = 0;
+        if (state == 0u && it == 0u) kind = kEntry;
+        // Judge intervals (table lookups only) until one needs an MLS evaluation or the ray ends;
+        // each judged interval is accepted, or asks for one evaluation and ends the judging.
+        for (uint judged = 0u; kind == kNone && judged < 2u * uint(VMLS_MAX_LEVELS) + 2u; ++judged) {
+            if (n == 0u) {
+                float remaining = (segment.y - segment.x) / unit;
+                if (remaining <= 1e-5 || acc.a >= cutoff) {
+                    done = true;
+                    break;
+                }
+                offset = 0u;
+                if (segment.w == 0.0 && remaining >= lMax * (1.0 - 1e-4)) {
+                    toExit = remaining <= lMax * (1.0 + 1e-4);
+                    piece = 0;
+                    virtualEnd = false;
+                    kind = kEnd;
+                    tEval = toExit ? segment.y : segment.x + lMax * unit;
+                    break;
+                }
+                if (segment.w == 0.0) {
+                    // The clipped last interval begins: evaluate the exit once.
+                    segment.zw = vec2(segment.x, remaining);
+                    start.zw = start.xy;
+                    kind = kClipEnd;
+                    tEval = segment.y;
+                    break;
+                }
+                // The largest table length that fits; its end interpolated unless it is the exit.
+                piece = tail;
+                for (int l = 1; l <= finest; ++l) {
+                    if (ldexp(lMax, -l) <= remaining * (1.0 + 1e-4)) {
+                        piece = l;
+                        break;
+                    }
+                }
+                toExit = piece == tail || ldexp(lMax, -piece) >= remaining * (1.0 - 1e-4);
+                virtualEnd = !toExit;
+                vec2 b = clipEnd.xy;
+                if (!toExit) {
+                    float u = (segment.x + ldexp(lMax, -piece) * unit - segment.z) / (segment.w * unit);
+                    b = mix(start.zw, clipEnd.xy, u);
+                }
+                rays[index].stack[0] = vec4(b, float(piece), 0.0);
+                n = 1u;
+            }
+            vec4 top = rays[index].stack[n - 1u];
+            j = int(top.z);
+            vec4 c = tableLookup(min(j, finest), start.x, top.x);
+            if (j == tail) {
+                // Below the shortest table length: opacity correction of the level-J entry.
+                float k = (segment.y - segment.x) / unit / lFinest;
+                float alpha = 1.0 - pow(max(1.0 - c.a, 0.0), k);
+                c = vec4(c.a > 1e-12 ? c.rgb * (alpha / c.a) : c.rgb * k, alpha);
+            } else if (j < finest) {
+                float len = ldexp(lMax, -j);
+                float sMid = 0.5 * (start.x + top.x) + 0.125 * (start.y - top.y) * len;
+                vec4 c2 = composeFrontToBack(tableLookup(j + 1, start.x, sMid),
+                                             tableLookup(j + 1, sMid, top.x));
+                float diff = length(c.rgb - c2.rgb);
+                float norm = length(c.rgb);
+                bool split = diff > 0.0 && (1.0 - acc.a) * diff >= epsilon * norm;
+                split = split || (extrema && start.y * top.y < 0.0);
+                if (split && n == 1u && virtualEnd) {
+                    kind = kRealize;  // make the interpolated end of this piece real first
+                    tEval = segment.x + ldexp(lMax, -piece) * unit;
+                    break;
+                }
+                if (split) {
+                    kind = kMid;
+                    tEval = segment.x + float(offset + (1u << uint(finest - j - 1))) * lFinest * unit;
+                    break;
+                }
+                c = c2;
+            }
+            acc = composeFrontToBack(acc, c);
+            if (j != tail) offset += 1u << uint(finest - j);
+            start.xy = top.xy;
+            n -= 1u;
+            if (n == 0u) segment.x = toExit ? segment.y : segment.x + ldexp(lMax, -piece) * unit;
+            if (acc.a >= cutoff) {
                 done = true;
                 break;
             }
-            full = remaining >= lMax * (1.0 - 1e-4);
-            r0 = full ? lMax : remaining;
-            offset = 0u;
-            MlsResult m = mlsGrid(eye + (full ? tTop + lMax * unit : tExit) * dir);
-            evaluations += 1u;
-            fallbacks += m.fallback ? 1u : 0u;
-            rays[index].stack[0] = vec4(m.value, dot(m.gradient, dir) * unit, 0.0, 0.0);
+        }
+        if (done || kind == kNone) continue;
+
+        // The one MLS evaluation of this iteration, reached by all lanes together.
+        MlsResult m = mlsGrid(eye + tEval * dir);
+        evaluations += 1u;
+        fallbacks += m.fallback ? 1u : 0u;
+        vec2 e = vec2(m.value, dot(m.gradient, dir) * unit);
+        if (kind == kEntry) {
+            start.xy = e;
+        } else if (kind == kEnd) {
+            rays[index].stack[0] = vec4(e, 0.0, 0.0);
             n = 1u;
-            continue;
-        }
-        vec4 top = rays[index].stack[n - 1u];
-        int j = int(top.z);
-        float len = ldexp(r0, -j);
-        vec4 c = intervalLookup(full, j, sA, top.x, len);
-        bool canSplit = j < finest && (full || 0.5 * len >= lMin);
-        if (canSplit) {
-            float sMid = 0.5 * (sA + top.x) + 0.125 * (dA - top.y) * len;
-            vec4 c2 = composeFrontToBack(intervalLookup(full, j + 1, sA, sMid, 0.5 * len),
-                                         intervalLookup(full, j + 1, sMid, top.x, 0.5 * len));
-            float diff = length(c.rgb - c2.rgb);
-            float norm = length(c.rgb);
-            bool split = diff > 0.0 && (1.0 - acc.a) * diff >= epsilon * norm;
-            split = split || (extrema && dA * top.y < 0.0);
-            if (split) {
-                uint halfSpan = 1u << uint(finest - j - 1);
-                float tMid = tTop + float(offset + halfSpan) * ldexp(r0, -finest) * unit;
-                MlsResult m = mlsGrid(eye + tMid * dir);
-                evaluations += 1u;
-                fallbacks += m.fallback ? 1u : 0u;
-                rays[index].stack[n - 1u].z = float(j + 1);
-                rays[index].stack[n] = vec4(m.value, dot(m.gradient, dir) * unit, float(j + 1), 0.0);
-                n += 1u;
-                continue;
-            }
-            c = c2;
-        }
-        acc = composeFrontToBack(acc, c);
-        offset += 1u << uint(finest - j);
-        sA = top.x;
-        dA = top.y;
-        n -= 1u;
-        if (n == 0u) tTop = full ? tTop + lMax * unit : tExit;
-        if (acc.a >= cutoff) {
-            done = true;
-            break;
+        } else if (kind == kClipEnd) {
+            clipEnd.xy = e;
+        } else if (kind == kRealize) {
+            rays[index].stack[0].xy = e;
+            virtualEnd = false;
+        } else {
+            rays[index].stack[n - 1u].z = float(j + 1);
+            rays[index].stack[n] = vec4(e, float(j + 1), 0.0);
+            n += 1u;
         }
     }
     rays[index].color = acc;
-    rays[index].segment = vec4(tTop, tExit, r0, full ? 1.0 : 0.0);
-    rays[index].start = vec4(sA, dA, 0.0, 0.0);
+    rays[index].segment = segment;
+    rays[index].start = start;
+    rays[index].clipEnd = clipEnd;
     rays[index].info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, offset, evaluations, fallbacks);
-    rays[index].depth = uvec4(n, 0u, 0u, 0u);
+    rays[index].depth = uvec4(n, uint(piece), toExit ? 1u : 0u, virtualEnd ? 1u : 0u);
     if (!done) atomicAdd(counters.rays.x, 1u);
 }

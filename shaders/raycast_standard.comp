@@ -27,24 +27,6 @@ void main() {
     float cutoff = params.tableRange.w;
     uint budget = params.tableInfo.z;  // MLS evaluations this pass
 
-    if (ray.info.x == 0u) {
-        // First pass: enter the box and evaluate the entry point.
-        vec2 span = intersectDomain(eye, dir);
-        if (!(span.x < span.y)) {
-            ray.info.x = VMLS_RAY_DONE;
-            rays[index] = ray;
-            return;
-        }
-        MlsResult m = mlsGrid(eye + span.x * dir);
-        ray.color = vec4(0.0);
-        ray.position = vec4(span.x, m.value, span.y, 0.0);
-        // Samples sit at k*step from the eye; the first one beyond the entry point.
-        uint k = uint(floor(span.x / stepWorld)) + 1u;
-        if (float(k) * stepWorld <= span.x) k += 1u;
-        ray.info = uvec4(VMLS_RAY_LIVE, k, 1u, m.fallback ? 1u : 0u);
-        budget -= 1u;
-    }
-
     float t = ray.position.x;
     float sPrev = ray.position.y;
     float tExit = ray.position.z;
@@ -53,22 +35,62 @@ void main() {
     uint evaluations = ray.info.z;
     uint fallbacks = ray.info.w;
     bool done = false;
-    for (uint e = 0u; e < budget; ++e) {
-        float tNext = min(float(k) * stepWorld, tExit);
+    if (ray.info.x == 0u) {
+        // First pass: enter the box, evaluate the entry point and finish the first interval,
+        // which is clipped by the entry (samples sit at k*step from the eye).
+        vec2 span = intersectDomain(eye, dir);
+        if (!(span.x < span.y)) {
+            ray.info.x = VMLS_RAY_DONE;
+            rays[index] = ray;
+            return;
+        }
+        MlsResult m = mlsGrid(eye + span.x * dir);
+        k = uint(floor(span.x / stepWorld)) + 1u;
+        if (float(k) * stepWorld <= span.x) k += 1u;
+        float tFirst = min(float(k) * stepWorld, span.y);
+        MlsResult m1 = mlsGrid(eye + tFirst * dir);
+        acc = segmentLookup(m.value, m1.value, (tFirst - span.x) / unit);
+        t = tFirst;
+        tExit = span.y;
+        sPrev = m1.value;
+        k += 1u;
+        evaluations = 2u;
+        fallbacks = (m.fallback ? 1u : 0u) + (m1.fallback ? 1u : 0u);
+        done = acc.a >= cutoff || t >= tExit;
+        budget -= 2u;
+    }
+
+    // Whole-step intervals only: the clipped ones (the first, above, and the last, below) use
+    // the composed-length lookup, whose loop would cost every iteration on lavapipe if it sat in
+    // this one (lanes run both sides of a branch).
+    bool last = false;
+    for (uint e = 0u; e < budget && !done; ++e) {
+        float tNext = float(k) * stepWorld;
+        if (tNext >= tExit) {
+            last = true;
+            break;
+        }
         MlsResult m = mlsGrid(eye + tNext * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
-        acc = composeFrontToBack(acc, segmentLookup(sPrev, m.value, (tNext - t) / unit));
+        acc = composeFrontToBack(acc, tableLookup(0, sPrev, m.value));
         t = tNext;
         sPrev = m.value;
         k += 1u;
-        if (acc.a >= cutoff || t >= tExit) {
-            done = true;
-            break;
-        }
+        done = acc.a >= cutoff;
+    }
+    if (last) {
+        // The last interval, clipped by the exit (the budget keeps one evaluation for it).
+        MlsResult m = mlsGrid(eye + tExit * dir);
+        evaluations += 1u;
+        fallbacks += m.fallback ? 1u : 0u;
+        acc = composeFrontToBack(acc, segmentLookup(sPrev, m.value, (tExit - t) / unit));
+        t = tExit;
+        sPrev = m.value;
+        done = true;
     }
     ray.color = acc;
-    ray.position.xy = vec2(t, sPrev);
+    ray.position = vec4(t, sPrev, tExit, 0.0);
     ray.info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, k, evaluations, fallbacks);
     rays[index] = ray;
     if (!done) atomicAdd(counters.rays.x, 1u);

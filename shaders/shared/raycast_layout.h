@@ -62,21 +62,24 @@ struct RayState {
 };
 VMLS_ASSERT_SIZE(RayState, 48);
 
-/// State of one ray of the adaptive scheme between passes: the position inside the current l_max
-/// interval and the stack of pending interval ends (Sec. 4.2: left halves first).
+/// State of one ray of the adaptive scheme between passes: the position inside the current piece
+/// (an l_max interval or a table-length part of the clipped last one) and the stack of pending
+/// interval ends (Sec. 4.2: left halves first).
 struct AdaptiveRayState {
     vec4 color;    // premultiplied rgb and alpha accumulated front to back
-    vec4 segment;  // x = start of the current l_max interval (world t), y = exit t, z = its length
-                   // r0 (units), w = 1 if r0 = l_max (tables) or 0 if clipped (composed lengths)
+    vec4 segment;  // x = start t of the current piece (world), y = exit t, z = start t of the
+                   // clipped last interval, w = its length r (units; 0 until it begins)
     vec4 start;    // x = scalar at the current interval's start, y = its derivative along the ray
-                   // (per unit), zw unused
-    uvec4 info;    // x = VMLS_RAY_* state, y = start offset in units of r0*2^-J, z = MLS
+                   // (per unit), z, w = the same at the start of the clipped interval
+    vec4 clipEnd;  // x = scalar at the exit, y = its derivative (evaluated when clipping begins)
+    uvec4 info;    // x = VMLS_RAY_* state, y = start offset in the piece in units of l_J, z = MLS
                    // evaluations, w = fallbacks
-    uvec4 depth;   // x = stack size, yzw unused
+    uvec4 depth;   // x = stack size, y = table level of the piece (J + 1: the tail below l_J),
+                   // z = 1 if the piece ends at the exit, w = 1 if its end is interpolated
     vec4 stack[VMLS_MAX_LEVELS];  // pending ends: x = scalar, y = derivative, z = level of the
                                   // interval ending there, w unused
 };
-VMLS_ASSERT_SIZE(AdaptiveRayState, 288);
+VMLS_ASSERT_SIZE(AdaptiveRayState, 304);
 
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {

@@ -268,6 +268,7 @@ int cmdRender(const Args& args) {
     j.set("render_ms", stats.renderMs);
     j.set("evaluations_per_second",
           stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
+    j.set("lane_occupancy", stats.laneOccupancy);
     j.set("passes", uint64_t(stats.passes));
     j.set("tiles", uint64_t(stats.tiles));
     j.set("steps_per_pass", uint64_t(stats.stepsPerPass));

@@ -15,6 +15,8 @@ struct RenderStats {
     uint64_t unfinishedRays = 0;     // rays still live when the pass limit ran out (must be 0)
     uint32_t passes = 0;             // dispatches of the ray-casting kernel (all tiles)
     uint32_t tiles = 0;              // row bands rendered one after the other
+    double laneOccupancy = 1.0;      // sum of evaluations / (8 x the most in each group of 8
+                                     // neighbouring rays): the share of SIMD lanes kept busy
     uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
     double tableMs = 0.0;            // preintegration table build, host wall time
     double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)

@@ -1,12 +1,18 @@
-// The adaptive scheme on the CPU. The decisions, in order, for the interval [a, b] at level j
-// (length len = r0 * 2^-j, r0 = l_max or the clipped last interval):
+// The adaptive scheme on the CPU. The segment inside the box is cut into l_max intervals from the
+// entry point. The last, clipped one (length r < l_max) has its end evaluated once and is then cut
+// into table lengths, largest first, whose ends in between take the linear interpolation of the
+// clipped interval's end values (as PreintTables::lookupLength does) until the piece is to be
+// split: then its end is evaluated for real first and the piece judged again. Below l_J a tail
+// remains, looked up at level J with opacity correction. Each interval of table level j then goes
+// through these decisions, in order:
 //  - C1 = lookup(j, s_a, s_b) (Eq. 16);
 //  - C2 = C(a, m) then C(m, b) at level j + 1 (the subdivided formulas), with the midpoint value
 //    predicted from the ends' values and directional derivatives (cubic Hermite), so that the test
 //    itself costs no MLS evaluation: a linear field is predicted exactly, and a constant transfer
 //    function gives C1 = C2, so such intervals are never split and cost one evaluation each;
 //  - split when (1 - alpha) |C1 - C2| >= eps |C1| with |C1 - C2| > 0 (Eq. 17; |C1| = 0 splits
-//    exactly when C2 is not 0 too), or when D_v f(a) D_v f(b) < 0 (Eq. 18, 19), while len/2 >= l_min;
+//    exactly when C2 is not 0 too), or when D_v f(a) D_v f(b) < 0 (Eq. 18, 19), while j < J
+//    (l_max 2^-J is the shortest table length >= l_min);
 //  - a split evaluates the true midpoint once; the halves reuse it and the ends;
 //  - an accepted interval composites C2 (the finer estimate; C1 at the last level) front to back,
 //    the left half is finished before the right one is judged, with alpha of its start known.
@@ -14,23 +20,18 @@
 
 #include <cmath>
 
+#include "shared/raycast_layout.h"
+
 namespace vmls {
 namespace {
 
-constexpr int kMaxLevels = 13;  // l_max / l_min <= 2^12
-
 struct End {
-    double s;      // scalar
-    double d;      // directional derivative along the ray, per unit
-    uint32_t level;  // level of the interval that ends here
+    double s;        // scalar
+    double d;        // directional derivative along the ray, per unit
+    uint32_t level;  // table level of the interval that ends here; J + 1 marks the tail
 };
 
 }  // namespace
-
-dvec4 intervalLookup(const PreintTables& tables, bool full, uint32_t level, double sFront,
-                     double sBack, double length) {
-    return full ? tables.lookup(level, sFront, sBack) : tables.lookupLength(sFront, sBack, length);
-}
 
 RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
@@ -40,63 +41,108 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
     if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
     const double unit = grid.unit();
     const uint32_t finest = tables.levels() - 1;  // J
+    const uint32_t tail = finest + 1;
     const double lMax = tables.lengths[0];
+    const double lFinest = tables.lengths[finest];
 
     auto evaluate = [&](double t) {
         MlsSample m = mlsGrid(grid, mls, eye + t * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
-        return std::pair<double, double>(m.value, glm::dot(m.gradient, dir) * unit);
+        return End{m.value, glm::dot(m.gradient, dir) * unit, 0};
     };
 
-    auto [sA, dA] = evaluate(tEnter);
-    End stack[kMaxLevels];
+    End a = evaluate(tEnter);  // start of the current interval
+    End stack[VMLS_MAX_LEVELS];
     int n = 0;
-    double tTop = tEnter;  // start of the current l_max interval (world)
-    double r0 = 0.0;       // its length (units)
-    bool full = true;
-    uint64_t offset = 0;   // position inside it, in units of r0 * 2^-J
+    double tTop = tEnter;   // start of the current piece (an l_max interval or a clipped part)
+    uint32_t piece = 0;     // its table level (tail for the tail)
+    bool toExit = false;    // it ends at the exit
+    bool virtualEnd = false;  // its end value is interpolated, not evaluated
+    uint64_t offset = 0;    // position inside it, in units of l_J
+    bool clipped = false;   // the last l_max interval, clipped by the exit, has begun
+    double tClip = 0.0, rClip = 0.0;
+    End clipStart{}, clipEnd{};
     dvec4 acc(0.0);
     while (true) {
         if (n == 0) {
-            // A new l_max interval, the last one clipped to the exit.
             double remaining = (tExit - tTop) / unit;
             if (remaining <= 1e-5 || acc.w >= settings.opacityCutoff) break;
-            full = remaining >= lMax * (1.0 - 1e-4);
-            r0 = full ? lMax : remaining;
             offset = 0;
-            auto [sB, dB] = evaluate(full ? tTop + lMax * unit : tExit);
-            stack[n++] = {sB, dB, 0};
+            if (!clipped && remaining >= lMax * (1.0 - 1e-4)) {
+                toExit = remaining <= lMax * (1.0 + 1e-4);
+                piece = 0;
+                virtualEnd = false;
+                End b = evaluate(toExit ? tExit : tTop + lMax * unit);
+                stack[n++] = {b.s, b.d, 0};
+            } else {
+                if (!clipped) {
+                    clipped = true;
+                    tClip = tTop;
+                    rClip = remaining;
+                    clipStart = a;
+                    clipEnd = evaluate(tExit);
+                }
+                // The largest table length that fits; its end interpolated unless it is the exit.
+                piece = tail;
+                for (uint32_t j = 1; j <= finest; ++j)
+                    if (tables.lengths[j] <= remaining * (1.0 + 1e-4)) {
+                        piece = j;
+                        break;
+                    }
+                toExit = piece == tail || tables.lengths[piece] >= remaining * (1.0 - 1e-4);
+                virtualEnd = !toExit;
+                End b = clipEnd;
+                if (!toExit) {
+                    double u = (tTop + tables.lengths[piece] * unit - tClip) / (rClip * unit);
+                    b.s = clipStart.s + (clipEnd.s - clipStart.s) * u;
+                    b.d = clipStart.d + (clipEnd.d - clipStart.d) * u;
+                }
+                stack[n++] = {b.s, b.d, piece};
+            }
         }
         End& top = stack[n - 1];
         const uint32_t j = top.level;
-        const double len = std::ldexp(r0, -int(j));
-        dvec4 c = intervalLookup(tables, full, j, sA, top.s, len);
-        const bool canSplit = j < finest && (full || 0.5 * len >= settings.lMin);
-        if (canSplit) {
-            double sMid = 0.5 * (sA + top.s) + 0.125 * (dA - top.d) * len;
-            dvec4 c2 = compose(intervalLookup(tables, full, j + 1, sA, sMid, 0.5 * len),
-                               intervalLookup(tables, full, j + 1, sMid, top.s, 0.5 * len));
-            double diff = glm::length(dvec3(c) - dvec3(c2));
-            double norm = glm::length(dvec3(c));
-            bool split = diff > 0.0 && (1.0 - acc.w) * diff >= settings.epsilon * norm;
-            split = split || (settings.extrema && dA * top.d < 0.0);
-            if (split) {
-                uint64_t half = uint64_t(1) << (finest - j - 1);
-                double tMid = tTop + double(offset + half) * std::ldexp(r0, -int(finest)) * unit;
-                auto [sM, dM] = evaluate(tMid);
-                top.level = j + 1;
-                stack[n++] = {sM, dM, j + 1};
-                continue;
+        dvec4 c;
+        if (j == tail) {
+            // Below the shortest table length: opacity correction of the level-J entry.
+            dvec4 p = tables.lookup(finest, a.s, top.s);
+            double k = (tExit - tTop) / unit / lFinest;
+            double alpha = 1.0 - std::pow(1.0 - p.w, k);
+            c = dvec4(p.w > 1e-12 ? dvec3(p) * (alpha / p.w) : dvec3(p) * k, alpha);
+        } else {
+            const double len = tables.lengths[j];
+            c = tables.lookup(j, a.s, top.s);
+            if (j < finest) {
+                double sMid = 0.5 * (a.s + top.s) + 0.125 * (a.d - top.d) * len;
+                dvec4 c2 = compose(tables.lookup(j + 1, a.s, sMid), tables.lookup(j + 1, sMid, top.s));
+                double diff = glm::length(dvec3(c) - dvec3(c2));
+                double norm = glm::length(dvec3(c));
+                bool split = diff > 0.0 && (1.0 - acc.w) * diff >= settings.epsilon * norm;
+                split = split || (settings.extrema && a.d * top.d < 0.0);
+                if (split && n == 1 && virtualEnd) {
+                    // Make the interpolated end of this piece real before splitting it.
+                    End b = evaluate(tTop + tables.lengths[piece] * unit);
+                    top.s = b.s;
+                    top.d = b.d;
+                    virtualEnd = false;
+                    continue;
+                }
+                if (split) {
+                    uint64_t half = uint64_t(1) << (finest - j - 1);
+                    End m = evaluate(tTop + double(offset + half) * lFinest * unit);
+                    top.level = j + 1;
+                    stack[n++] = {m.s, m.d, j + 1};
+                    continue;
+                }
+                c = c2;
             }
-            c = c2;
         }
         acc = compose(acc, c);
-        offset += uint64_t(1) << (finest - j);
-        sA = top.s;
-        dA = top.d;
+        if (j != tail) offset += uint64_t(1) << (finest - j);
+        a = top;
         --n;
-        if (n == 0) tTop = full ? tTop + lMax * unit : tExit;
+        if (n == 0) tTop = toExit ? tExit : tTop + tables.lengths[piece] * unit;
         if (acc.w >= settings.opacityCutoff) break;
     }
     out.color = acc;

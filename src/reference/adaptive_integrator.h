@@ -16,15 +16,10 @@ struct AdaptiveSettings {
 };
 
 /// Integrates one ray: the segment inside the box is cut into l_max intervals from the entry point
-/// (the last one clipped); an interval is split while Eq. 17 or Eq. 18 asks for it, down to l_min.
-/// tables.lengths must be adaptiveLengths(lMax, lMin).
+/// (the last one clipped, then cut into table lengths); an interval is split while Eq. 17 or
+/// Eq. 18 asks for it, down to l_min. tables.lengths must be adaptiveLengths(lMax, lMin).
 RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
                             const dvec3& eye, const dvec3& dir);
-
-/// Colour and opacity of one interval of `length` units whose subdivision level is `level`:
-/// a table lookup for full (unclipped) intervals, composed table lengths for clipped ones.
-dvec4 intervalLookup(const PreintTables& tables, bool full, uint32_t level, double sFront,
-                     double sBack, double length);
 
 }  // namespace vmls

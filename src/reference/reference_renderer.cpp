@@ -9,7 +9,8 @@
 
 namespace vmls {
 
-void summarizeEvaluations(const std::vector<uint32_t>& evaluations, RenderStats& stats) {
+void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,
+                          RenderStats& stats) {
     stats.rays = evaluations.size();
     stats.mlsEvaluations = 0;
     stats.evaluationsMaxPerRay = 0;
@@ -17,6 +18,16 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, RenderStats&
         stats.mlsEvaluations += e;
         stats.evaluationsMaxPerRay = std::max(stats.evaluationsMaxPerRay, e);
     }
+    constexpr uint32_t kLanes = 8;
+    uint64_t lanes = 0;
+    for (size_t row = 0; width > 0 && row < evaluations.size() / width; ++row)
+        for (uint32_t x0 = 0; x0 < width; x0 += kLanes) {
+            uint32_t most = 0;
+            for (uint32_t x = x0; x < std::min(width, x0 + kLanes); ++x)
+                most = std::max(most, evaluations[row * width + x]);
+            lanes += uint64_t(kLanes) * most;
+        }
+    stats.laneOccupancy = lanes ? double(stats.mlsEvaluations) / double(lanes) : 1.0;
 }
 
 Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
@@ -57,7 +68,7 @@ Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
 
     out.stats.width = camera.width;
     out.stats.height = camera.height;
-    summarizeEvaluations(out.evaluations, out.stats);
+    summarizeEvaluations(out.evaluations, camera.width, out.stats);
     for (uint64_t f : fallbacks) out.stats.fallbacks += f;
     out.stats.renderMs = nowMs() - start;
     out.stats.device = "CPU reference (double precision)";

@@ -23,7 +23,9 @@ Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
                           const PreintTables& tables, const IntegratorSettings& settings,
                           const CameraBasis& camera);
 
-/// Fills the totals of stats (rays, evaluations, mean/max per ray) from per-pixel counts.
-void summarizeEvaluations(const std::vector<uint32_t>& evaluations, RenderStats& stats);
+/// Fills the totals of stats (rays, evaluations, mean/max per ray, lane occupancy for groups of
+/// 8 horizontally neighbouring pixels, as a GPU subgroup of 8 sees them) from per-pixel counts.
+void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,
+                          RenderStats& stats);
 
 }  // namespace vmls

@@ -108,11 +108,14 @@ Rendering Renderer::render(const CameraBasis& camera) {
     shared::RenderParams params = makeRenderParams(m_grid, m_mls, &m_tables, m_settings, camera);
 
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
-    // plus a clipped-length lookup. Adaptive: loop iterations, each at most one evaluation and
-    // three interval lookups; the first pass adds the entry point's evaluation.
+    // plus a clipped-length lookup. Adaptive: loop iterations, each one evaluation after judging
+    // at most 2 VMLS_MAX_LEVELS + 2 intervals (each with a piece search of up to J trips).
     uint32_t perEval = loopTripsPerEvaluation(m_mls.support);
-    uint32_t perIteration = perEval + (adaptive ? 3u : 1u) * uint32_t(kClipLevels) + 4u;
-    uint32_t budget = m_tripBudget > 2 * perIteration ? m_tripBudget / perIteration - 1u : 1u;
+    uint32_t lookups = adaptive ? (2u * VMLS_MAX_LEVELS + 2u) * (VMLS_MAX_LEVELS + 2u)
+                                : uint32_t(kClipLevels);
+    uint32_t perIteration = perEval + lookups + 4u;
+    // At least 3: the first pass of the standard scheme makes two evaluations before its loop.
+    uint32_t budget = std::max(3u, m_tripBudget / perIteration - 1u);
     params.tableInfo.z = budget;
 
     // Upper bound of the passes a ray needs: its evaluations (adaptive: every l_min sub-interval
@@ -121,6 +124,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     double diagonalUnits = glm::length(box.hi - box.lo) / m_grid.unit();
     double iterations = adaptive ? 2.0 * (diagonalUnits / m_tables.lengths.back() + 2.0) + 2.0
                                  : diagonalUnits / m_tables.lengths[0] + 3.0;
+    // (Adaptive: at most one evaluation per finest sub-interval and one per l_max end.)
     uint32_t maxPasses = uint32_t(std::ceil(iterations / budget)) + 2;
 
     const uint32_t width = camera.width;
@@ -216,7 +220,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     }
     progress.finish();
     if (!timestamps) stats.renderMs = nowMs() - hostStart;
-    summarizeEvaluations(out.evaluations, stats);
+    summarizeEvaluations(out.evaluations, width, stats);
     return out;
 }
 

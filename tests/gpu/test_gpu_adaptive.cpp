@@ -173,6 +173,8 @@ TEST_F(GpuAdaptive, DeepSubdivisionAcrossPassesAndTilesMatchesReference) {
     EXPECT_GT(gpu.stats.passes, 4u * gpu.stats.tiles);
     EXPECT_EQ(gpu.stats.unfinishedRays, 0u);
     EXPECT_LE(rmseRgb(gpu.image, cpu.image), 1e-3);
+    // With epsilon = 1e-9 Eq. 17 compares rounding noise, so float and double split a few
+    // intervals differently; the counts still agree to 1%.
     EXPECT_NEAR(double(gpu.stats.mlsEvaluations), double(cpu.stats.mlsEvaluations),
-                1e-3 * double(cpu.stats.mlsEvaluations));
+                1e-2 * double(cpu.stats.mlsEvaluations));
 }
