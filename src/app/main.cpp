@@ -28,16 +28,18 @@ using namespace vmls;
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  vmls render SCENE [-o OUT.exr] [--reference] [--truth] [--heatmap FILE.png] [--device N]
-              [--validate]
+  vmls render SCENE [-o OUT.exr] [--set TABLE.KEY=VALUE ...] [--reference] [--truth]
+              [--heatmap FILE.png] [--device N] [--validate]
       Renders SCENE (TOML) to OUT.exr (float RGBA), OUT.png (preview) and OUT.json (stats).
       Default OUT: out/<scene name>.exr. --reference uses the CPU reference renderer; --truth
       integrates with the scene's truth_step (ground truth); --heatmap writes MLS evaluations
-      per pixel as a colour-mapped PNG.
+      per pixel as a colour-mapped PNG. --set overrides a scene key, e.g.
+      --set integration.scheme=standard --set camera.width=256 (repeatable).
   vmls compare A.exr B.exr [--diff FILE.png] [--gain G]
       RMSE over premultiplied RGB, max abs error and the share of pixels differing by more than
       1/255; --diff writes |A - B| * G (default 10) as a PNG.
-  vmls info SCENE        Prints what the scene resolves to (volume, units, camera, tables).
+  vmls info SCENE [--set TABLE.KEY=VALUE ...]
+                         Prints what the scene resolves to (volume, units, camera, tables).
   vmls devices           Lists Vulkan devices and why any is rejected.
 Options: --device N picks a device from 'vmls devices'; --validate enables the Vulkan validation
 layer and fails on any message (also VMLS_VALIDATION=1).
@@ -50,6 +52,7 @@ struct Args {
     std::optional<fs::path> heatmap;
     std::optional<fs::path> diff;
     double gain = 10.0;
+    std::vector<std::string> overrides;  // --set table.key=value
     bool reference = false;
     bool truth = false;
     GpuOptions gpu;
@@ -69,6 +72,8 @@ Args parseArgs(int argc, char** argv) {
             a.output = value("an output path");
         } else if (s == "--reference") {
             a.reference = true;
+        } else if (s == "--set") {
+            a.overrides.push_back(value("TABLE.KEY=VALUE"));
         } else if (s == "--truth") {
             a.truth = true;
         } else if (s == "--heatmap") {
@@ -114,10 +119,10 @@ struct Prepared {
     IntegratorSettings settings;
 };
 
-Prepared prepare(const fs::path& path, bool truth = false) {
+Prepared prepare(const Args& args) {
     Prepared p;
-    p.scene = loadScene(path);
-    if (truth) p.scene.integration.scheme = Scheme::Truth;
+    p.scene = loadScene(sceneArgument(args), args.overrides);
+    if (args.truth) p.scene.integration.scheme = Scheme::Truth;
     p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
     resolveCamera(p.scene.camera, p.grid);
     p.range = transferRange(p.scene.volume, p.grid);
@@ -170,7 +175,7 @@ std::string describeIntegration(const Prepared& p) {
 }
 
 int cmdInfo(const Args& args) {
-    Prepared p = prepare(sceneArgument(args));
+    Prepared p = prepare(args);
     const auto& g = p.grid;
     Box box = g.box();
     std::cout << "scene:        " << p.scene.file.string() << "\n"
@@ -207,7 +212,7 @@ int cmdCompare(const Args& args) {
 }
 
 int cmdRender(const Args& args) {
-    Prepared p = prepare(sceneArgument(args), args.truth);
+    Prepared p = prepare(args);
     fs::path out = args.output ? *args.output : fs::path("out") / (p.scene.file.stem().string() + ".exr");
 
     double tableMs = 0.0;

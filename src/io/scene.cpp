@@ -49,7 +49,7 @@ class SceneParser {
 public:
     explicit SceneParser(std::filesystem::path file) : m_file(std::move(file)) {}
 
-    Scene parse(std::string_view text) {
+    Scene parse(std::string_view text, const std::vector<std::string>& overrides) {
         toml::table root;
         try {
             root = toml::parse(text, m_file.string());
@@ -57,6 +57,7 @@ public:
             failAt(e.source(), "TOML syntax error: ", e.description(), " (column ",
                    e.source().begin.column, ")");
         }
+        for (const std::string& o : overrides) applyOverride(root, o);
         Scene scene;
         scene.file = m_file;
         for (auto&& [key, node] : root) {
@@ -87,7 +88,48 @@ public:
 private:
     template <class... Args>
     [[noreturn]] void failAt(const toml::source_region& where, Args&&... args) const {
+        // A value that came from the command line names the --set it came from.
+        if (where.path && *where.path != m_file.string())
+            fail(*where.path, ": ", std::forward<Args>(args)...);
         fail(m_file.string(), ":", where.begin.line, ": ", std::forward<Args>(args)...);
+    }
+
+    /// Applies one command-line override "table.key=value" (value in TOML syntax; a bare word
+    /// is taken as a string) on top of the file's tables.
+    static void applyOverride(toml::table& root, const std::string& text) {
+        const size_t eq = text.find('=');
+        const size_t dot = text.find('.');
+        if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
+            eq == dot + 1)
+            fail("--set ", text, ": expected TABLE.KEY=VALUE, for example --set integration.step=0.5");
+        const std::string table = text.substr(0, dot);
+        const std::string key = text.substr(dot + 1, eq - dot - 1);
+        const std::string value = text.substr(eq + 1);
+        const std::string source = "--set " + text;
+        if (table != "camera" && table != "volume" && table != "reconstruction" &&
+            table != "transfer" && table != "integration")
+            fail(source, ": unknown table [", table,
+                 "] (known tables: camera, volume, reconstruction, transfer, integration)");
+        toml::table mini;
+        try {
+            mini = toml::parse(cat("[", table, "]\n", key, " = ", value, "\n"), source);
+        } catch (const toml::parse_error&) {
+            try {  // a bare word, such as --set integration.scheme=standard
+                mini = toml::parse(cat("[", table, "]\n", key, " = '", value, "'\n"), source);
+            } catch (const toml::parse_error& e) {
+                fail(source, ": ", e.description());
+            }
+        }
+        toml::table* values = mini[table].as_table();
+        if (!values || values->size() != 1) fail(source, ": expected TABLE.KEY=VALUE");
+        toml::table* target = root[table].as_table();
+        if (!target) {
+            if (root.contains(table)) fail(source, ": [", table, "] in the scene is not a table");
+            root.insert(table, toml::table{});
+            target = root[table].as_table();
+        }
+        // Key and value moved, not copied: a toml++ copy drops the source region messages cite.
+        for (auto&& [k, v] : *values) target->insert_or_assign(toml::key(k), std::move(v));
     }
     template <class... Args>
     [[noreturn]] void failAt(const toml::node& node, Args&&... args) const {
@@ -393,7 +435,7 @@ private:
 
 }  // namespace
 
-Scene loadScene(const std::filesystem::path& path) {
+Scene loadScene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         fail("cannot open scene file '", path.string(), "': it is a directory");
@@ -407,11 +449,12 @@ Scene loadScene(const std::filesystem::path& path) {
     const int err = errno;
     std::fclose(f);
     if (bad) fail("cannot read scene file '", path.string(), "': ", std::strerror(err));
-    return parseScene(text, path);
+    return parseScene(text, path, overrides);
 }
 
-Scene parseScene(std::string_view text, const std::filesystem::path& path) {
-    return SceneParser(path).parse(text);
+Scene parseScene(std::string_view text, const std::filesystem::path& path,
+                 const std::vector<std::string>& overrides) {
+    return SceneParser(path).parse(text, overrides);
 }
 
 std::vector<TransferPoint> transferPoints(const TransferDesc& desc, dvec2 range) {

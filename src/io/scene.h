@@ -91,10 +91,12 @@ struct Scene {
 };
 
 /// Reads and validates a scene file; throws Error naming the file (and line and key) on any problem.
-Scene loadScene(const std::filesystem::path& path);
+/// overrides are "table.key=value" strings (vmls --set) applied on top of the file.
+Scene loadScene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
 /// Parses scene text; `path` is used for messages and to resolve relative paths.
-Scene parseScene(std::string_view text, const std::filesystem::path& path);
+Scene parseScene(std::string_view text, const std::filesystem::path& path,
+                 const std::vector<std::string>& overrides = {});
 
 /// The transfer function to use over scalar range [range.x, range.y]: desc.points, or when empty
 /// the default ramp from (colour 1, tau 0) at range.x to (colour 1, tau 1) at range.y.

@@ -351,3 +351,33 @@ TEST(Transfer, DefaultRamp) {
 
 }  // namespace
 }  // namespace vmls
+
+// Command-line overrides (vmls --set table.key=value) apply on top of the file and are checked
+// like the file's keys, with messages that name the --set they came from.
+TEST(SceneOverrides, ApplyOnTopOfTheFile) {
+    vmls::Scene s = vmls::parseScene("[integration]\nstep = 0.5\n", "o.toml",
+                                     {"integration.step=0.125", "integration.scheme=adaptive",
+                                      "camera.width=64", "integration.extrema=false"});
+    EXPECT_DOUBLE_EQ(s.integration.step, 0.125);
+    EXPECT_EQ(s.integration.scheme, vmls::Scheme::Adaptive);
+    EXPECT_EQ(s.camera.width, 64u);
+    EXPECT_FALSE(s.integration.extrema);
+}
+
+TEST(SceneOverrides, BadOverridesNameTheSet) {
+    auto message = [](const std::string& o) {
+        try {
+            vmls::parseScene("", "o.toml", {o});
+        } catch (const vmls::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message("integration.step=-1").find("--set integration.step=-1: [integration] step"),
+              std::string::npos);
+    EXPECT_NE(message("integration.stp=1").find("--set integration.stp=1: unknown key 'stp'"),
+              std::string::npos);
+    EXPECT_NE(message("foo.bar=1").find("unknown table [foo]"), std::string::npos);
+    EXPECT_NE(message("nodot").find("expected TABLE.KEY=VALUE"), std::string::npos);
+    EXPECT_NE(message("camera.width=wide").find("width must be an integer"), std::string::npos);
+}
