@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gpu_fixture.h"
+#include "io/image_compare.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
 
@@ -11,14 +12,8 @@ using vmls::testing::GpuTest;
 
 namespace {
 
-double rmseRgb(const Image& a, const Image& b) {
-    double sum = 0.0;
-    for (size_t i = 0; i < a.pixels.size(); ++i) {
-        vec4 d = a.pixels[i] - b.pixels[i];
-        sum += double(d.x * d.x + d.y * d.y + d.z * d.z);
-    }
-    return std::sqrt(sum / double(3 * a.pixels.size()));
-}
+// RMSE over premultiplied RGB: the measure of vmls compare.
+double rmseRgb(const Image& a, const Image& b) { return compareImages(a, b).rmse; }
 
 /// The shipped default scene (adaptive, the paper's parameters) at a test resolution.
 struct DefaultScene {

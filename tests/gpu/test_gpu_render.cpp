@@ -4,6 +4,7 @@
 #include <random>
 
 #include "gpu_fixture.h"
+#include "io/image_compare.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
 
@@ -43,14 +44,8 @@ RenderCase marschnerLobb(uint32_t size, double step) {
     return s;
 }
 
-double rmse(const Image& a, const Image& b) {
-    double sum = 0.0;
-    for (size_t i = 0; i < a.pixels.size(); ++i) {
-        vec4 d = a.pixels[i] - b.pixels[i];
-        sum += double(glm::dot(d, d));
-    }
-    return std::sqrt(sum / double(4 * a.pixels.size()));
-}
+// RMSE over premultiplied RGB: the measure of vmls compare.
+double rmse(const Image& a, const Image& b) { return compareImages(a, b).rmse; }
 
 }  // namespace
 
