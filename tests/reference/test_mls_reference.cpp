@@ -111,11 +111,10 @@ TEST(StandardIntegrator, EvaluationsAreDistinctIntervalEnds) {
     TransferFunction tf({{0.0, dvec3(1.0), 0.0}, {1.0, dvec3(1.0), 0.01}}, {0.0, 1.0});
     StandardSettings settings{0.5, 0.99};
     PreintTables tables = buildPreintTables(tf, 16, standardLengths(settings.step), 0.01);
-    // Axis-aligned ray from x = -2.25 through the box [0, 10]: samples at k*0.5 from the eye, so
-    // the entry (t = 2.25) falls between samples; intervals: 2.25..2.5, then 24 full, then none.
+    // Axis-aligned ray from x = -2.25 through the box [0, 10]: it enters at t = 2.25 and leaves
+    // at t = 12.25; samples sit at t = k * 0.5, so inside are t = 2.5 ... 12.0 (20 samples), and
+    // the entry and exit points end the clipped first and last intervals.
     dvec3 eye(-2.25, 5.0, 5.0);
     RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, eye, {1.0, 0.0, 0.0});
-    // Entry point + samples at t = 2.5, 3.0, ..., 12.0 (= exit at 12.25? no: exit at t = 12.25).
-    // Samples k*0.5 in (2.25, 12.25): 2.5 .. 12.0 is 20 samples, plus the exit point and the entry.
     EXPECT_EQ(r.evaluations, 1u + 20u + 1u);
 }
