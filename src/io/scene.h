@@ -42,11 +42,15 @@ struct VolumeDesc {
 
 enum class Basis { Constant = 0, Linear = 1 };
 
+/// Approximate: gradient of the local fit (Eq. 10); Analytic: of the MLS function (Eq. 9).
+enum class Gradient { Approximate = 0, Analytic = 1 };
+
 /// [reconstruction]: MLS with the (1-x^2)^4 weight (Eq. 6).
 struct ReconstructionDesc {
     std::string method = "mls";   // only "mls" for now
     Basis basis = Basis::Linear;  // "constant" | "linear"
     double support = 2.4;         // support radius in grid spacings (per axis), >= 1
+    Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
 };
 
 /// One control point of the piecewise-linear transfer function.
@@ -56,9 +60,35 @@ struct TransferPoint {
     double tau = 0.0;          // extinction per unit length (sample-spacing units), >= 0
 };
 
+/// [[transfer.iso]]: an isosurface as a narrow triangular peak of the transfer function.
+struct IsoPeak {
+    double value = 0.0;  // isovalue s
+    dvec3 color{1.0};    // colour at the peak
+    double tau = 1.0;    // extinction at the peak (per unit), >= 0
+    double width = 0.0;  // half-width of the peak in scalar units, > 0 (default 1% of the range)
+};
+
 /// [transfer]: points = [[s, r, g, b, tau], ...], s ascending. Empty = default ramp over range.
 struct TransferDesc {
     std::vector<TransferPoint> points;
+    std::vector<IsoPeak> isos;  // merged into points as narrow peaks (mergeIsoPeaks)
+};
+
+/// [[lighting.lights]]: a directional light (white).
+struct DirectionalLight {
+    dvec3 direction{0.0, 0.0, -1.0};  // direction the light travels (world), non-zero
+    double intensity = 1.0;           // scales its diffuse and specular terms, >= 0
+};
+
+/// [lighting]: two-sided Blinn-Phong on the normalized MLS gradient, preintegrated (Lum et al.).
+struct LightingDesc {
+    bool enabled = false;
+    double ambient = 0.2;    // >= 0
+    double diffuse = 0.7;    // >= 0
+    double specular = 0.3;   // >= 0, white highlights
+    double shininess = 32.0; // > 0
+    bool headlight = true;   // a light shining along each ray
+    std::vector<DirectionalLight> lights;
 };
 
 /// Standard: constant step; Adaptive: Sec. 4 subdivision; Truth: constant step truthStep.
@@ -88,6 +118,7 @@ struct Scene {
     ReconstructionDesc reconstruction;
     TransferDesc transfer;
     IntegrationDesc integration;
+    LightingDesc lighting;
 };
 
 /// Reads and validates a scene file; throws Error naming the file (and line and key) on any problem.
