@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <utility>
 
 #include "core/error.h"
@@ -68,6 +69,87 @@ dvec4 TransferFunction::eval(double s) const {
     const TransferPoint& b = *it;
     double f = (s - a.s) / (b.s - a.s);  // b.s > s >= a.s, so no division by zero
     return dvec4(a.color, a.tau) + f * (dvec4(b.color, b.tau) - dvec4(a.color, a.tau));
+}
+
+std::vector<TransferPoint> mergeIsoPeaks(const std::vector<TransferPoint>& points,
+                                         const std::vector<IsoPeak>& isos, dvec2 range) {
+    // Constructing the base validates the range and the points (an empty list becomes the ramp).
+    const TransferFunction base(
+        isos.empty() || !points.empty()
+            ? points
+            : std::vector<TransferPoint>{TransferPoint{range.x, dvec3(0.0), 0.0},
+                                         TransferPoint{range.y, dvec3(0.0), 0.0}},
+        range);
+    if (isos.empty()) return base.points();
+
+    struct Window {
+        IsoPeak peak;
+        double lo, hi;  // value - width, value + width
+    };
+    std::vector<Window> windows;
+    for (const IsoPeak& iso : isos) {
+        if (!(iso.value >= range.x && iso.value <= range.y))
+            fail("[[transfer.iso]] value = ", iso.value, " is outside the transfer range [",
+                 range.x, ", ", range.y, "]");
+        if (!(iso.width >= 0.0) || !std::isfinite(iso.width))
+            fail("[[transfer.iso]] value = ", iso.value, " has width = ", iso.width,
+                 "; width must be > 0 (or 0 for 1% of the range)");
+        if (!finite(iso.color) || !(iso.tau >= 0.0) || !std::isfinite(iso.tau))
+            fail("[[transfer.iso]] value = ", iso.value, " needs a finite colour and a finite "
+                 "tau >= 0, got colour (", iso.color.x, ", ", iso.color.y, ", ", iso.color.z,
+                 ") and tau = ", iso.tau);
+        IsoPeak peak = iso;
+        if (peak.width == 0.0) peak.width = 0.01 * (range.y - range.x);
+        const Window w{peak, peak.value - peak.width, peak.value + peak.width};
+        if (!(w.lo < peak.value && peak.value < w.hi))
+            fail("[[transfer.iso]] value = ", iso.value, " has width = ", peak.width,
+                 ", too small to tell value - width and value + width from value");
+        windows.push_back(w);
+    }
+    std::sort(windows.begin(), windows.end(),
+              [](const Window& a, const Window& b) { return a.peak.value < b.peak.value; });
+    for (size_t i = 1; i < windows.size(); ++i) {
+        const Window& a = windows[i - 1];
+        const Window& b = windows[i];
+        // Windows that only touch are fine: they share the edge point.
+        if (a.hi > b.lo)
+            fail("[[transfer.iso]] peaks at value = ", a.peak.value, " and value = ", b.peak.value,
+                 " overlap: their windows [", a.lo, ", ", a.hi, "] and [", b.lo, ", ", b.hi,
+                 "] (value - width to value + width) must not overlap; give a smaller width or move them apart");
+    }
+
+    auto insideAnyWindow = [&](double s) {
+        for (const Window& w : windows)
+            if (s > w.lo && s < w.hi) return true;
+        return false;
+    };
+    auto baseHas = [&](double s) {
+        for (const TransferPoint& p : base.points())
+            if (p.s == s) return true;
+        return false;
+    };
+    std::vector<TransferPoint> added;
+    auto addEdge = [&](double s) {
+        if (baseHas(s) || (!added.empty() && added.back().s == s)) return;
+        const dvec4 v = base.eval(s);
+        added.push_back({s, dvec3(v), v.w});
+    };
+    for (const Window& w : windows) {
+        addEdge(w.lo);
+        added.push_back({w.peak.value, w.peak.color, w.peak.tau});
+        addEdge(w.hi);
+    }
+
+    // Merge the kept base points and the peaks' points; both lists are sorted by s, and an equal
+    // s (a base step at a window edge) keeps the base points, so the step stays a step.
+    std::vector<TransferPoint> kept;
+    for (const TransferPoint& p : base.points())
+        if (!insideAnyWindow(p.s)) kept.push_back(p);
+    std::vector<TransferPoint> result;
+    result.reserve(kept.size() + added.size());
+    std::merge(kept.begin(), kept.end(), added.begin(), added.end(), std::back_inserter(result),
+               [](const TransferPoint& a, const TransferPoint& b) { return a.s < b.s; });
+    return result;
 }
 
 }  // namespace vmls

@@ -26,4 +26,17 @@ private:
     dvec2 m_range;
 };
 
+/// The transfer function's points with each isosurface merged in as a triangular peak: from the
+/// base function's value at value - width to (color, tau) at value and back to the base value at
+/// value + width; base points strictly inside a peak's window are dropped. width 0 means 1% of
+/// range. Throws Error naming [[transfer.iso]] and both values when two peaks overlap, or when a
+/// peak's value is outside range.
+/// The base function is `points` (validated as TransferFunction does). Empty points with no
+/// isos give the default ramp; empty points with isos give a fully transparent base (colour 0,
+/// tau 0 everywhere), so a scene with only isosurfaces shows only isosurfaces. Windows that only
+/// touch share their edge point, and an edge that falls on a base point reuses it, so the result
+/// is sorted, never empty, and a valid TransferFunction over `range`.
+std::vector<TransferPoint> mergeIsoPeaks(const std::vector<TransferPoint>& points,
+                                         const std::vector<IsoPeak>& isos, dvec2 range);
+
 }  // namespace vmls

@@ -14,6 +14,7 @@
 #include "lib/camera.glsl"
 #include "lib/mls_grid.glsl"
 #include "lib/preint.glsl"
+#include "lib/shading.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
 layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
@@ -41,6 +42,7 @@ void main() {
     vec4 segment = vec4(0.0);  // see AdaptiveRayState
     vec4 start = vec4(0.0);
     vec4 clipEnd = vec4(0.0);
+    vec4 shade = vec4(1.0, 0.0, 1.0, 0.0);  // see AdaptiveRayState
     uint offset = 0u, evaluations = 0u, fallbacks = 0u, n = 0u;
     int piece = 0;
     bool toExit = false, virtualEnd = false;
@@ -57,6 +59,7 @@ void main() {
         segment = rays[index].segment;
         start = rays[index].start;
         clipEnd = rays[index].clipEnd;
+        shade = rays[index].shade;
         offset = rays[index].info.y;
         evaluations = rays[index].info.z;
         fallbacks = rays[index].info.w;
@@ -97,6 +100,7 @@ void main() {
                     // The clipped last interval begins: evaluate the exit once.
                     segment.zw = vec2(segment.x, remaining);
                     start.zw = start.xy;
+                    shade.zw = shade.xy;
                     kind = kClipEnd;
                     tEval = segment.y;
                     break;
@@ -112,16 +116,20 @@ void main() {
                 toExit = piece == tail || ldexp(lMax, -piece) >= remaining * (1.0 - 1e-4);
                 virtualEnd = !toExit;
                 vec2 b = clipEnd.xy;
+                vec2 bk = clipEnd.zw;
                 if (!toExit) {
                     float u = (segment.x + ldexp(lMax, -piece) * unit - segment.z) / (segment.w * unit);
                     b = mix(start.zw, clipEnd.xy, u);
+                    bk = mix(shade.zw, clipEnd.zw, u);
                 }
                 rays[index].stack[0] = vec4(b, float(piece), 0.0);
+                rays[index].stackShade[0] = vec4(bk, 0.0, 0.0);
                 n = 1u;
             }
             vec4 top = rays[index].stack[n - 1u];
+            vec2 topK = rays[index].stackShade[n - 1u].xy;
             j = int(top.z);
-            vec4 c = tableLookup(min(j, finest), start.x, top.x);
+            vec4 c = intervalLookup(min(j, finest), start.x, top.x, shade.xy, topK);
             if (j == tail) {
                 // Below the shortest table length: opacity correction of the level-J entry.
                 float k = (segment.y - segment.x) / unit / lFinest;
@@ -130,8 +138,9 @@ void main() {
             } else if (j < finest) {
                 float len = ldexp(lMax, -j);
                 float sMid = 0.5 * (start.x + top.x) + 0.125 * (start.y - top.y) * len;
-                vec4 c2 = composeFrontToBack(tableLookup(j + 1, start.x, sMid),
-                                             tableLookup(j + 1, sMid, top.x));
+                vec2 kHalf = 0.5 * (shade.xy + topK);  // shading factors: the mean of the ends'
+                vec4 c2 = composeFrontToBack(intervalLookup(j + 1, start.x, sMid, shade.xy, kHalf),
+                                             intervalLookup(j + 1, sMid, top.x, kHalf, topK));
                 float diff = length(c.rgb - c2.rgb);
                 float norm = length(c.rgb);
                 bool split = diff > 0.0 && (1.0 - acc.a) * diff >= epsilon * norm;
@@ -151,6 +160,7 @@ void main() {
             acc = composeFrontToBack(acc, c);
             if (j != tail) offset += 1u << uint(finest - j);
             start.xy = top.xy;
+            shade.xy = topK;
             n -= 1u;
             if (n == 0u) segment.x = toExit ? segment.y : segment.x + ldexp(lMax, -piece) * unit;
             if (acc.a >= cutoff) {
@@ -165,19 +175,24 @@ void main() {
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
         vec2 e = vec2(m.value, dot(m.gradient, dir) * unit);
+        vec2 k = shadeFactors(m.gradient, dir);
         if (kind == kEntry) {
             start.xy = e;
+            shade.xy = k;
         } else if (kind == kEnd) {
             rays[index].stack[0] = vec4(e, 0.0, 0.0);
+            rays[index].stackShade[0] = vec4(k, 0.0, 0.0);
             n = 1u;
         } else if (kind == kClipEnd) {
-            clipEnd.xy = e;
+            clipEnd = vec4(e, k);
         } else if (kind == kRealize) {
             rays[index].stack[0].xy = e;
+            rays[index].stackShade[0].xy = k;
             virtualEnd = false;
         } else {
             rays[index].stack[n - 1u].z = float(j + 1);
             rays[index].stack[n] = vec4(e, float(j + 1), 0.0);
+            rays[index].stackShade[n] = vec4(k, 0.0, 0.0);
             n += 1u;
         }
     }
@@ -185,6 +200,7 @@ void main() {
     rays[index].segment = segment;
     rays[index].start = start;
     rays[index].clipEnd = clipEnd;
+    rays[index].shade = shade;
     rays[index].info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, offset, evaluations, fallbacks);
     rays[index].depth = uvec4(n, uint(piece), toExit ? 1u : 0u, virtualEnd ? 1u : 0u);
     if (!done) atomicAdd(counters.rays.x, 1u);

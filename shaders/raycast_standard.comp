@@ -8,6 +8,7 @@
 #include "lib/camera.glsl"
 #include "lib/mls_grid.glsl"
 #include "lib/preint.glsl"
+#include "lib/shading.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { RayState rays[]; };
 layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
@@ -34,6 +35,7 @@ void main() {
     uint k = ray.info.y;
     uint evaluations = ray.info.z;
     uint fallbacks = ray.info.w;
+    vec2 kPrev = ray.shade.xy;  // shading factors at t
     bool done = false;
     if (ray.info.x == 0u) {
         // First pass: enter the box, evaluate the entry point and finish the first interval,
@@ -49,7 +51,9 @@ void main() {
         if (float(k) * stepWorld <= span.x) k += 1u;
         float tFirst = min(float(k) * stepWorld, span.y);
         MlsResult m1 = mlsGrid(eye + tFirst * dir);
-        acc = segmentLookup(m.value, m1.value, (tFirst - span.x) / unit);
+        kPrev = shadeFactors(m1.gradient, dir);
+        acc = segmentLookupShaded(m.value, m1.value, (tFirst - span.x) / unit,
+                                  shadeFactors(m.gradient, dir), kPrev);
         t = tFirst;
         tExit = span.y;
         sPrev = m1.value;
@@ -73,9 +77,11 @@ void main() {
         MlsResult m = mlsGrid(eye + tNext * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
-        acc = composeFrontToBack(acc, tableLookup(0, sPrev, m.value));
+        vec2 k1 = shadeFactors(m.gradient, dir);
+        acc = composeFrontToBack(acc, intervalLookup(0, sPrev, m.value, kPrev, k1));
         t = tNext;
         sPrev = m.value;
+        kPrev = k1;
         k += 1u;
         done = acc.a >= cutoff;
     }
@@ -84,13 +90,16 @@ void main() {
         MlsResult m = mlsGrid(eye + tExit * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
-        acc = composeFrontToBack(acc, segmentLookup(sPrev, m.value, (tExit - t) / unit));
+        vec2 k1 = shadeFactors(m.gradient, dir);
+        acc = composeFrontToBack(acc, segmentLookupShaded(sPrev, m.value, (tExit - t) / unit, kPrev, k1));
+        kPrev = k1;
         t = tExit;
         sPrev = m.value;
         done = true;
     }
     ray.color = acc;
     ray.position = vec4(t, sPrev, tExit, 0.0);
+    ray.shade = vec4(kPrev, 0.0, 0.0);
     ray.info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, k, evaluations, fallbacks);
     rays[index] = ray;
     if (!done) atomicAdd(counters.rays.x, 1u);

@@ -90,26 +90,81 @@ MlsResult mlsGrid(vec3 xWorld) {
     float d0 = a00;
     float l10 = a10 / d0, l20 = a20 / d0, l30 = a30 / d0;
     float d1 = a11 - l10 * l10 * d0;
-    if (!(d1 > tol * a11)) { r.fallback = true; return r; }
-    float l21 = (a21 - l20 * l10 * d0) / d1;
-    float l31 = (a31 - l30 * l10 * d0) / d1;
-    float d2 = a22 - l20 * l20 * d0 - l21 * l21 * d1;
-    if (!(d2 > tol * a22)) { r.fallback = true; return r; }
-    float l32 = (a32 - l30 * l20 * d0 - l31 * l21 * d1) / d2;
-    float d3 = a33 - l30 * l30 * d0 - l31 * l31 * d1 - l32 * l32 * d2;
-    if (!(d3 > tol * a33)) { r.fallback = true; return r; }
-
-    // L y = b, z = D^-1 y, L^T c = z.
-    float y0 = swf;
-    float y1 = swfd.x - l10 * y0;
-    float y2 = swfd.y - l20 * y0 - l21 * y1;
-    float y3 = swfd.z - l30 * y0 - l31 * y1 - l32 * y2;
-    float c3 = y3 / d3;
-    float c2 = y2 / d2 - l32 * c3;
-    float c1 = y1 / d1 - l21 * c2 - l31 * c3;
-    float c0 = y0 / d0 - l10 * c1 - l20 * c2 - l30 * c3;
-    r.value = c0;
-    r.gradient = vec3(c1, c2, c3) * params.gridInvSpacing.xyz;
+    float l21 = 0.0, l31 = 0.0, l32 = 0.0, d2 = 1.0, d3 = 1.0;
+    bool determined = d1 > tol * a11;
+    if (determined) {
+        l21 = (a21 - l20 * l10 * d0) / d1;
+        l31 = (a31 - l30 * l10 * d0) / d1;
+        d2 = a22 - l20 * l20 * d0 - l21 * l21 * d1;
+        determined = d2 > tol * a22;
+    }
+    if (determined) {
+        l32 = (a32 - l30 * l20 * d0 - l31 * l21 * d1) / d2;
+        d3 = a33 - l30 * l30 * d0 - l31 * l31 * d1 - l32 * l32 * d2;
+        determined = d3 > tol * a33;
+    }
+    // The fit c and, for Eq. 9, z = A^-1 e0; the constant basis where the linear one is undetermined.
+    vec4 c = vec4(mean, 0.0, 0.0, 0.0);
+    vec4 z = vec4(1.0 / sw, 0.0, 0.0, 0.0);
+    if (determined) {
+        // L y = b, z = D^-1 y, L^T c = z.
+        float y0 = swf;
+        float y1 = swfd.x - l10 * y0;
+        float y2 = swfd.y - l20 * y0 - l21 * y1;
+        float y3 = swfd.z - l30 * y0 - l31 * y1 - l32 * y2;
+        c.w = y3 / d3;
+        c.z = y2 / d2 - l32 * c.w;
+        c.y = y1 / d1 - l21 * c.z - l31 * c.w;
+        c.x = y0 / d0 - l10 * c.y - l20 * c.z - l30 * c.w;
+        r.value = c.x;
+        r.gradient = c.yzw;  // Eq. 10, grid units
+        if (kGradient == 1) {
+            float e1 = -l10;
+            float e2 = -l20 - l21 * e1;
+            float e3 = -l30 - l31 * e1 - l32 * e2;
+            z.w = e3 / d3;
+            z.z = e2 / d2 - l32 * z.w;
+            z.y = e1 / d1 - l21 * z.z - l31 * z.w;
+            z.x = 1.0 / d0 - l10 * z.y - l20 * z.z - l30 * z.w;
+        }
+    } else {
+        r.fallback = true;
+    }
+    if (kGradient == 1) {
+        // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i p_i,
+        // residuals r_i = f_i - p_i^T c, grad w_i = 8 (1 - q)^3 d_i / h^2: a second pass over
+        // the same rows.
+        vec3 correction = vec3(0.0);
+        for (int k = k0; k <= k1; ++k) {
+            float dz = float(k) - g.z;
+            float rz2 = h2 - dz * dz;
+            if (rz2 <= 0.0) continue;
+            float ry = sqrt(rz2);
+            int j0 = max(int(ceil(g.y - ry)), 0);
+            int j1 = min(int(floor(g.y + ry)), dims.y - 1);
+            for (int j = j0; j <= j1; ++j) {
+                float dy = float(j) - g.y;
+                float ry2 = rz2 - dy * dy;
+                if (ry2 <= 0.0) continue;
+                float rx = sqrt(ry2);
+                int i0 = max(int(ceil(g.x - rx)), 0);
+                int i1 = min(int(floor(g.x + rx)), dims.x - 1);
+                int row = (k * dims.y + j) * dims.x;
+                for (int i = i0; i <= i1; ++i) {
+                    vec3 d = vec3(float(i) - g.x, dy, dz);
+                    float q = dot(d, d) * invH2;
+                    if (q >= 1.0) continue;
+                    float om = 1.0 - q;
+                    float f = texelFetch(volumeSamples, row + i).r;
+                    float residual = f - (c.x + dot(c.yzw, d));
+                    float zp = z.x + dot(z.yzw, d);
+                    correction += (om * om * om * residual * zp) * d;
+                }
+            }
+        }
+        r.gradient += (8.0 * invH2) * correction;
+    }
+    r.gradient *= params.gridInvSpacing.xyz;  // to world units
     return r;
 }
 

@@ -58,4 +58,83 @@ vec4 segmentLookup(float sFront, float sBack, float r) {
     return acc;
 }
 
+// Weighted tables (lighting): two texels per entry, front (Cf.rgb, Af) and back (Cb.rgb, Ab).
+void tableLookupWeighted(int level, float sFront, float sBack, out vec4 front, out vec4 back) {
+    int n = int(params.tableInfo.x);
+    float scale = float(n - 1) / (params.tableRange.y - params.tableRange.x);
+    float xf = clamp((sFront - params.tableRange.x) * scale, 0.0, float(n - 1));
+    float xb = clamp((sBack - params.tableRange.x) * scale, 0.0, float(n - 1));
+    int iF = min(int(floor(xf)), n - 2);
+    int iB = min(int(floor(xb)), n - 2);
+    float fF = xf - float(iF);
+    float fB = xb - float(iB);
+    int base = 2 * ((level * n + iB) * n + iF);
+    int row = 2 * n;
+    front = mix(mix(texelFetch(preintTables, base), texelFetch(preintTables, base + 2), fF),
+                mix(texelFetch(preintTables, base + row), texelFetch(preintTables, base + row + 2), fF), fB);
+    back = mix(mix(texelFetch(preintTables, base + 1), texelFetch(preintTables, base + 3), fF),
+               mix(texelFetch(preintTables, base + row + 1), texelFetch(preintTables, base + row + 3), fF), fB);
+}
+
+// Shaded interval (Lum et al. 2004): k_dF Cf + k_dB Cb + k_sF Af + k_sB Ab, alpha = Af + Ab;
+// kFront, kBack = (k_d, k_s) at the ends.
+vec4 shadeInterval(vec4 front, vec4 back, vec2 kFront, vec2 kBack) {
+    return vec4(kFront.x * front.rgb + kBack.x * back.rgb + vec3(kFront.y * front.a + kBack.y * back.a),
+                front.a + back.a);
+}
+
+// Shading factors of an interval from its ends: interpolated, or the back end's for both
+// (one normal per interval) when lighting is not preintegrated.
+vec2 frontShading(vec2 kFront, vec2 kBack) {
+    return params.lightInfo.z != 0u ? kFront : kBack;
+}
+
+// One table-length interval, shaded when lighting is on.
+vec4 intervalLookup(int level, float sFront, float sBack, vec2 kFront, vec2 kBack) {
+    if (kLighting == 0) return tableLookup(level, sFront, sBack);
+    vec4 front, back;
+    tableLookupWeighted(level, sFront, sBack, front, back);
+    return shadeInterval(front, back, frontShading(kFront, kBack), kBack);
+}
+
+// segmentLookup with shading: the same decomposition, each piece from fraction a to b shaded with
+// the factors interpolated at a and b; the remainder's correction scales all four integrals.
+vec4 segmentLookupShaded(float sFront, float sBack, float r, vec2 kFront, vec2 kBack) {
+    if (kLighting == 0) return segmentLookup(sFront, sBack, r);
+    kFront = frontShading(kFront, kBack);
+    float l0 = params.tableRange.z;
+    int levels = int(params.tableInfo.y);
+    if (r <= 0.0) return vec4(0.0);
+    vec4 front, back;
+    if (r >= l0 * (1.0 - 1e-4)) {
+        tableLookupWeighted(0, sFront, sBack, front, back);
+        return shadeInterval(front, back, kFront, kBack);
+    }
+    vec4 acc = vec4(0.0);
+    float pos = 0.0;
+    float lj = l0;
+    for (int j = 1; j < levels; ++j) {
+        lj *= 0.5;
+        if (r - pos >= lj) {
+            float a = pos / r;
+            float b = (pos + lj) / r;
+            tableLookupWeighted(j, mix(sFront, sBack, a), mix(sFront, sBack, b), front, back);
+            acc = composeFrontToBack(acc, shadeInterval(front, back, mix(kFront, kBack, a), mix(kFront, kBack, b)));
+            pos += lj;
+        }
+    }
+    float rem = r - pos;
+    if (rem > 0.0) {
+        float lLast = l0 * exp2(-float(levels - 1));
+        float a = pos / r;
+        tableLookupWeighted(levels - 1, mix(sFront, sBack, a), sBack, front, back);
+        float alpha = front.a + back.a;
+        float k = rem / lLast;
+        float corrected = 1.0 - pow(max(1.0 - alpha, 0.0), k);
+        float scale = alpha > 1e-12 ? corrected / alpha : k;
+        acc = composeFrontToBack(acc, shadeInterval(front * scale, back * scale, mix(kFront, kBack, a), kBack));
+    }
+    return acc;
+}
+
 #endif

@@ -18,6 +18,11 @@
 #define VMLS_SC_WORKGROUP_X 0  // local_size_x
 #define VMLS_SC_WORKGROUP_Y 1  // local_size_y
 #define VMLS_SC_BASIS 2        // 0 constant, 1 linear (Sec. 3.1.1)
+#define VMLS_SC_GRADIENT 3     // 0 approximate (Eq. 10), 1 analytic (Eq. 9)
+#define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
+
+// Directional lights besides the headlight.
+#define VMLS_MAX_LIGHTS 4
 
 // Ray states.
 #define VMLS_RAY_LIVE 1u
@@ -49,8 +54,13 @@ struct RenderParams {
                           // per pass, w unused
     uvec4 image;          // x = width, y = height, z = probe point count, w unused
     vec4 adaptive;        // x = l_min (units), y = epsilon (Eq. 17), z = 1 to test extrema (Eq. 18)
+    vec4 material;        // x = ambient, y = diffuse, z = specular, w = shininess
+    uvec4 lightInfo;      // x = 1 for the headlight, y = number of lights, z = 1 to interpolate
+                          // shading along intervals (preintegrated), 0 for one normal per interval
+    vec4 lights[VMLS_MAX_LIGHTS];  // xyz unit vector towards the light, w = intensity
+    vec4 shadingMisc;     // x = |grad f| (per world unit) below which the normal is undefined
 };
-VMLS_ASSERT_SIZE(RenderParams, 208);
+VMLS_ASSERT_SIZE(RenderParams, 320);
 
 /// State of one ray between passes (Sec. 5: a pass advances every live ray by a bounded amount).
 struct RayState {
@@ -59,8 +69,9 @@ struct RayState {
                     // z = t where the ray leaves the box, w unused
     uvec4 info;     // x = VMLS_RAY_* state, y = index k of the next sample at k*step, z = MLS
                     // evaluations, w = fallbacks to the constant basis
+    vec4 shade;     // xy = shading factors (k_d, k_s) at the last evaluated point, zw unused
 };
-VMLS_ASSERT_SIZE(RayState, 48);
+VMLS_ASSERT_SIZE(RayState, 64);
 
 /// State of one ray of the adaptive scheme between passes: the position inside the current piece
 /// (an l_max interval or a table-length part of the clipped last one) and the stack of pending
@@ -71,15 +82,19 @@ struct AdaptiveRayState {
                    // clipped last interval, w = its length r (units; 0 until it begins)
     vec4 start;    // x = scalar at the current interval's start, y = its derivative along the ray
                    // (per unit), z, w = the same at the start of the clipped interval
-    vec4 clipEnd;  // x = scalar at the exit, y = its derivative (evaluated when clipping begins)
+    vec4 clipEnd;  // x = scalar at the exit, y = its derivative (evaluated when clipping begins),
+                   // zw = shading factors (k_d, k_s) there
+    vec4 shade;    // xy = shading factors at the current interval's start, zw = at the start of
+                   // the clipped interval
     uvec4 info;    // x = VMLS_RAY_* state, y = start offset in the piece in units of l_J, z = MLS
                    // evaluations, w = fallbacks
     uvec4 depth;   // x = stack size, y = table level of the piece (J + 1: the tail below l_J),
                    // z = 1 if the piece ends at the exit, w = 1 if its end is interpolated
     vec4 stack[VMLS_MAX_LEVELS];  // pending ends: x = scalar, y = derivative, z = level of the
                                   // interval ending there, w unused
+    vec4 stackShade[VMLS_MAX_LEVELS];  // xy = shading factors (k_d, k_s) of those ends
 };
-VMLS_ASSERT_SIZE(AdaptiveRayState, 304);
+VMLS_ASSERT_SIZE(AdaptiveRayState, 528);
 
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {

@@ -128,18 +128,22 @@ Prepared prepare(const Args& args) {
     p.range = transferRange(p.scene.volume, p.grid);
     p.mls.basis = p.scene.reconstruction.basis;
     p.mls.support = p.scene.reconstruction.support;
+    p.mls.gradient = p.scene.reconstruction.gradient;
     p.settings = integratorSettings(p.scene.integration);
+    p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.grid.unit());
     return p;
 }
 
 PreintTables buildTables(const Prepared& p, double& ms) {
-    TransferFunction tf(p.scene.transfer.points, p.range);
+    TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
+                        p.range);
     std::vector<double> lengths = tableLengths(p.settings);
     double start = nowMs();
     Progress progress("preintegration tables", 1.0);
     PreintTables tables =
         buildPreintTables(tf, p.scene.integration.tableSize, lengths, lengths.back() / 4.0,
-                          [&](double done, double total) { progress.update(done / total); });
+                          [&](double done, double total) { progress.update(done / total); },
+                          p.settings.lighting.enabled);
     progress.finish();
     ms = nowMs() - start;
     return tables;
@@ -186,12 +190,23 @@ int cmdInfo(const Args& args) {
               << "length unit:  " << g.unit() << " world units (smallest spacing)\n"
               << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
               << "mls:          " << (p.mls.basis == Basis::Linear ? "linear" : "constant")
-              << " basis, support " << p.mls.support << " spacings, neighbours by index window\n"
+              << " basis, support " << p.mls.support << " spacings, "
+              << (p.mls.gradient == Gradient::Analytic ? "analytic" : "approximate")
+              << " gradient, neighbours by index window\n"
+              << "lighting:     "
+              << (p.settings.lighting.enabled
+                      ? cat("Blinn-Phong, ambient ", p.settings.lighting.ambient, ", diffuse ",
+                            p.settings.lighting.diffuse, ", specular ", p.settings.lighting.specular,
+                            ", shininess ", p.settings.lighting.shininess,
+                            p.settings.lighting.headlight ? ", headlight" : "", ", ",
+                            p.settings.lighting.lights.size(), " directional lights")
+                      : std::string("off"))
+              << "\n"
               << "integration:  " << describeIntegration(p) << "\n"
               << "camera:       eye (" << p.scene.camera.eye->x << ", " << p.scene.camera.eye->y
               << ", " << p.scene.camera.eye->z << "), " << p.scene.camera.width << " x "
               << p.scene.camera.height << "\n"
-              << "pass budget:  " << loopTripsPerEvaluation(p.mls.support)
+              << "pass budget:  " << loopTripsPerEvaluation(p.mls)
               << " loop trips per evaluation\n";
     return 0;
 }
@@ -254,6 +269,8 @@ int cmdRender(const Args& args) {
     j.set("scene", p.scene.file.string());
     j.set("renderer", std::string(args.reference ? "cpu-reference" : "gpu"));
     j.set("scheme", std::string(toString(p.settings.scheme)));
+    j.set("gradient", std::string(p.mls.gradient == Gradient::Analytic ? "analytic" : "approximate"));
+    j.set("lighting", p.settings.lighting.enabled);
     if (p.settings.scheme == Scheme::Adaptive) {
         j.set("l_min", p.settings.adaptive.lMin);
         j.set("l_max", p.settings.adaptive.lMax);

@@ -63,15 +63,15 @@ public:
         for (auto&& [key, node] : root) {
             const std::string_view name = key.str();
             const bool known = name == "camera" || name == "volume" || name == "reconstruction" ||
-                               name == "transfer" || name == "integration";
+                               name == "transfer" || name == "integration" || name == "lighting";
             if (!known) {
                 if (node.is_table())
                     failAt(key.source(), "unknown table [", name,
                            "] (known tables: [camera], [volume], [reconstruction], [transfer], "
-                           "[integration])");
+                           "[integration], [lighting])");
                 failAt(key.source(), "unknown key '", name,
                        "' at top level (every key belongs to one of the tables [camera], "
-                       "[volume], [reconstruction], [transfer], [integration])");
+                       "[volume], [reconstruction], [transfer], [integration], [lighting])");
             }
             const toml::table* table = node.as_table();
             if (!table)
@@ -81,6 +81,7 @@ public:
             if (name == "reconstruction") parseReconstruction(*table, scene.reconstruction);
             if (name == "transfer") parseTransfer(*table, scene.transfer);
             if (name == "integration") parseIntegration(*table, scene.integration);
+            if (name == "lighting") parseLighting(*table, scene.lighting);
         }
         return scene;
     }
@@ -107,9 +108,10 @@ private:
         const std::string value = text.substr(eq + 1);
         const std::string source = "--set " + text;
         if (table != "camera" && table != "volume" && table != "reconstruction" &&
-            table != "transfer" && table != "integration")
+            table != "transfer" && table != "integration" && table != "lighting")
             fail(source, ": unknown table [", table,
-                 "] (known tables: camera, volume, reconstruction, transfer, integration)");
+                 "] (known tables: camera, volume, reconstruction, transfer, integration, "
+                 "lighting)");
         toml::table mini;
         try {
             mini = toml::parse(cat("[", table, "]\n", key, " = ", value, "\n"), source);
@@ -165,6 +167,19 @@ private:
         const int64_t v = integer(node, what);
         if (v < lo || v > hi) failAt(node, what, " = ", v, " must be in [", lo, ", ", hi, "]");
         return v;
+    }
+
+    /// A number >= 0.
+    double nonNegative(const toml::node& node, const std::string& what) const {
+        const double v = number(node, what);
+        if (v < 0.0) failAt(node, what, " = ", v, " must be >= 0");
+        return v;
+    }
+
+    bool boolean(const toml::node& node, const std::string& what) const {
+        const auto* b = node.as_boolean();
+        if (!b) failAt(node, what, " must be true or false, got ", typeName(node));
+        return b->get();
     }
 
     std::string string(const toml::node& node, const std::string& what) const {
@@ -336,16 +351,80 @@ private:
                     failAt(node, what, " = ", rec.support,
                            " must be >= 1 (grid spacings): below one spacing a point may see "
                            "too few samples and the linear basis is undetermined");
+            } else if (name == "gradient") {
+                rec.gradient = Gradient(choice(node, what, {"approximate", "analytic"}));
             } else {
-                unknownKey(key, "reconstruction", "method, basis, support");
+                unknownKey(key, "reconstruction", "method, basis, support, gradient");
             }
         }
+    }
+
+    /// The tables of an array of tables [[table.key]] (or an array of inline tables).
+    std::vector<const toml::table*> tables(const toml::node& node, std::string_view table,
+                                           std::string_view key) const {
+        const std::string what = cat("[", table, "] ", key);
+        const auto* a = node.as_array();
+        if (!a)
+            failAt(node, what, " must be an array of tables (write each as [[", table, ".", key,
+                   "]]), got ", typeName(node));
+        std::vector<const toml::table*> result;
+        for (size_t i = 0; i < a->size(); ++i) {
+            const toml::table* t = (*a)[i].as_table();
+            if (!t)
+                failAt((*a)[i], what, "[", i, "] must be a table (write each as [[", table, ".",
+                       key, "]]), got ", typeName((*a)[i]));
+            result.push_back(t);
+        }
+        return result;
+    }
+
+    /// Three numbers, each >= 0.
+    dvec3 color(const toml::node& node, const std::string& what) const {
+        const toml::array& a = arrayOf(node, what, 3, "numbers [r, g, b]");
+        dvec3 c(0.0);
+        for (size_t i = 0; i < 3; ++i) c[int(i)] = nonNegative(a[i], cat(what, "[", i, "]"));
+        return c;
+    }
+
+    /// One [[transfer.iso]]; `value` is required, the rest have IsoPeak's defaults.
+    IsoPeak parseIso(const toml::table& table) const {
+        IsoPeak iso;
+        bool haveValue = false;
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[[transfer.iso]] ", name);
+            if (name == "value") {
+                iso.value = number(node, what);
+                haveValue = true;
+            } else if (name == "color") {
+                iso.color = color(node, what);
+            } else if (name == "tau") {
+                iso.tau = nonNegative(node, what);
+            } else if (name == "width") {
+                iso.width = number(node, what);
+                if (!(iso.width > 0.0))
+                    failAt(node, what, " = ", iso.width,
+                           " must be > 0 (half-width in scalar units; leave it out for 1% of the "
+                           "transfer range)");
+            } else {
+                unknownKey(key, "[transfer.iso]", "value, color, tau, width");
+            }
+        }
+        if (!haveValue)
+            failAt(table, "[[transfer.iso]] needs value = ... (the isovalue, in scalar units)");
+        return iso;
     }
 
     void parseTransfer(const toml::table& table, TransferDesc& transfer) const {
         for (auto&& [key, node] : table) {
             const std::string_view name = key.str();
-            if (name != "points") unknownKey(key, "transfer", "points");
+            if (name == "iso") {
+                transfer.isos.clear();
+                for (const toml::table* t : tables(node, "transfer", "iso"))
+                    transfer.isos.push_back(parseIso(*t));
+                continue;
+            }
+            if (name != "points") unknownKey(key, "transfer", "points, iso");
             const std::string what = "[transfer] points";
             const auto* points = node.as_array();
             if (!points)
@@ -399,9 +478,7 @@ private:
             } else if (name == "truth_step") {
                 positive(integration.truthStep, " (units of the smallest grid spacing)");
             } else if (name == "extrema") {
-                const auto* b = node.as_boolean();
-                if (!b) failAt(node, what, " must be true or false, got ", typeName(node));
-                integration.extrema = b->get();
+                integration.extrema = boolean(node, what);
             } else if (name == "step") {
                 integration.step = number(node, what);
                 if (!(integration.step > 0.0))
@@ -428,6 +505,56 @@ private:
             failAt(*at, "[integration] l_max / l_min = ", integration.lMax / integration.lMin,
                    " exceeds ", kMaxAdaptiveRatio,
                    " (2^12): the subdivision would need more than 13 levels");
+    }
+
+    /// One [[lighting.lights]].
+    DirectionalLight parseLight(const toml::table& table) const {
+        DirectionalLight light;
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[[lighting.lights]] ", name);
+            if (name == "direction") {
+                light.direction = vector3(node, what);
+                if (light.direction == dvec3(0.0))
+                    failAt(node, what, " = ", formatVec(light.direction),
+                           " must not be zero (the direction the light travels)");
+            } else if (name == "intensity") {
+                light.intensity = nonNegative(node, what);
+            } else {
+                unknownKey(key, "[lighting.lights]", "direction, intensity");
+            }
+        }
+        return light;
+    }
+
+    void parseLighting(const toml::table& table, LightingDesc& lighting) const {
+        for (auto&& [key, node] : table) {
+            const std::string_view name = key.str();
+            const std::string what = cat("[lighting] ", name);
+            if (name == "enabled") {
+                lighting.enabled = boolean(node, what);
+            } else if (name == "ambient") {
+                lighting.ambient = nonNegative(node, what);
+            } else if (name == "diffuse") {
+                lighting.diffuse = nonNegative(node, what);
+            } else if (name == "specular") {
+                lighting.specular = nonNegative(node, what);
+            } else if (name == "shininess") {
+                lighting.shininess = number(node, what);
+                if (!(lighting.shininess > 0.0))
+                    failAt(node, what, " = ", lighting.shininess,
+                           " must be > 0 (the Blinn-Phong exponent)");
+            } else if (name == "headlight") {
+                lighting.headlight = boolean(node, what);
+            } else if (name == "lights") {
+                lighting.lights.clear();
+                for (const toml::table* t : tables(node, "lighting", "lights"))
+                    lighting.lights.push_back(parseLight(*t));
+            } else {
+                unknownKey(key, "lighting",
+                           "enabled, ambient, diffuse, specular, shininess, headlight, lights");
+            }
+        }
     }
 
     std::filesystem::path m_file;
@@ -484,6 +611,10 @@ std::string_view toString(DType dtype) {
 
 std::string_view toString(Basis basis) {
     return basis == Basis::Constant ? "constant" : "linear";
+}
+
+std::string_view toString(Gradient gradient) {
+    return gradient == Gradient::Analytic ? "analytic" : "approximate";
 }
 
 std::string_view toString(Scheme scheme) {

@@ -29,13 +29,18 @@ struct End {
     double s;        // scalar
     double d;        // directional derivative along the ray, per unit
     uint32_t level;  // table level of the interval that ends here; J + 1 marks the tail
+    dvec2 k{1.0, 0.0};  // shading factors (k_d, k_s) there
 };
+
+End lerpEnd(const End& a, const End& b, double u) {
+    return {a.s + (b.s - a.s) * u, a.d + (b.d - a.d) * u, 0, a.k + (b.k - a.k) * u};
+}
 
 }  // namespace
 
 RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
-                            const dvec3& eye, const dvec3& dir) {
+                            const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
     RayResult out;
     double tEnter, tExit;
     if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
@@ -49,7 +54,13 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
         MlsSample m = mlsGrid(grid, mls, eye + t * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
-        return End{m.value, glm::dot(m.gradient, dir) * unit, 0};
+        return End{m.value, glm::dot(m.gradient, dir) * unit, 0,
+                   shadeFactors(lighting, m.gradient, dir)};
+    };
+    // Colour and opacity of a table-length interval of level j from a to b.
+    auto interval = [&](uint32_t j, const End& from, const End& to) {
+        if (!lighting.enabled) return tables.lookup(j, from.s, to.s);
+        return shade(tables.lookupWeighted(j, from.s, to.s), intervalShading(lighting, from.k, to.k));
     };
 
     End a = evaluate(tEnter);  // start of the current interval
@@ -74,7 +85,8 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                 piece = 0;
                 virtualEnd = false;
                 End b = evaluate(toExit ? tExit : tTop + lMax * unit);
-                stack[n++] = {b.s, b.d, 0};
+                b.level = 0;
+                stack[n++] = b;
             } else {
                 if (!clipped) {
                     clipped = true;
@@ -93,12 +105,11 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                 toExit = piece == tail || tables.lengths[piece] >= remaining * (1.0 - 1e-4);
                 virtualEnd = !toExit;
                 End b = clipEnd;
-                if (!toExit) {
-                    double u = (tTop + tables.lengths[piece] * unit - tClip) / (rClip * unit);
-                    b.s = clipStart.s + (clipEnd.s - clipStart.s) * u;
-                    b.d = clipStart.d + (clipEnd.d - clipStart.d) * u;
-                }
-                stack[n++] = {b.s, b.d, piece};
+                if (!toExit)
+                    b = lerpEnd(clipStart, clipEnd,
+                                (tTop + tables.lengths[piece] * unit - tClip) / (rClip * unit));
+                b.level = piece;
+                stack[n++] = b;
             }
         }
         End& top = stack[n - 1];
@@ -106,16 +117,17 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
         dvec4 c;
         if (j == tail) {
             // Below the shortest table length: opacity correction of the level-J entry.
-            dvec4 p = tables.lookup(finest, a.s, top.s);
+            dvec4 p = interval(finest, a, top);
             double k = (tExit - tTop) / unit / lFinest;
             double alpha = 1.0 - std::pow(1.0 - p.w, k);
             c = dvec4(p.w > 1e-12 ? dvec3(p) * (alpha / p.w) : dvec3(p) * k, alpha);
         } else {
             const double len = tables.lengths[j];
-            c = tables.lookup(j, a.s, top.s);
+            c = interval(j, a, top);
             if (j < finest) {
-                double sMid = 0.5 * (a.s + top.s) + 0.125 * (a.d - top.d) * len;
-                dvec4 c2 = compose(tables.lookup(j + 1, a.s, sMid), tables.lookup(j + 1, sMid, top.s));
+                End mid = lerpEnd(a, top, 0.5);  // shading factors: the mean of the ends'
+                mid.s = 0.5 * (a.s + top.s) + 0.125 * (a.d - top.d) * len;
+                dvec4 c2 = compose(interval(j + 1, a, mid), interval(j + 1, mid, top));
                 double diff = glm::length(dvec3(c) - dvec3(c2));
                 double norm = glm::length(dvec3(c));
                 bool split = diff > 0.0 && (1.0 - acc.w) * diff >= settings.epsilon * norm;
@@ -123,8 +135,8 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                 if (split && n == 1 && virtualEnd) {
                     // Make the interpolated end of this piece real before splitting it.
                     End b = evaluate(tTop + tables.lengths[piece] * unit);
-                    top.s = b.s;
-                    top.d = b.d;
+                    b.level = top.level;
+                    top = b;
                     virtualEnd = false;
                     continue;
                 }
@@ -132,7 +144,8 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                     uint64_t half = uint64_t(1) << (finest - j - 1);
                     End m = evaluate(tTop + double(offset + half) * lFinest * unit);
                     top.level = j + 1;
-                    stack[n++] = {m.s, m.d, j + 1};
+                    m.level = j + 1;
+                    stack[n++] = m;
                     continue;
                 }
                 c = c2;

@@ -20,6 +20,6 @@ struct AdaptiveSettings {
 /// Eq. 18 asks for it, down to l_min. tables.lengths must be adaptiveLengths(lMax, lMin).
 RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
-                            const dvec3& eye, const dvec3& dir);
+                            const Lighting& lighting, const dvec3& eye, const dvec3& dir);
 
 }  // namespace vmls

@@ -26,8 +26,8 @@ RayResult integrateRay(const RegularGrid& grid, const MlsGridParams& mls,
                        const PreintTables& tables, const IntegratorSettings& settings,
                        const dvec3& eye, const dvec3& dir) {
     if (settings.scheme == Scheme::Adaptive)
-        return integrateAdaptive(grid, mls, tables, settings.adaptive, eye, dir);
-    return integrateStandard(grid, mls, tables, settings.standard, eye, dir);
+        return integrateAdaptive(grid, mls, tables, settings.adaptive, settings.lighting, eye, dir);
+    return integrateStandard(grid, mls, tables, settings.standard, settings.lighting, eye, dir);
 }
 
 }  // namespace vmls

@@ -15,9 +15,10 @@ struct IntegratorSettings {
     Scheme scheme = Scheme::Standard;
     StandardSettings standard;  // standard and truth (step = truth step)
     AdaptiveSettings adaptive;
+    Lighting lighting;          // shading of both schemes (disabled: the unshaded integral)
 };
 
-/// Settings from a scene's [integration] table.
+/// Settings from a scene's [integration] table (lighting stays disabled; see makeLighting).
 IntegratorSettings integratorSettings(const IntegrationDesc& desc);
 
 /// The preintegration lengths the scheme can use (and nothing more).

@@ -63,13 +63,13 @@ MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dv
     // LDL^T without square roots (Eq. 20); a pivot below the threshold means rank deficiency.
     double l[4][4] = {};
     double dg[4] = {};
-    for (int jc = 0; jc < 4; ++jc) {
+    bool determined = true;
+    for (int jc = 0; jc < 4 && determined; ++jc) {
         double v = a[jc][jc];
         for (int p = 0; p < jc; ++p) v -= l[jc][p] * l[jc][p] * dg[p];
         if (jc > 0 && !(v > mlsPivotThreshold() * a[jc][jc])) {
-            out.fallback = true;
-            out.gradient = dvec3(0.0);
-            return out;
+            determined = false;
+            break;
         }
         dg[jc] = v;
         l[jc][jc] = 1.0;
@@ -79,18 +79,49 @@ MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dv
             l[r][jc] = s / v;
         }
     }
-    double y[4];
-    for (int r = 0; r < 4; ++r) {
-        y[r] = rhs[r];
-        for (int p = 0; p < r; ++p) y[r] -= l[r][p] * y[p];
+    // Solves A x = b with the factors.
+    auto solve = [&](const double b[4], double x[4]) {
+        double y[4];
+        for (int r = 0; r < 4; ++r) {
+            y[r] = b[r];
+            for (int p = 0; p < r; ++p) y[r] -= l[r][p] * y[p];
+        }
+        for (int r = 3; r >= 0; --r) {
+            x[r] = y[r] / dg[r];
+            for (int p = r + 1; p < 4; ++p) x[r] -= l[p][r] * x[p];
+        }
+    };
+    // The fit c (the constant basis when the linear one is undetermined) and z = A^-1 e0.
+    double c[4] = {mean, 0.0, 0.0, 0.0};
+    double z[4] = {1.0 / sw, 0.0, 0.0, 0.0};
+    if (determined) {
+        solve(rhs, c);
+        const double e0[4] = {1.0, 0.0, 0.0, 0.0};
+        solve(e0, z);
+        out.value = c[0];
+        out.gradient = dvec3(c[1], c[2], c[3]);  // Eq. 10, grid units
+    } else {
+        out.fallback = true;
     }
-    double c[4];
-    for (int r = 3; r >= 0; --r) {
-        c[r] = y[r] / dg[r];
-        for (int p = r + 1; p < 4; ++p) c[r] -= l[p][r] * c[p];
+    if (params.gradient == Gradient::Analytic) {
+        // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i p_i,
+        // with residuals r_i = f_i - p_i^T c and grad w_i = 8 (1 - q)^3 d_i / h^2.
+        dvec3 correction(0.0);
+        for (int k = lo.z; k <= hi.z; ++k)
+            for (int j = lo.y; j <= hi.y; ++j)
+                for (int i = lo.x; i <= hi.x; ++i) {
+                    dvec3 d = dvec3(i, j, k) - g;
+                    double q = glm::dot(d, d) * invH2;
+                    if (q >= 1.0) continue;
+                    double om = 1.0 - q;
+                    double f = grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))];
+                    double residual = f - (c[0] + c[1] * d.x + c[2] * d.y + c[3] * d.z);
+                    double zp = z[0] + z[1] * d.x + z[2] * d.y + z[3] * d.z;
+                    correction += (8.0 * invH2 * om * om * om * residual * zp) * d;
+                }
+        out.gradient += correction;
     }
-    out.value = c[0];
-    out.gradient = dvec3(c[1], c[2], c[3]) / grid.spacing;  // Eq. 10, to world units
+    out.gradient /= grid.spacing;  // to world units
     return out;
 }
 

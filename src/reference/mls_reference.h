@@ -10,8 +10,9 @@ namespace vmls {
 /// Result of one MLS evaluation.
 struct MlsSample {
     double value = 0.0;
-    dvec3 gradient{0.0};  // world units: approximate gradient (Eq. 10) for the linear basis,
-                          // analytic Shepard gradient for the constant basis
+    dvec3 gradient{0.0};  // world units: for the linear basis the approximate gradient of the
+                          // local fit (Eq. 10) or the analytic gradient of f (Eq. 9); for the
+                          // constant basis always the analytic (Shepard) gradient
     bool fallback = false;  // the linear basis was undetermined; constant basis used instead
 };
 
@@ -19,6 +20,7 @@ struct MlsSample {
 struct MlsGridParams {
     Basis basis = Basis::Linear;
     double support = 2.4;  // radius in grid spacings, per axis
+    Gradient gradient = Gradient::Approximate;
 };
 
 /// f(x) and its gradient at world position x: neighbours within the support (index window),

@@ -7,7 +7,7 @@ namespace vmls {
 
 RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const StandardSettings& settings,
-                            const dvec3& eye, const dvec3& dir) {
+                            const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
     RayResult out;
     double tEnter, tExit;
     if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
@@ -19,6 +19,7 @@ RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
     out.fallbacks = m.fallback ? 1 : 0;
     double t = tEnter;
     double sPrev = m.value;
+    dvec2 kPrev = shadeFactors(lighting, m.gradient, dir);
     uint64_t k = uint64_t(std::floor(tEnter / stepWorld)) + 1;
     if (double(k) * stepWorld <= tEnter) ++k;
     dvec4 acc(0.0);
@@ -27,9 +28,15 @@ RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
         m = mlsGrid(grid, mls, eye + tNext * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
-        acc = compose(acc, tables.lookupLength(sPrev, m.value, (tNext - t) / unit));
+        const double r = (tNext - t) / unit;
+        dvec2 shading = shadeFactors(lighting, m.gradient, dir);
+        acc = compose(acc, lighting.enabled
+                               ? tables.lookupLengthShaded(sPrev, m.value, r,
+                                                           intervalShading(lighting, kPrev, shading))
+                               : tables.lookupLength(sPrev, m.value, r));
         t = tNext;
         sPrev = m.value;
+        kPrev = shading;
         ++k;
         if (acc.w >= settings.opacityCutoff || t >= tExit) break;
     }

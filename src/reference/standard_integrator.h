@@ -5,6 +5,7 @@
 
 #include "core/math.h"
 #include "preint/preint_table.h"
+#include "reference/lighting.h"
 #include "reference/mls_reference.h"
 
 namespace vmls {
@@ -14,6 +15,13 @@ struct StandardSettings {
     double step = 0.5;            // units
     double opacityCutoff = 0.99;  // early termination
 };
+
+/// Shading factors of an interval from those at its ends: interpolated along it (preintegrated
+/// lighting), or the back end's for both without preintegration (one normal per interval).
+inline ShadeEnds intervalShading(const Lighting& lighting, dvec2 front, dvec2 back) {
+    if (!lighting.preintegrated) front = back;
+    return {front.x, back.x, front.y, back.y};
+}
 
 /// What one ray accumulated.
 struct RayResult {
@@ -25,8 +33,9 @@ struct RayResult {
 /// Integrates one ray through the grid's box: samples at k*step (units) from the eye, clipped first
 /// and last intervals through PreintTables::lookupLength, front-to-back compositing (Eq. 14, 15).
 /// tables.lengths must be standardLengths(settings.step). `dir` is normalized.
+/// With lighting enabled the tables must be weighted (front/back parts, Lum et al.).
 RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
                             const PreintTables& tables, const StandardSettings& settings,
-                            const dvec3& eye, const dvec3& dir);
+                            const Lighting& lighting, const dvec3& eye, const dvec3& dir);
 
 }  // namespace vmls

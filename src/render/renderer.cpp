@@ -47,9 +47,11 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
     m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
 }
 
-uint32_t loopTripsPerEvaluation(double support) {
-    uint32_t w = uint32_t(std::floor(2.0 * support)) + 1;  // window width per axis
-    return w + w * w + w * w * w + 4;
+uint32_t loopTripsPerEvaluation(const MlsGridParams& mls) {
+    uint32_t w = uint32_t(std::floor(2.0 * mls.support)) + 1;  // window width per axis
+    uint32_t window = w + w * w + w * w * w;
+    // The analytic gradient (Eq. 9) walks the window a second time.
+    return (mls.gradient == Gradient::Analytic ? 2 : 1) * window + 4;
 }
 
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridParams& mls,
@@ -77,6 +79,15 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridPara
         p.adaptive = vec4(float(settings.adaptive.lMin), float(settings.adaptive.epsilon),
                           settings.adaptive.extrema ? 1.0f : 0.0f, 0.0f);
     }
+    const Lighting& l = settings.lighting;
+    if (l.lights.size() > VMLS_MAX_LIGHTS)
+        fail("[[lighting.lights]]: ", l.lights.size(), " lights, at most ", VMLS_MAX_LIGHTS,
+             " directional lights besides the headlight are supported");
+    p.material = vec4(float(l.ambient), float(l.diffuse), float(l.specular), float(l.shininess));
+    p.lightInfo = glm::uvec4(l.headlight ? 1u : 0u, uint32_t(l.lights.size()),
+                             l.preintegrated ? 1u : 0u, 0u);
+    for (size_t i = 0; i < l.lights.size(); ++i) p.lights[i] = vec4(l.lights[i]);
+    p.shadingMisc = vec4(float(l.gradientFloor), 0.0f, 0.0f, 0.0f);
     p.image = glm::uvec4(camera.width, camera.height, 0u, 0u);
     return p;
 }
@@ -94,6 +105,8 @@ Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGrid
     if (tables.lengths.size() != expected.size() ||
         std::abs(tables.lengths[0] - expected[0]) > 1e-12 * expected[0])
         fail("internal: the preintegration tables do not have the lengths the scheme uses");
+    if (tables.weighted != settings.lighting.enabled)
+        fail("internal: lighting needs weighted preintegration tables, unlit rendering plain ones");
     if (tables.texels.size() > ctx.limits().maxTexelBufferElements)
         fail("the preintegration tables need ", tables.texels.size(),
              " texels, more than the device's ", ctx.limits().maxTexelBufferElements);
@@ -110,10 +123,10 @@ Rendering Renderer::render(const CameraBasis& camera) {
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
     // plus a clipped-length lookup. Adaptive: loop iterations, each one evaluation after judging
     // at most 2 VMLS_MAX_LEVELS + 2 intervals (each with a piece search of up to J trips).
-    uint32_t perEval = loopTripsPerEvaluation(m_mls.support);
+    uint32_t perEval = loopTripsPerEvaluation(m_mls);
     uint32_t lookups = adaptive ? (2u * VMLS_MAX_LEVELS + 2u) * (VMLS_MAX_LEVELS + 2u)
                                 : uint32_t(kClipLevels);
-    uint32_t perIteration = perEval + lookups + 4u;
+    uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u;
     // At least 3: the first pass of the standard scheme makes two evaluations before its loop.
     uint32_t budget = std::max(3u, m_tripBudget / perIteration - 1u);
     params.tableInfo.z = budget;
@@ -142,7 +155,9 @@ Rendering Renderer::render(const CameraBasis& camera) {
                          raycastBindings(),
                          {{VMLS_SC_WORKGROUP_X, kWorkgroup},
                           {VMLS_SC_WORKGROUP_Y, kWorkgroup},
-                          {VMLS_SC_BASIS, uint32_t(m_mls.basis)}},
+                          {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
+                          {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
+                          {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u}},
                          sizeof(shared::BandPush));
     kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
@@ -247,7 +262,8 @@ std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGr
                           {VMLS_BINDING_PROBE_OUT, T::eStorageBuffer}},
                          {{VMLS_SC_WORKGROUP_X, kGroup},
                           {VMLS_SC_WORKGROUP_Y, 1u},
-                          {VMLS_SC_BASIS, uint32_t(mls.basis)}});
+                          {VMLS_SC_BASIS, uint32_t(mls.basis)},
+                          {VMLS_SC_GRADIENT, uint32_t(mls.gradient)}});
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());

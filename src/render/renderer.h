@@ -35,7 +35,7 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridPara
                                       const CameraBasis& camera);
 
 /// Loop trips one MLS evaluation may take (index window rows and candidates), for the pass budget.
-uint32_t loopTripsPerEvaluation(double support);
+uint32_t loopTripsPerEvaluation(const MlsGridParams& mls);
 
 class Renderer {
 public:

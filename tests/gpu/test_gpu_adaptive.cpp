@@ -163,7 +163,7 @@ TEST_F(GpuAdaptive, DeepSubdivisionAcrossPassesAndTilesMatchesReference) {
     Rendering cpu = renderReference(d.grid, d.mls, tables, s, d.camera);
     std::printf("deep subdivision: %u evaluations max per ray, %u passes over %u tiles, RMSE %.3g\n",
                 gpu.stats.evaluationsMaxPerRay, gpu.stats.passes, gpu.stats.tiles, rmseRgb(gpu.image, cpu.image));
-    EXPECT_GT(uint64_t(gpu.stats.evaluationsMaxPerRay) * loopTripsPerEvaluation(d.mls.support), 10u * 65535u);
+    EXPECT_GT(uint64_t(gpu.stats.evaluationsMaxPerRay) * loopTripsPerEvaluation(d.mls), 10u * 65535u);
     EXPECT_GT(gpu.stats.tiles, 1u);
     EXPECT_GT(gpu.stats.passes, 4u * gpu.stats.tiles);
     EXPECT_EQ(gpu.stats.unfinishedRays, 0u);

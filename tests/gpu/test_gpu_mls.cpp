@@ -87,6 +87,46 @@ TEST_F(GpuMls, MatchesCpuReferenceOnMarschnerLobb) {
     }
 }
 
+TEST_F(GpuMls, AnalyticAndApproximateGradientsMatchCpu) {
+    RegularGrid g = marschnerLobbGrid();
+    auto pts = randomPoints(g.box(), 10000, 23);
+    for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+        MlsGridParams params{Basis::Linear, 2.4, gradient};
+        auto res = probeMls(ctx(), g, params, pts);
+        double worstValue = 0.0, worstGrad = 0.0;
+        for (size_t i = 0; i < pts.size(); ++i) {
+            MlsSample ref = mlsGrid(g, params, pts[i]);
+            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
+            worstValue = std::max(worstValue, std::abs(res[i].valueGradient.x - ref.value));
+            worstGrad = std::max(worstGrad, glm::length(grad - ref.gradient) /
+                                                std::max(glm::length(ref.gradient), 0.1));
+        }
+        std::printf("%s gradient, 10000 points: GPU vs CPU max gradient rel error %.3g\n",
+                    gradient == Gradient::Analytic ? "analytic" : "approximate", worstGrad);
+        EXPECT_LE(worstValue, 1e-4);
+        EXPECT_LE(worstGrad, 1e-3);
+    }
+    // On a linear field both gradients are exact on the GPU too.
+    RegularGrid lin;
+    lin.dims = {12, 11, 10};
+    lin.origin = {-1.0, 0.5, 2.0};
+    lin.spacing = {0.25, 0.125, 0.5};
+    const dvec3 a(0.5, -0.25, 0.125);
+    for (uint32_t k = 0; k < lin.dims.z; ++k)
+        for (uint32_t j = 0; j < lin.dims.y; ++j)
+            for (uint32_t i = 0; i < lin.dims.x; ++i)
+                lin.values.push_back(float(2.0 + glm::dot(a, lin.position(i, j, k))));
+    auto lp = randomPoints(lin.box(), 1000, 29);
+    for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+        auto res = probeMls(ctx(), lin, {Basis::Linear, 2.4, gradient}, lp);
+        double worst = 0.0;
+        for (const auto& r : res)
+            worst = std::max(worst, glm::length(dvec3(r.valueGradient.y, r.valueGradient.z,
+                                                      r.valueGradient.w) - a) / glm::length(a));
+        EXPECT_LE(worst, 1e-4) << (gradient == Gradient::Analytic ? "analytic" : "approximate");
+    }
+}
+
 TEST_F(GpuMls, FallbackMatchesCpuAndIsFinite) {
     RegularGrid g = marschnerLobbGrid(9);
     std::vector<dvec3> pts;

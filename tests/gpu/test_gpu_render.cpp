@@ -112,7 +112,7 @@ TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
     const Image& cpu = c.image;
     const RenderStats& gpuStats = g.stats;
     const RenderStats& cpuStats = c.stats;
-    uint64_t maxTrips = cpuStats.mlsEvaluations / cpuStats.rays * loopTripsPerEvaluation(s.mls.support);
+    uint64_t maxTrips = cpuStats.mlsEvaluations / cpuStats.rays * loopTripsPerEvaluation(s.mls);
     std::printf("loop cap: %llu evaluations/ray on average (~%llu trips), %u passes, RMSE %.3g\n",
                 (unsigned long long)(cpuStats.mlsEvaluations / cpuStats.rays),
                 (unsigned long long)maxTrips, gpuStats.passes, rmse(gpu, cpu));

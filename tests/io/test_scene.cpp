@@ -349,8 +349,159 @@ TEST(Transfer, DefaultRamp) {
     EXPECT_EQ(transferPoints(given, dvec2(0, 1)).size(), 1u);
 }
 
+TEST(Scene, Gradient) {
+    EXPECT_EQ(parseScene("", kPath).reconstruction.gradient, Gradient::Approximate);
+    EXPECT_EQ(parseScene("[reconstruction]\ngradient = \"approximate\"\n", kPath)
+                  .reconstruction.gradient,
+              Gradient::Approximate);
+    EXPECT_EQ(parseScene("[reconstruction]\ngradient = \"analytic\"\n", kPath)
+                  .reconstruction.gradient,
+              Gradient::Analytic);
+    EXPECT_ERROR("[reconstruction]\ngradient = \"exact\"\n", "scenes/x.toml:2:",
+                 "[reconstruction] gradient = \"exact\" must be one of", "\"approximate\"",
+                 "\"analytic\"");
+    EXPECT_ERROR("[reconstruction]\ngradient = 1\n", "scenes/x.toml:2:",
+                 "[reconstruction] gradient must be a string");
+}
+
+TEST(Scene, TransferIsos) {
+    const Scene s = parseScene(R"([transfer]
+points = [[0, 0, 0, 0, 0], [1, 1, 1, 1, 1]]
+
+[[transfer.iso]]
+value = 0.25
+color = [1, 0.5, 0]
+tau = 8
+width = 0.02
+
+[[transfer.iso]]
+value = 1
+)",
+                               kPath);
+    EXPECT_EQ(s.transfer.points.size(), 2u);
+    ASSERT_EQ(s.transfer.isos.size(), 2u);
+    EXPECT_EQ(s.transfer.isos[0].value, 0.25);
+    EXPECT_EQ(s.transfer.isos[0].color, dvec3(1, 0.5, 0));
+    EXPECT_EQ(s.transfer.isos[0].tau, 8.0);
+    EXPECT_EQ(s.transfer.isos[0].width, 0.02);
+    EXPECT_EQ(s.transfer.isos[1].value, 1.0);
+    EXPECT_EQ(s.transfer.isos[1].color, dvec3(1.0));
+    EXPECT_EQ(s.transfer.isos[1].tau, 1.0);
+    EXPECT_EQ(s.transfer.isos[1].width, 0.0);  // 1% of the range, resolved by mergeIsoPeaks
+    EXPECT_TRUE(parseScene("", kPath).transfer.isos.empty());
+    // Inline tables are the same array of tables.
+    EXPECT_EQ(parseScene("[transfer]\niso = [{ value = 3 }, { value = 4, tau = 0 }]\n", kPath)
+                  .transfer.isos.size(),
+              2u);
+}
+
+TEST(SceneErrors, TransferIsos) {
+    EXPECT_ERROR("[transfer]\n[[transfer.iso]]\nvalue = 1\n[[transfer.iso]]\ntau = 2\n",
+                 "scenes/x.toml:4:", "[[transfer.iso]] needs value");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = 1\nwidht = 0.1\n", "scenes/x.toml:3:",
+                 "unknown key 'widht' in [[transfer.iso]]", "value, color, tau, width");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = 1\ntau = -2\n", "scenes/x.toml:3:",
+                 "[[transfer.iso]] tau = -2 must be >= 0");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = 1\ncolor = [1, -1, 0]\n", "scenes/x.toml:3:",
+                 "[[transfer.iso]] color[1] = -1 must be >= 0");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = 1\ncolor = [1, 1]\n", "scenes/x.toml:3:",
+                 "[[transfer.iso]] color must be an array of 3");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = 1\nwidth = 0\n", "scenes/x.toml:3:",
+                 "[[transfer.iso]] width = 0 must be > 0");
+    EXPECT_ERROR("[[transfer.iso]]\nvalue = \"high\"\n", "scenes/x.toml:2:",
+                 "[[transfer.iso]] value must be a number, got string");
+    EXPECT_ERROR("[transfer]\niso = 3\n", "scenes/x.toml:2:",
+                 "[transfer] iso must be an array of tables", "[[transfer.iso]]");
+    EXPECT_ERROR("[transfer]\niso = [1]\n", "scenes/x.toml:2:", "[transfer] iso[0] must be a table");
+    EXPECT_ERROR("[transfer]\npoint = 1\n", "unknown key 'point' in [transfer]", "points, iso");
+}
+
+TEST(Scene, Lighting) {
+    const Scene d = parseScene("", kPath);
+    EXPECT_FALSE(d.lighting.enabled);
+    EXPECT_EQ(d.lighting.ambient, 0.2);
+    EXPECT_EQ(d.lighting.diffuse, 0.7);
+    EXPECT_EQ(d.lighting.specular, 0.3);
+    EXPECT_EQ(d.lighting.shininess, 32.0);
+    EXPECT_TRUE(d.lighting.headlight);
+    EXPECT_TRUE(d.lighting.lights.empty());
+    const Scene s = parseScene(R"([lighting]
+enabled = true
+ambient = 0.1
+diffuse = 0.8
+specular = 0
+shininess = 12.5
+headlight = false
+
+[[lighting.lights]]
+direction = [1, -1, -2]
+intensity = 0.75
+
+[[lighting.lights]]
+)",
+                               kPath);
+    EXPECT_TRUE(s.lighting.enabled);
+    EXPECT_EQ(s.lighting.ambient, 0.1);
+    EXPECT_EQ(s.lighting.diffuse, 0.8);
+    EXPECT_EQ(s.lighting.specular, 0.0);
+    EXPECT_EQ(s.lighting.shininess, 12.5);
+    EXPECT_FALSE(s.lighting.headlight);
+    ASSERT_EQ(s.lighting.lights.size(), 2u);
+    EXPECT_EQ(s.lighting.lights[0].direction, dvec3(1, -1, -2));
+    EXPECT_EQ(s.lighting.lights[0].intensity, 0.75);
+    EXPECT_EQ(s.lighting.lights[1].direction, dvec3(0, 0, -1));
+    EXPECT_EQ(s.lighting.lights[1].intensity, 1.0);
+}
+
+TEST(SceneErrors, Lighting) {
+    EXPECT_ERROR("[lighting]\nambient = -0.1\n", "scenes/x.toml:2:",
+                 "[lighting] ambient = -0.1 must be >= 0");
+    EXPECT_ERROR("[lighting]\ndiffuse = -1\n", "scenes/x.toml:2:",
+                 "[lighting] diffuse = -1 must be >= 0");
+    EXPECT_ERROR("[lighting]\nspecular = -1\n", "scenes/x.toml:2:",
+                 "[lighting] specular = -1 must be >= 0");
+    EXPECT_ERROR("[lighting]\nshininess = 0\n", "scenes/x.toml:2:",
+                 "[lighting] shininess = 0 must be > 0");
+    EXPECT_ERROR("[lighting]\nenabled = 1\n", "scenes/x.toml:2:",
+                 "[lighting] enabled must be true or false, got integer");
+    EXPECT_ERROR("[lighting]\nheadlight = \"yes\"\n", "scenes/x.toml:2:",
+                 "[lighting] headlight must be true or false, got string");
+    EXPECT_ERROR("[lighting]\nshine = 3\n", "scenes/x.toml:2:", "unknown key 'shine' in [lighting]",
+                 "enabled, ambient, diffuse, specular, shininess, headlight, lights");
+    EXPECT_ERROR("[[lighting.lights]]\ndirection = [0, 0, 0]\n", "scenes/x.toml:2:",
+                 "[[lighting.lights]] direction = [0, 0, 0] must not be zero");
+    EXPECT_ERROR("[[lighting.lights]]\nintensity = -1\n", "scenes/x.toml:2:",
+                 "[[lighting.lights]] intensity = -1 must be >= 0");
+    EXPECT_ERROR("[[lighting.lights]]\ncolor = [1, 1, 1]\n", "scenes/x.toml:2:",
+                 "unknown key 'color' in [[lighting.lights]]", "direction, intensity");
+    EXPECT_ERROR("[lighting.spot]\nintensity = 1\n", "unknown key 'spot' in [lighting]");
+    EXPECT_ERROR("[lighting]\nlights = { direction = [1, 0, 0] }\n", "scenes/x.toml:2:",
+                 "[lighting] lights must be an array of tables", "[[lighting.lights]]");
+    EXPECT_ERROR("[lightning]\n", "scenes/x.toml:1:", "unknown table [lightning]", "[lighting]");
+}
+
 }  // namespace
 }  // namespace vmls
+
+TEST(SceneOverrides, Lighting) {
+    vmls::Scene s = vmls::parseScene("[lighting]\nambient = 0.5\n", "o.toml",
+                                     {"lighting.enabled=true", "lighting.shininess=8"});
+    EXPECT_TRUE(s.lighting.enabled);
+    EXPECT_EQ(s.lighting.shininess, 8.0);
+    EXPECT_EQ(s.lighting.ambient, 0.5);
+    EXPECT_TRUE(vmls::parseScene("", "o.toml", {"lighting.enabled=true"}).lighting.enabled);
+    EXPECT_EQ(vmls::parseScene("", "o.toml", {"reconstruction.gradient=analytic"})
+                  .reconstruction.gradient,
+              vmls::Gradient::Analytic);
+    try {
+        vmls::parseScene("", "o.toml", {"lighting.shininess=0"});
+        FAIL() << "no error";
+    } catch (const vmls::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--set lighting.shininess=0: [lighting] shininess"),
+                  std::string::npos)
+            << e.what();
+    }
+}
 
 // Command-line overrides (vmls --set table.key=value) apply on top of the file and are checked
 // like the file's keys, with messages that name the --set they came from.

@@ -1,5 +1,6 @@
 // Tests of the transfer function, segment preintegration (Eq. 12, 13) against brute-force
-// quadrature, the preintegration tables and their lookups for table and clipped lengths.
+// quadrature, the preintegration tables and their lookups for table and clipped lengths, and the
+// same for the front- and back-weighted integrals of preintegrated lighting and shaded lookups.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -383,6 +384,316 @@ TEST(PreintTables, RejectsBadInput) {
     expectError([&] { buildPreintTables(tf, 8, good, 0.0); }, "maxStep = 0");
     expectError([&] { standardLengths(-1.0); }, "step = -1");
     EXPECT_NO_THROW(buildPreintTables(tf, 2, {0.5, 0.25 * (1.0 + 1e-13)}, 0.01));
+}
+
+
+// Brute force for the weighted integrals (preintegrated lighting), as bruteForce: composite
+// Simpson on (c tau T, tau T) times (1 - u) and u, u = t / l.
+WeightedSegment bruteForceWeighted(const TransferFunction& tf, double sf, double sb, double l,
+                                   int n) {
+    auto at = [&](double t) { return tf.eval(sf + (sb - sf) * t / l); };
+    double h = l / n;
+    double depth = 0.0;
+    WeightedSegment w{dvec4(0.0), dvec4(0.0)};
+    auto integrand = [](const dvec4& v, double d) {
+        return dvec4(dvec3(v), 1.0) * (v.w * std::exp(-d));
+    };
+    dvec4 f0 = integrand(at(0.0), 0.0);
+    dvec4 v0 = at(0.0);
+    for (int i = 0; i < n; ++i) {
+        double t0 = i * h, tm = (i + 0.5) * h, t1 = (i + 1) * h;
+        dvec4 vm = at(tm);
+        dvec4 v1 = at(t1);
+        double dm = depth + h * (5.0 * v0.w + 8.0 * vm.w - v1.w) / 24.0;
+        double d1 = depth + h * (v0.w + 4.0 * vm.w + v1.w) / 6.0;
+        dvec4 fm = integrand(vm, dm);
+        dvec4 f1 = integrand(v1, d1);
+        w.front +=
+            h / 6.0 * (f0 * (1.0 - t0 / l) + 4.0 * fm * (1.0 - tm / l) + f1 * (1.0 - t1 / l));
+        w.back += h / 6.0 * (f0 * (t0 / l) + 4.0 * fm * (tm / l) + f1 * (t1 / l));
+        depth = d1;
+        v0 = v1;
+        f0 = f1;
+    }
+    return w;
+}
+
+double maxAbsDiff(const WeightedSegment& a, const WeightedSegment& b) {
+    return std::max(maxAbsDiff(a.front, b.front), maxAbsDiff(a.back, b.back));
+}
+
+// The segments of IntegrateSegment.MatchesBruteForce: random, near the spike, and special ones.
+std::vector<dvec3> segmentCases(int random, int nearSpike) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    std::vector<dvec3> cases;  // (sf, sb, l)
+    for (int i = 0; i < random; ++i)
+        cases.push_back({uni(rng) * 1.2 - 0.1, uni(rng) * 1.2 - 0.1, uni(rng)});
+    for (int i = 0; i < nearSpike; ++i)
+        cases.push_back({0.44 + 0.12 * uni(rng), 0.44 + 0.12 * uni(rng), 0.01 + 2.0 * uni(rng)});
+    for (dvec3 c : {dvec3(0.0, 1.0, 0.5), dvec3(1.0, 0.0, 0.5), dvec3(0.5, 0.5, 0.3),
+                    dvec3(0.49, 0.51, 4.0), dvec3(0.3, 0.9, 1e-3), dvec3(0.49, 0.49, 1e-6),
+                    dvec3(0.5, 0.5, 30.0), dvec3(-0.2, -0.1, 0.7)})
+        cases.push_back(c);
+    return cases;
+}
+
+TEST(IntegrateSegmentWeighted, MatchesBruteForce) {
+    TransferFunction tf = spikeTf();
+    std::vector<dvec3> cases = segmentCases(80, 40);
+    std::vector<double> err(cases.size());
+    parallelFor(cases.size(), [&](size_t i) {
+        dvec3 c = cases[i];
+        err[i] = maxAbsDiff(integrateSegmentWeighted(tf, c.x, c.y, c.z, 0.01),
+                            bruteForceWeighted(tf, c.x, c.y, c.z, 200000));
+    });
+    size_t worst = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+    std::printf("integrateSegmentWeighted vs brute force: max abs error %.3g over %zu segments\n",
+                err[worst], cases.size());
+    EXPECT_LE(err[worst], 1e-6) << "at sf, sb, l = " << cases[worst].x << ", " << cases[worst].y
+                                << ", " << cases[worst].z;
+}
+
+TEST(IntegrateSegmentWeighted, PartsSumToUnweighted) {
+    TransferFunction tf = spikeTf();
+    // A transfer function with constant-colour and constant-tau pieces takes the other branches.
+    TransferFunction flat({{0.2, {0.5, 0.5, 0.5}, 0.0},
+                           {0.4, {0.5, 0.5, 0.5}, 6.0},
+                           {0.6, {0.1, 0.9, 0.3}, 6.0},
+                           {0.6, {0.7, 0.2, 0.4}, 0.0},
+                           {0.8, {0.7, 0.2, 0.4}, 0.0}},
+                          {0.0, 1.0});
+    double worst = 0.0;
+    for (const TransferFunction* f : {&tf, &flat})
+        for (dvec3 c : segmentCases(400, 200)) {
+            for (double maxStep : {0.01, 1e-3}) {
+                WeightedSegment w = integrateSegmentWeighted(*f, c.x, c.y, c.z, maxStep);
+                dvec4 sum = w.front + w.back;
+                double err = maxAbsDiff(sum, integrateSegment(*f, c.x, c.y, c.z, maxStep));
+                worst = std::max(worst, err);
+                EXPECT_LE(err, 1e-9) << "sf, sb, l = " << c.x << ", " << c.y << ", " << c.z;
+                // Both parts are integrals of non-negative functions.
+                for (int i = 0; i < 4; ++i) {
+                    EXPECT_GE(w.front[i], -1e-12);
+                    EXPECT_GE(w.back[i], -1e-12);
+                }
+            }
+        }
+    std::printf("front + back vs integrateSegment: max abs difference %.3g\n", worst);
+    EXPECT_EQ(integrateSegmentWeighted(tf, 0.1, 0.7, 0.0, 0.01).front, dvec4(0.0));
+    EXPECT_EQ(integrateSegmentWeighted(tf, 0.1, 0.7, 0.0, 0.01).back, dvec4(0.0));
+    expectError([&] { integrateSegmentWeighted(tf, 0.1, 0.2, 0.5, 0.0); }, "maxStep");
+}
+
+// Cb / c = Ab = int_0^l tau e^(-tau t) t / l dt = (1 - e^(-tau l) (1 + tau l)) / (tau l).
+double backOpacityOfSlab(double tau, double l) {
+    double y = tau * l;
+    return y == 0.0 ? 0.0 : (1.0 - std::exp(-y) * (1.0 + y)) / y;
+}
+
+TEST(IntegrateSegmentWeighted, ConstantScalarIsAnalytic) {
+    TransferFunction tf = spikeTf();
+    double worst = 0.0;
+    for (double s : {0.0, 0.2, 0.49, 0.5, 0.77, 1.3})
+        for (double l : {1e-7, 1e-3, 0.01, 0.3, 1.0, 5.0}) {
+            dvec4 v = tf.eval(s);
+            double ab = backOpacityOfSlab(v.w, l);
+            double alpha = 1.0 - std::exp(-v.w * l);
+            // For small tau l, the closed form above cancels: compare with its series instead.
+            double y = v.w * l;
+            if (y < 1e-3) ab = y / 2.0 - y * y / 3.0 + y * y * y / 8.0 - y * y * y * y / 30.0;
+            WeightedSegment w = integrateSegmentWeighted(tf, s, s, l, 0.01);
+            double err = std::max(maxAbsDiff(w.back, {dvec3(v) * ab, ab}),
+                                  maxAbsDiff(w.front, {dvec3(v) * (alpha - ab), alpha - ab}));
+            worst = std::max(worst, err);
+            EXPECT_LE(err, 1e-13) << "s = " << s << ", l = " << l;
+        }
+    std::printf("constant scalar: max abs error vs analytic %.3g\n", worst);
+    // A constant transfer function over a varying scalar goes through the piecewise path.
+    dvec3 c(0.3, 0.6, 0.9);
+    TransferFunction constant({{0.0, c, 3.0}, {1.0, c, 3.0}}, {0.0, 1.0});
+    for (double l : {0.01, 0.5, 2.0}) {
+        double ab = backOpacityOfSlab(3.0, l);
+        WeightedSegment w = integrateSegmentWeighted(constant, 0.1, 0.9, l, 0.01);
+        EXPECT_LE(maxAbsDiff(w.back, {c * ab, ab}), 1e-13) << "l = " << l;
+    }
+}
+
+TEST(PreintTables, EveryEntryOfWeighted64TableMatchesQuadrature) {
+    TransferFunction tf = spikeTf();
+    std::vector<double> lengths = standardLengths(0.5);
+    PreintTables t = buildPreintTables(tf, 64, lengths, lengths.back() / 4.0, {}, true);
+    ASSERT_TRUE(t.weighted);
+    ASSERT_EQ(t.texels.size(), size_t(64) * 64 * kClipLevels * 2);
+    double step = (t.range.y - t.range.x) / (t.size - 1);
+    for (uint32_t j = 0; j < t.levels(); ++j) {
+        std::vector<double> err(size_t(t.size) * t.size);
+        parallelFor(err.size(), [&](size_t i) {
+            uint32_t f = uint32_t(i % t.size), b = uint32_t(i / t.size);
+            WeightedSegment ref = bruteForceWeighted(tf, t.range.x + f * step,
+                                                     t.range.x + b * step, t.lengths[j], 4000);
+            WeightedSegment got{dvec4(t.texelWeighted(j, f, b, 0)),
+                                dvec4(t.texelWeighted(j, f, b, 1))};
+            err[i] = maxAbsDiff(got, ref);
+        });
+        size_t w = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+        std::printf("weighted table 64^2 level %u (l = %g): max abs error %.3g\n", j, t.lengths[j],
+                    err[w]);
+        EXPECT_LE(err[w], 1e-4) << "level " << j << " at iFront " << w % t.size << ", iBack "
+                                << w / t.size;
+    }
+}
+
+TEST(PreintTables, Weighted512TableSumsToUnweighted) {
+    TransferFunction tf = spikeTf();
+    std::vector<double> lengths = standardLengths(0.5);
+    double maxStep = lengths.back() / 4.0;
+    auto time = [](auto f) {
+        auto t0 = std::chrono::steady_clock::now();
+        f();
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+            .count();
+    };
+    PreintTables plain, weighted;
+    double msPlain = time([&] { plain = buildPreintTables(tf, 512, lengths, maxStep); });
+    double last = 0.0;
+    double msWeighted = time([&] {
+        weighted = buildPreintTables(tf, 512, lengths, maxStep,
+                                     [&](double done, double total) { last = done / total; }, true);
+    });
+    std::printf("built 512^2 x %d tables in %.0f ms unweighted, %.0f ms weighted (%u threads)\n",
+                kClipLevels, msPlain, msWeighted, std::thread::hardware_concurrency());
+    EXPECT_EQ(last, 1.0);
+    EXPECT_FALSE(plain.weighted);
+    ASSERT_EQ(weighted.texels.size(), 2 * plain.texels.size());
+    double worst = 0.0;
+    for (uint32_t j = 0; j < plain.levels(); ++j)
+        for (uint32_t b = 0; b < plain.size; ++b)
+            for (uint32_t f = 0; f < plain.size; ++f) {
+                dvec4 sum = dvec4(weighted.texelWeighted(j, f, b, 0)) +
+                            dvec4(weighted.texelWeighted(j, f, b, 1));
+                worst = std::max(worst, maxAbsDiff(sum, dvec4(plain.texel(j, f, b))));
+            }
+    std::printf("weighted 512^2: max |front + back - unweighted| %.3g\n", worst);
+    EXPECT_LE(worst, 1e-6);
+}
+
+TEST(PreintTables, ShadedLookupsReduceToUnweighted) {
+    TransferFunction tf = spikeTf();
+    std::vector<double> lengths = standardLengths(0.5);
+    PreintTables plain = buildPreintTables(tf, 64, lengths, lengths.back() / 4.0);
+    PreintTables t = buildPreintTables(tf, 64, lengths, lengths.back() / 4.0, {}, true);
+    const ShadeEnds unit;  // k_d = 1, k_s = 0 at both ends
+    const double K = 0.37;
+    const ShadeEnds constK{K, K, 0.0, 0.0};
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    double worstTable = 0.0, worstLength = 0.0, worstScale = 0.0;
+    for (int i = 0; i < 3000; ++i) {
+        double sf = uni(rng) * 1.2 - 0.1, sb = uni(rng) * 1.2 - 0.1;
+        uint32_t j = uint32_t(i % kClipLevels);
+        WeightedSegment w = t.lookupWeighted(j, sf, sb);
+        dvec4 want = plain.lookup(j, sf, sb);
+        double e = maxAbsDiff(shade(w, unit), want);
+        worstTable = std::max(worstTable, e);
+        EXPECT_LE(e, 1e-6) << "level " << j << ", sf, sb = " << sf << ", " << sb;
+
+        double r = i % 5 == 0 ? 0.5 : i % 5 == 1 ? lengths.back() * uni(rng) : 0.5 * uni(rng);
+        dvec4 got = t.lookupLengthShaded(sf, sb, r, unit);
+        e = maxAbsDiff(got, plain.lookupLength(sf, sb, r));
+        worstLength = std::max(worstLength, e);
+        EXPECT_LE(e, 1e-6) << "sf, sb, r = " << sf << ", " << sb << ", " << r;
+
+        // Constant k_d scales the colour and leaves alpha alone, for table and any length.
+        dvec4 scaledTable = shade(w, constK);
+        dvec4 scaledLength = t.lookupLengthShaded(sf, sb, r, constK);
+        e = std::max(maxAbsDiff(scaledTable, {K * dvec3(shade(w, unit)), shade(w, unit).w}),
+                     maxAbsDiff(scaledLength, {K * dvec3(got), got.w}));
+        worstScale = std::max(worstScale, e);
+        EXPECT_LE(e, 1e-14) << "sf, sb, r = " << sf << ", " << sb << ", " << r;
+        EXPECT_EQ(scaledTable.w, shade(w, unit).w);
+        EXPECT_EQ(scaledLength.w, got.w);
+    }
+    std::printf(
+        "shaded with unit factors vs unweighted: max abs difference %.3g (table), %.3g (any "
+        "length); constant k_d scaling error %.3g\n",
+        worstTable, worstLength, worstScale);
+    // Nodes: the bilinear weights of lookup, applied to both parts.
+    double step = 1.0 / 63.0;
+    WeightedSegment w = t.lookupWeighted(2, 5 * step, 9 * step);
+    EXPECT_EQ(w.front, dvec4(t.texelWeighted(2, 5, 9, 0)));
+    EXPECT_EQ(w.back, dvec4(t.texelWeighted(2, 5, 9, 1)));
+    WeightedSegment mid = t.lookupWeighted(1, 5.5 * step, 9.5 * step);
+    dvec4 back = 0.25 * (dvec4(t.texelWeighted(1, 5, 9, 1)) + dvec4(t.texelWeighted(1, 6, 9, 1)) +
+                         dvec4(t.texelWeighted(1, 5, 10, 1)) + dvec4(t.texelWeighted(1, 6, 10, 1)));
+    EXPECT_LT(maxAbsDiff(mid.back, back), 1e-12);
+    WeightedSegment clamped = t.lookupWeighted(0, -3.0, 9.0);
+    EXPECT_EQ(clamped.front, dvec4(t.texelWeighted(0, 0, 63, 0)));
+    EXPECT_EQ(clamped.back, dvec4(t.texelWeighted(0, 0, 63, 1)));
+}
+
+TEST(PreintTables, ShadedConstantSlab) {
+    TransferFunction tf({{0.0, {1.0, 0.5, 0.2}, 0.0}, {1.0, {0.2, 0.5, 1.0}, 8.0}}, {0.0, 1.0});
+    std::vector<double> lengths = standardLengths(0.5);
+    const uint32_t n = 65;
+    PreintTables t = buildPreintTables(tf, n, lengths, lengths.back() / 4.0, {}, true);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    const ShadeEnds k{0.2, 0.9, 0.05, 0.6};
+    double worstBack = 0.0, worstExact = 0.0, worstRemainder = 0.0;
+    for (uint32_t i = 0; i < n; i += 4) {
+        double s = double(i) / (n - 1);
+        dvec4 v = tf.eval(s);
+        dvec3 c(v);
+        // k_dF = 0, k_dB = 1: the back integral, analytic for a constant slab.
+        for (uint32_t j = 0; j < t.levels(); ++j) {
+            double ab = backOpacityOfSlab(v.w, lengths[j]);
+            dvec4 got = shade(t.lookupWeighted(j, s, s), {0.0, 1.0, 0.0, 0.0});
+            double e = maxAbsDiff(got, {c * ab, 1.0 - std::exp(-v.w * lengths[j])});
+            worstBack = std::max(worstBack, e);
+            EXPECT_LE(e, 1e-6) << "s = " << s << ", level " << j;
+            got = shade(t.lookupWeighted(j, s, s), {0.0, 0.0, 0.0, 1.0});
+            EXPECT_NEAR(got.x, ab, 1e-6);
+        }
+        // Clipped lengths with unit factors: transmittance exp(-tau r).
+        std::vector<double> rs = {1e-6, 1e-3, lengths[6] * 0.5, lengths[6], lengths[6] * 1.5,
+                                  0.1,  0.25, 0.3333,           0.4999};
+        for (int m = 0; m < 30; ++m) rs.push_back(0.5 * (1.0 - 2e-4) * uni(rng));
+        for (double r : rs) {
+            dvec4 got = t.lookupLengthShaded(s, s, r, ShadeEnds{});
+            double a = -std::expm1(-v.w * r);
+            EXPECT_NEAR(1.0 - got.w, std::exp(-v.w * r), 1e-6) << "s = " << s << ", r = " << r;
+            EXPECT_LE(maxAbsDiff(got, {c * a, a}), 1e-6) << "s = " << s << ", r = " << r;
+        }
+        // Linear k along a clipped slab: C = (k_dF c + k_sF) alpha + ((k_dB - k_dF) c +
+        // (k_sB - k_sF)) Ab(r). Exact for r = m l_min (table lengths only); the remainder's
+        // single opacity-correction factor shifts the front/back split by |f(y_min) - f(y')|,
+        // f(y) = Ab / alpha ~ 1/2 - y / 12, so the error is below dk alpha' y_min / 12.
+        auto exact = [&](double r) {
+            double a = -std::expm1(-v.w * r), ab = backOpacityOfSlab(v.w, r);
+            dvec3 col = (k.kdFront * c + k.ksFront) * a +
+                        ((k.kdBack - k.kdFront) * c + (k.ksBack - k.ksFront)) * ab;
+            return dvec4(col, a);
+        };
+        for (int m = 1; m < 64; ++m) {
+            double r = lengths.back() * m;
+            double e = maxAbsDiff(t.lookupLengthShaded(s, s, r, k), exact(r));
+            worstExact = std::max(worstExact, e);
+            EXPECT_LE(e, 1e-6) << "s = " << s << ", r = " << r;
+        }
+        double yMin = v.w * lengths.back();
+        double dk = std::abs(k.kdBack - k.kdFront) + std::abs(k.ksBack - k.ksFront);  // |c| <= 1
+        double tolRemainder = dk * (1.0 - std::exp(-yMin)) * yMin / 12.0 * 1.1 + 1e-6;
+        for (double r : rs) {
+            double e = maxAbsDiff(t.lookupLengthShaded(s, s, r, k), exact(r));
+            worstRemainder = std::max(worstRemainder, e);
+            EXPECT_LE(e, tolRemainder) << "s = " << s << ", r = " << r;
+        }
+    }
+    std::printf(
+        "shaded constant slab: back part max abs error %.3g, linear k at r = m l_min %.3g, any r "
+        "%.3g\n",
+        worstBack, worstExact, worstRemainder);
 }
 
 }  // namespace

@@ -95,7 +95,7 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
         double t0, t1;
         if (!intersectBox(box, eye, dir, t0, t1)) continue;
         ++hits;
-        RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, eye, dir);
+        RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, Lighting{}, eye, dir);
         double expected = std::exp(-tau * (t1 - t0) / g.unit());
         worst = std::max(worst, std::abs((1.0 - r.color.w) - expected));
         EXPECT_NEAR(r.color.x, (1.0 - expected) * 1.0, 1e-5);
@@ -115,6 +115,52 @@ TEST(StandardIntegrator, EvaluationsAreDistinctIntervalEnds) {
     // at t = 12.25; samples sit at t = k * 0.5, so inside are t = 2.5 ... 12.0 (20 samples), and
     // the entry and exit points end the clipped first and last intervals.
     dvec3 eye(-2.25, 5.0, 5.0);
-    RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, eye, {1.0, 0.0, 0.0});
+    RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, Lighting{}, eye, {1.0, 0.0, 0.0});
     EXPECT_EQ(r.evaluations, 1u + 20u + 1u);
+}
+
+TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
+    VolumeDesc desc;
+    RegularGrid g = loadRegularGrid(desc, "ml.toml");
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-0.85, 0.85);
+    for (Basis basis : {Basis::Linear, Basis::Constant}) {
+        MlsGridParams params{basis, 2.4, Gradient::Analytic};
+        double worst = 0.0, worstApprox = 0.0;
+        for (int n = 0; n < 400; ++n) {
+            dvec3 x(u(rng), u(rng), u(rng));
+            const double h = 1e-5;  // world units; f is C^3, so central differences are O(h^2)
+            dvec3 fd;
+            for (int a = 0; a < 3; ++a) {
+                dvec3 e(0.0);
+                e[a] = h;
+                fd[a] = (mlsGrid(g, params, x + e).value - mlsGrid(g, params, x - e).value) / (2 * h);
+            }
+            MlsSample m = mlsGrid(g, params, x);
+            double scale = std::max(glm::length(fd), 0.1);
+            worst = std::max(worst, glm::length(m.gradient - fd) / scale);
+            MlsSample approx = mlsGrid(g, {basis, 2.4, Gradient::Approximate}, x);
+            worstApprox = std::max(worstApprox, glm::length(approx.gradient - fd) / scale);
+        }
+        std::printf("%s basis: analytic gradient vs central differences max rel error %.3g "
+                    "(approximate gradient: %.3g)\n", basis == Basis::Linear ? "linear" : "constant",
+                    worst, worstApprox);
+        EXPECT_LE(worst, 1e-4);
+        if (basis == Basis::Linear) EXPECT_GT(worstApprox, 1e-2);  // Eq. 10 really is approximate
+    }
+}
+
+TEST(MlsReference, ApproximateGradientIsExactOnLinearFields) {
+    dvec4 coef(0.5, -0.25, 0.125, 2.0);
+    // Spacings and coefficients exactly representable, so the float samples hold the exact field.
+    RegularGrid g = linearGrid({12, 11, 10}, {-1.0, 0.5, 2.0}, {0.25, 0.125, 0.5}, coef);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Box box = g.box();
+    for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
+        for (int n = 0; n < 300; ++n) {
+            dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
+            MlsSample m = mlsGrid(g, {Basis::Linear, 2.4, gradient}, x);
+            EXPECT_LE(glm::length(m.gradient - dvec3(coef)), 1e-9 * glm::length(dvec3(coef)));
+        }
 }
