@@ -45,7 +45,7 @@ vmls_cli_test(devices ok "usable" gpu ARGS devices)
 vmls_cli_test(info ok "length unit: +0.05" cpu ARGS info ${DATA}/ml_small.toml)
 
 # Every scene shipped in scenes/ parses, and its data file is there with the right size.
-foreach(scene marschner_lobb bucky headsq)
+foreach(scene marschner_lobb marschner_lobb_shaded bucky bucky_shaded headsq)
   vmls_cli_test(scene_${scene} ok "length unit" cpu ARGS info ${PROJECT_SOURCE_DIR}/scenes/${scene}.toml)
 endforeach()
 
