@@ -139,6 +139,7 @@ size_t dtypeSize(DType dtype);
 /// The scene-file spelling of an enum value ("u16", "linear", "standard", "raw"), for messages.
 std::string_view toString(DType dtype);
 std::string_view toString(Basis basis);
+std::string_view toString(Gradient gradient);
 std::string_view toString(Scheme scheme);
 std::string_view toString(VolumeSource source);
 
