@@ -9,16 +9,24 @@ vec4 composeFrontToBack(vec4 front, vec4 back) {
     return front + (1.0 - front.a) * back;  // Eq. 14, 15
 }
 
-vec4 tableLookup(int level, float sFront, float sBack) {
+// Entry index of the lower corner of the cell holding (sFront, sBack) in a level's table, and
+// the bilinear weights inside it (clamped to the range), as PreintTables::lookup.
+int tableCell(int level, float sFront, float sBack, out float fF, out float fB) {
     int n = int(params.tableInfo.x);
     float scale = float(n - 1) / (params.tableRange.y - params.tableRange.x);
     float xf = clamp((sFront - params.tableRange.x) * scale, 0.0, float(n - 1));
     float xb = clamp((sBack - params.tableRange.x) * scale, 0.0, float(n - 1));
     int iF = min(int(floor(xf)), n - 2);
     int iB = min(int(floor(xb)), n - 2);
-    float fF = xf - float(iF);
-    float fB = xb - float(iB);
-    int base = (level * n + iB) * n + iF;
+    fF = xf - float(iF);
+    fB = xb - float(iB);
+    return (level * n + iB) * n + iF;
+}
+
+vec4 tableLookup(int level, float sFront, float sBack) {
+    int n = int(params.tableInfo.x);
+    float fF, fB;
+    int base = tableCell(level, sFront, sBack, fF, fB);
     vec4 t00 = texelFetch(preintTables, base);
     vec4 t10 = texelFetch(preintTables, base + 1);
     vec4 t01 = texelFetch(preintTables, base + n);
@@ -61,14 +69,8 @@ vec4 segmentLookup(float sFront, float sBack, float r) {
 // Weighted tables (lighting): two texels per entry, front (Cf.rgb, Af) and back (Cb.rgb, Ab).
 void tableLookupWeighted(int level, float sFront, float sBack, out vec4 front, out vec4 back) {
     int n = int(params.tableInfo.x);
-    float scale = float(n - 1) / (params.tableRange.y - params.tableRange.x);
-    float xf = clamp((sFront - params.tableRange.x) * scale, 0.0, float(n - 1));
-    float xb = clamp((sBack - params.tableRange.x) * scale, 0.0, float(n - 1));
-    int iF = min(int(floor(xf)), n - 2);
-    int iB = min(int(floor(xb)), n - 2);
-    float fF = xf - float(iF);
-    float fB = xb - float(iB);
-    int base = 2 * ((level * n + iB) * n + iF);
+    float fF, fB;
+    int base = 2 * tableCell(level, sFront, sBack, fF, fB);
     int row = 2 * n;
     front = mix(mix(texelFetch(preintTables, base), texelFetch(preintTables, base + 2), fF),
                 mix(texelFetch(preintTables, base + row), texelFetch(preintTables, base + row + 2), fF), fB);
