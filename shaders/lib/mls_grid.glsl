@@ -10,19 +10,22 @@ struct MlsResult {
     bool fallback;  // the neighbourhood did not determine the linear basis
 };
 
-// Grid coordinates are used inside: d = x_i - x in spacings, so the support is per axis and the
-// normal matrix is well scaled whatever the world units are.
-MlsResult mlsGrid(vec3 xWorld) {
-    vec3 g = (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz;
+// Sums of one MLS evaluation's normal equations over the neighbourhood.
+struct MlsSums {
+    float sw, swf;                   // sum w, sum w f
+    vec3 swd, swfd, swdDiag, swdOff; // sum w d, sum w f d, sum w d*d, sum w (d.x d.y, d.y d.z, d.z d.x)
+    vec3 sw3d, sw3fd;                // constant basis' analytic gradient: sum w3 d, sum w3 f d
+};
+
+// One walk over the samples with a positive weight, the rows of the support ball in grid
+// coordinates (d = x_i - x in spacings, so the support is per axis): pass 0 accumulates the
+// normal equations, pass 1 the Eq. 9 correction sum_i (1-q)^3 r_i (z . p_i) d_i from the fit c and
+// z = A^-1 e0. Each call passes a literal, so inlining folds the other pass away.
+void mlsWindow(const int pass, vec3 g, inout MlsSums s, vec4 c, vec4 z, inout vec3 correction) {
     float h = params.gridOrigin.w;
     float h2 = h * h;
     float invH2 = 1.0 / h2;
     ivec3 dims = ivec3(params.gridDims.xyz);
-
-    float sw = 0.0, swf = 0.0;
-    vec3 swd = vec3(0.0), swfd = vec3(0.0), swdDiag = vec3(0.0), swdOff = vec3(0.0);
-    vec3 sw3d = vec3(0.0), sw3fd = vec3(0.0);  // constant basis analytic gradient
-
     int k0 = max(int(ceil(g.z - h)), 0);
     int k1 = min(int(floor(g.z + h)), dims.z - 1);
     for (int k = k0; k <= k1; ++k) {
@@ -46,24 +49,41 @@ MlsResult mlsGrid(vec3 xWorld) {
                 if (q >= 1.0) continue;
                 float om = 1.0 - q;
                 float om2 = om * om;
-                float w = om2 * om2;
                 float f = texelFetch(volumeSamples, row + i).r;
-                sw += w;
-                swf += w * f;
+                if (pass == 1) {
+                    float residual = f - (c.x + dot(c.yzw, d));
+                    correction += (om2 * om * residual * (z.x + dot(z.yzw, d))) * d;
+                    continue;
+                }
+                float w = om2 * om2;
+                s.sw += w;
+                s.swf += w * f;
                 if (kBasis == 0) {
                     float w3 = om2 * om;
-                    sw3d += w3 * d;
-                    sw3fd += (w3 * f) * d;
+                    s.sw3d += w3 * d;
+                    s.sw3fd += (w3 * f) * d;
                 } else {
                     vec3 wd = w * d;
-                    swd += wd;
-                    swfd += wd * f;
-                    swdDiag += wd * d;
-                    swdOff += wd * d.yzx;  // (xy, yz, zx)
+                    s.swd += wd;
+                    s.swfd += wd * f;
+                    s.swdDiag += wd * d;
+                    s.swdOff += wd * d.yzx;  // (xy, yz, zx)
                 }
             }
         }
     }
+}
+
+MlsResult mlsGrid(vec3 xWorld) {
+    vec3 g = (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz;
+    float h = params.gridOrigin.w;
+    float invH2 = 1.0 / (h * h);
+    MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
+    vec3 unused = vec3(0.0);
+    mlsWindow(0, g, sums, vec4(0.0), vec4(0.0), unused);
+    float sw = sums.sw, swf = sums.swf;
+    vec3 swd = sums.swd, swfd = sums.swfd, swdDiag = sums.swdDiag, swdOff = sums.swdOff;
+    vec3 sw3d = sums.sw3d, sw3fd = sums.sw3fd;
 
     MlsResult r;
     r.fallback = false;
@@ -132,36 +152,9 @@ MlsResult mlsGrid(vec3 xWorld) {
     }
     if (kGradient == 1) {
         // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i p_i,
-        // residuals r_i = f_i - p_i^T c, grad w_i = 8 (1 - q)^3 d_i / h^2: a second pass over
-        // the same rows.
+        // residuals r_i = f_i - p_i^T c, grad w_i = 8 (1 - q)^3 d_i / h^2: a second walk.
         vec3 correction = vec3(0.0);
-        for (int k = k0; k <= k1; ++k) {
-            float dz = float(k) - g.z;
-            float rz2 = h2 - dz * dz;
-            if (rz2 <= 0.0) continue;
-            float ry = sqrt(rz2);
-            int j0 = max(int(ceil(g.y - ry)), 0);
-            int j1 = min(int(floor(g.y + ry)), dims.y - 1);
-            for (int j = j0; j <= j1; ++j) {
-                float dy = float(j) - g.y;
-                float ry2 = rz2 - dy * dy;
-                if (ry2 <= 0.0) continue;
-                float rx = sqrt(ry2);
-                int i0 = max(int(ceil(g.x - rx)), 0);
-                int i1 = min(int(floor(g.x + rx)), dims.x - 1);
-                int row = (k * dims.y + j) * dims.x;
-                for (int i = i0; i <= i1; ++i) {
-                    vec3 d = vec3(float(i) - g.x, dy, dz);
-                    float q = dot(d, d) * invH2;
-                    if (q >= 1.0) continue;
-                    float om = 1.0 - q;
-                    float f = texelFetch(volumeSamples, row + i).r;
-                    float residual = f - (c.x + dot(c.yzw, d));
-                    float zp = z.x + dot(z.yzw, d);
-                    correction += (om * om * om * residual * zp) * d;
-                }
-            }
-        }
+        mlsWindow(1, g, sums, c, z, correction);
         r.gradient += (8.0 * invH2) * correction;
     }
     r.gradient *= params.gridInvSpacing.xyz;  // to world units

@@ -20,33 +20,38 @@ MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dv
     double rhs[4] = {};
     double sw = 0.0, swf = 0.0;
     dvec3 sw3d(0.0), sw3fd(0.0);
+    // Visits every sample with a positive weight as visit(d, 1 - q, f_i): d = x_i - x in grid
+    // spacings, q = |d|^2 / h^2.
     ivec3 lo, hi;
     for (int ax = 0; ax < 3; ++ax) {
         lo[ax] = std::max(int(std::ceil(g[ax] - h)), 0);
         hi[ax] = std::min(int(std::floor(g[ax] + h)), int(grid.dims[ax]) - 1);
     }
-    for (int k = lo.z; k <= hi.z; ++k)
-        for (int j = lo.y; j <= hi.y; ++j)
-            for (int i = lo.x; i <= hi.x; ++i) {
-                dvec3 d = dvec3(i, j, k) - g;
-                double q = glm::dot(d, d) * invH2;
-                if (q >= 1.0) continue;
-                double om = 1.0 - q;
-                double w = om * om * om * om;
-                double f = grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))];
-                sw += w;
-                swf += w * f;
-                if (!linear) {
-                    sw3d += om * om * om * d;
-                    sw3fd += om * om * om * f * d;
-                    continue;
+    auto forEachNeighbour = [&](auto&& visit) {
+        for (int k = lo.z; k <= hi.z; ++k)
+            for (int j = lo.y; j <= hi.y; ++j)
+                for (int i = lo.x; i <= hi.x; ++i) {
+                    dvec3 d = dvec3(i, j, k) - g;
+                    double q = glm::dot(d, d) * invH2;
+                    if (q >= 1.0) continue;
+                    visit(d, 1.0 - q, double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
                 }
-                double b[4] = {1.0, d.x, d.y, d.z};
-                for (int r = 0; r < 4; ++r) {
-                    rhs[r] += w * f * b[r];
-                    for (int c = 0; c <= r; ++c) a[r][c] += w * b[r] * b[c];
-                }
-            }
+    };
+    forEachNeighbour([&](const dvec3& d, double om, double f) {
+        double w = om * om * om * om;
+        sw += w;
+        swf += w * f;
+        if (!linear) {
+            sw3d += om * om * om * d;
+            sw3fd += om * om * om * f * d;
+            return;
+        }
+        double b[4] = {1.0, d.x, d.y, d.z};
+        for (int r = 0; r < 4; ++r) {
+            rhs[r] += w * f * b[r];
+            for (int c = 0; c <= r; ++c) a[r][c] += w * b[r] * b[c];
+        }
+    });
 
     MlsSample out;
     if (sw <= 0.0) {
@@ -107,18 +112,11 @@ MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dv
         // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i p_i,
         // with residuals r_i = f_i - p_i^T c and grad w_i = 8 (1 - q)^3 d_i / h^2.
         dvec3 correction(0.0);
-        for (int k = lo.z; k <= hi.z; ++k)
-            for (int j = lo.y; j <= hi.y; ++j)
-                for (int i = lo.x; i <= hi.x; ++i) {
-                    dvec3 d = dvec3(i, j, k) - g;
-                    double q = glm::dot(d, d) * invH2;
-                    if (q >= 1.0) continue;
-                    double om = 1.0 - q;
-                    double f = grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))];
-                    double residual = f - (c[0] + c[1] * d.x + c[2] * d.y + c[3] * d.z);
-                    double zp = z[0] + z[1] * d.x + z[2] * d.y + z[3] * d.z;
-                    correction += (8.0 * invH2 * om * om * om * residual * zp) * d;
-                }
+        forEachNeighbour([&](const dvec3& d, double om, double f) {
+            double residual = f - (c[0] + c[1] * d.x + c[2] * d.y + c[3] * d.z);
+            double zp = z[0] + z[1] * d.x + z[2] * d.y + z[3] * d.z;
+            correction += (8.0 * invH2 * om * om * om * residual * zp) * d;
+        });
         out.gradient += correction;
     }
     out.gradient /= grid.spacing;  // to world units
