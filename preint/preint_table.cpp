@@ -158,19 +158,8 @@ public:
             return {dvec3(v) * alpha, alpha};
         }
         State st{sFront, 0.0, 0.0, 1.0, dvec3(0.0)};
-        double tPerS = length / (sBack - sFront);
-        auto cross = [&](double sigma) {
-            return piece(st, sigma, (sigma - sFront) * tPerS, maxStep);
-        };
-        bool live = true;
-        if (sFront < sBack) {
-            auto it = std::upper_bound(m_s.begin(), m_s.end(), sFront);
-            for (; live && it != m_s.end() && *it < sBack; ++it) live = cross(*it);
-        } else {
-            auto it = std::lower_bound(m_s.begin(), m_s.end(), sFront);
-            while (live && it != m_s.begin() && *(it - 1) > sBack) live = cross(*--it);
-        }
-        if (live) piece(st, sBack, length, maxStep);
+        walkPieces(sFront, sBack, length,
+                   [&](double sigma, double t) { return piece(st, sigma, t, maxStep); });
         return {st.color, -std::expm1(-st.depth)};
     }
 
@@ -190,19 +179,8 @@ public:
             return {dvec4(dvec3(v) * af, af), dvec4(dvec3(v) * ab, ab)};
         }
         WeightedState st{{sFront, 0.0, 0.0, 1.0, dvec3(0.0)}, dvec3(0.0), 0.0};
-        double tPerS = length / (sBack - sFront);
-        auto cross = [&](double sigma) {
-            return pieceWeighted(st, sigma, (sigma - sFront) * tPerS, maxStep);
-        };
-        bool live = true;
-        if (sFront < sBack) {
-            auto it = std::upper_bound(m_s.begin(), m_s.end(), sFront);
-            for (; live && it != m_s.end() && *it < sBack; ++it) live = cross(*it);
-        } else {
-            auto it = std::lower_bound(m_s.begin(), m_s.end(), sFront);
-            while (live && it != m_s.begin() && *(it - 1) > sBack) live = cross(*--it);
-        }
-        if (live) pieceWeighted(st, sBack, length, maxStep);
+        walkPieces(sFront, sBack, length,
+                   [&](double sigma, double t) { return pieceWeighted(st, sigma, t, maxStep); });
         double alpha = -std::expm1(-st.s.depth);
         dvec3 cb = st.colorT / length;
         double ab = st.alphaT / length;
@@ -210,6 +188,26 @@ public:
     }
 
 private:
+    // Calls piece(sigma, t) for each control point sigma the scalar crosses between sFront and
+    // sBack (sFront != sBack), in order along the segment, then for sBack at t = length; stops
+    // when piece returns false (the rest is negligible).
+    template <class Piece>
+    void walkPieces(double sFront, double sBack, double length, Piece&& piece) const {
+        const double tPerS = length / (sBack - sFront);
+        bool live = true;
+        if (sFront < sBack) {
+            auto it = std::upper_bound(m_s.begin(), m_s.end(), sFront);
+            for (; live && it != m_s.end() && *it < sBack; ++it) live = piece(*it, (*it - sFront) * tPerS);
+        } else {
+            auto it = std::lower_bound(m_s.begin(), m_s.end(), sFront);
+            while (live && it != m_s.begin() && *(it - 1) > sBack) {
+                --it;
+                live = piece(*it, (*it - sFront) * tPerS);
+            }
+        }
+        if (live) piece(sBack, length);
+    }
+
     struct State {
         double s;      // scalar at the start of the next piece
         double t;      // its distance from the segment front

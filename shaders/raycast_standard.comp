@@ -52,7 +52,7 @@ void main() {
         float tFirst = min(float(k) * stepWorld, span.y);
         MlsResult m1 = mlsGrid(eye + tFirst * dir);
         kPrev = shadeFactors(m1.gradient, dir);
-        acc = segmentLookupShaded(m.value, m1.value, (tFirst - span.x) / unit,
+        acc = segmentLookup(m.value, m1.value, (tFirst - span.x) / unit,
                                   shadeFactors(m.gradient, dir), kPrev);
         t = tFirst;
         tExit = span.y;
@@ -91,7 +91,7 @@ void main() {
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
         vec2 k1 = shadeFactors(m.gradient, dir);
-        acc = composeFrontToBack(acc, segmentLookupShaded(sPrev, m.value, (tExit - t) / unit, kPrev, k1));
+        acc = composeFrontToBack(acc, segmentLookup(sPrev, m.value, (tExit - t) / unit, kPrev, k1));
         kPrev = k1;
         t = tExit;
         sPrev = m.value;

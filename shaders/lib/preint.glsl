@@ -34,38 +34,6 @@ vec4 tableLookup(int level, float sFront, float sBack) {
     return mix(mix(t00, t10, fF), mix(t01, t11, fF), fB);
 }
 
-// A segment of length r in (0, l_0] (lengths in units): full length is one lookup; a clipped one is
-// split into table lengths, largest first, with the scalar interpolated at the split points; the
-// remainder below the smallest length uses that table with opacity correction.
-vec4 segmentLookup(float sFront, float sBack, float r) {
-    float l0 = params.tableRange.z;
-    int levels = int(params.tableInfo.y);
-    if (r <= 0.0) return vec4(0.0);
-    if (r >= l0 * (1.0 - 1e-4)) return tableLookup(0, sFront, sBack);
-    vec4 acc = vec4(0.0);
-    float pos = 0.0;
-    float lj = l0;
-    for (int j = 1; j < levels; ++j) {
-        lj *= 0.5;
-        if (r - pos >= lj) {
-            float a = pos / r;
-            float b = (pos + lj) / r;
-            acc = composeFrontToBack(acc, tableLookup(j, mix(sFront, sBack, a), mix(sFront, sBack, b)));
-            pos += lj;
-        }
-    }
-    float rem = r - pos;
-    if (rem > 0.0) {
-        float lLast = l0 * exp2(-float(levels - 1));
-        vec4 p = tableLookup(levels - 1, mix(sFront, sBack, pos / r), sBack);
-        float k = rem / lLast;
-        float alpha = 1.0 - pow(max(1.0 - p.a, 0.0), k);
-        vec3 c = p.a > 1e-12 ? p.rgb * (alpha / p.a) : p.rgb * k;
-        acc = composeFrontToBack(acc, vec4(c, alpha));
-    }
-    return acc;
-}
-
 // Weighted tables (lighting): two texels per entry, front (Cf.rgb, Af) and back (Cb.rgb, Ab).
 void tableLookupWeighted(int level, float sFront, float sBack, out vec4 front, out vec4 back) {
     int n = int(params.tableInfo.x);
@@ -99,19 +67,18 @@ vec4 intervalLookup(int level, float sFront, float sBack, vec2 kFront, vec2 kBac
     return shadeInterval(front, back, frontShading(kFront, kBack), kBack);
 }
 
-// segmentLookup with shading: the same decomposition, each piece from fraction a to b shaded with
-// the factors interpolated at a and b; the remainder's correction scales all four integrals.
-vec4 segmentLookupShaded(float sFront, float sBack, float r, vec2 kFront, vec2 kBack) {
-    if (kLighting == 0) return segmentLookup(sFront, sBack, r);
-    kFront = frontShading(kFront, kBack);
+// A segment of length r in (0, l_0] (lengths in units) with shading factors kFront, kBack at its
+// ends: full length is one lookup; a clipped one is split into table lengths, largest first, with
+// the scalar and the shading factors interpolated at the split points; the remainder below the
+// smallest length uses that table with opacity correction (shading is linear in the integrals,
+// so scaling the shaded colour by alpha'/alpha scales all four). Mirrors
+// PreintTables::lookupLength and lookupLengthShaded.
+vec4 segmentLookup(float sFront, float sBack, float r, vec2 kFront, vec2 kBack) {
+    if (kLighting != 0) kFront = frontShading(kFront, kBack);
     float l0 = params.tableRange.z;
     int levels = int(params.tableInfo.y);
     if (r <= 0.0) return vec4(0.0);
-    vec4 front, back;
-    if (r >= l0 * (1.0 - 1e-4)) {
-        tableLookupWeighted(0, sFront, sBack, front, back);
-        return shadeInterval(front, back, kFront, kBack);
-    }
+    if (r >= l0 * (1.0 - 1e-4)) return intervalLookup(0, sFront, sBack, kFront, kBack);
     vec4 acc = vec4(0.0);
     float pos = 0.0;
     float lj = l0;
@@ -120,8 +87,8 @@ vec4 segmentLookupShaded(float sFront, float sBack, float r, vec2 kFront, vec2 k
         if (r - pos >= lj) {
             float a = pos / r;
             float b = (pos + lj) / r;
-            tableLookupWeighted(j, mix(sFront, sBack, a), mix(sFront, sBack, b), front, back);
-            acc = composeFrontToBack(acc, shadeInterval(front, back, mix(kFront, kBack, a), mix(kFront, kBack, b)));
+            acc = composeFrontToBack(acc, intervalLookup(j, mix(sFront, sBack, a), mix(sFront, sBack, b),
+                                                         mix(kFront, kBack, a), mix(kFront, kBack, b)));
             pos += lj;
         }
     }
@@ -129,12 +96,11 @@ vec4 segmentLookupShaded(float sFront, float sBack, float r, vec2 kFront, vec2 k
     if (rem > 0.0) {
         float lLast = l0 * exp2(-float(levels - 1));
         float a = pos / r;
-        tableLookupWeighted(levels - 1, mix(sFront, sBack, a), sBack, front, back);
-        float alpha = front.a + back.a;
+        vec4 p = intervalLookup(levels - 1, mix(sFront, sBack, a), sBack, mix(kFront, kBack, a), kBack);
         float k = rem / lLast;
-        float corrected = 1.0 - pow(max(1.0 - alpha, 0.0), k);
-        float scale = alpha > 1e-12 ? corrected / alpha : k;
-        acc = composeFrontToBack(acc, shadeInterval(front * scale, back * scale, mix(kFront, kBack, a), kBack));
+        float alpha = 1.0 - pow(max(1.0 - p.a, 0.0), k);
+        vec3 c = p.a > 1e-12 ? p.rgb * (alpha / p.a) : p.rgb * k;
+        acc = composeFrontToBack(acc, vec4(c, alpha));
     }
     return acc;
 }
