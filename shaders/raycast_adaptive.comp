@@ -12,7 +12,7 @@
 
 #include "lib/bindings.glsl"
 #include "lib/camera.glsl"
-#include "lib/mls_grid.glsl"
+#include "lib/reconstruct.glsl"
 #include "lib/preint.glsl"
 #include "lib/shading.glsl"
 
@@ -171,7 +171,7 @@ void main() {
         if (done || kind == kNone) continue;
 
         // The one MLS evaluation of this iteration, reached by all lanes together.
-        MlsResult m = mlsGrid(eye + tEval * dir);
+        MlsResult m = reconstruct(eye + tEval * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
         vec2 e = vec2(m.value, dot(m.gradient, dir) * unit);

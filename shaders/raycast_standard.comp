@@ -6,7 +6,7 @@
 
 #include "lib/bindings.glsl"
 #include "lib/camera.glsl"
-#include "lib/mls_grid.glsl"
+#include "lib/reconstruct.glsl"
 #include "lib/preint.glsl"
 #include "lib/shading.glsl"
 
@@ -46,11 +46,11 @@ void main() {
             rays[index] = ray;
             return;
         }
-        MlsResult m = mlsGrid(eye + span.x * dir);
+        MlsResult m = reconstruct(eye + span.x * dir);
         k = uint(floor(span.x / stepWorld)) + 1u;
         if (float(k) * stepWorld <= span.x) k += 1u;
         float tFirst = min(float(k) * stepWorld, span.y);
-        MlsResult m1 = mlsGrid(eye + tFirst * dir);
+        MlsResult m1 = reconstruct(eye + tFirst * dir);
         kPrev = shadeFactors(m1.gradient, dir);
         acc = segmentLookup(m.value, m1.value, (tFirst - span.x) / unit,
                                   shadeFactors(m.gradient, dir), kPrev);
@@ -74,7 +74,7 @@ void main() {
             last = true;
             break;
         }
-        MlsResult m = mlsGrid(eye + tNext * dir);
+        MlsResult m = reconstruct(eye + tNext * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
         vec2 k1 = shadeFactors(m.gradient, dir);
@@ -87,7 +87,7 @@ void main() {
     }
     if (last) {
         // The last interval, clipped by the exit (the budget keeps one evaluation for it).
-        MlsResult m = mlsGrid(eye + tExit * dir);
+        MlsResult m = reconstruct(eye + tExit * dir);
         evaluations += 1u;
         fallbacks += m.fallback ? 1u : 0u;
         vec2 k1 = shadeFactors(m.gradient, dir);

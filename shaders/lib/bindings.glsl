@@ -8,6 +8,8 @@ layout(local_size_x_id = VMLS_SC_WORKGROUP_X, local_size_y_id = VMLS_SC_WORKGROU
 layout(constant_id = VMLS_SC_BASIS) const int kBasis = 1;
 layout(constant_id = VMLS_SC_GRADIENT) const int kGradient = 0;
 layout(constant_id = VMLS_SC_LIGHTING) const int kLighting = 0;
+layout(constant_id = VMLS_SC_METHOD) const int kMethod = 0;
+layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;

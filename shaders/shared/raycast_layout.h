@@ -17,9 +17,11 @@
 // Specialization constants.
 #define VMLS_SC_WORKGROUP_X 0  // local_size_x
 #define VMLS_SC_WORKGROUP_Y 1  // local_size_y
-#define VMLS_SC_BASIS 2        // 0 constant, 1 linear (Sec. 3.1.1)
+#define VMLS_SC_BASIS 2        // 0 constant, 1 linear, 2 quadratic (Sec. 3.1.1)
 #define VMLS_SC_GRADIENT 3     // 0 approximate (Eq. 10), 1 analytic (Eq. 9)
 #define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
+#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline (reference methods)
+#define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4

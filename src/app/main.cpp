@@ -115,7 +115,7 @@ struct Prepared {
     Scene scene;
     RegularGrid grid;
     dvec2 range;
-    MlsGridParams mls;
+    ReconstructionParams mls;
     IntegratorSettings settings;
 };
 
@@ -126,9 +126,7 @@ Prepared prepare(const Args& args) {
     p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
     resolveCamera(p.scene.camera, p.grid);
     p.range = transferRange(p.scene.volume, p.grid);
-    p.mls.basis = p.scene.reconstruction.basis;
-    p.mls.support = p.scene.reconstruction.support;
-    p.mls.gradient = p.scene.reconstruction.gradient;
+    p.mls = reconstructionParams(p.scene.reconstruction);
     p.settings = integratorSettings(p.scene.integration);
     p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.grid.unit());
     return p;
@@ -189,10 +187,8 @@ int cmdInfo(const Args& args) {
               << box.hi.x << ", " << box.hi.y << ", " << box.hi.z << "]\n"
               << "length unit:  " << g.unit() << " world units (smallest spacing)\n"
               << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
-              << "mls:          " << (p.mls.basis == Basis::Linear ? "linear" : "constant")
-              << " basis, support " << p.mls.support << " spacings, "
-              << (p.mls.gradient == Gradient::Analytic ? "analytic" : "approximate")
-              << " gradient, neighbours by index window\n"
+              << "reconstruct:  " << describe(p.mls)
+              << (p.mls.method == Method::Mls ? ", neighbours by index window" : "") << "\n"
               << "lighting:     "
               << (p.settings.lighting.enabled
                       ? cat("Blinn-Phong, ambient ", p.settings.lighting.ambient, ", diffuse ",

@@ -341,10 +341,11 @@ private:
             const std::string_view name = key.str();
             const std::string what = cat("[reconstruction] ", name);
             if (name == "method") {
-                choice(node, what, {"mls"});
-                rec.method = "mls";
+                rec.method = Method(choice(node, what, {"mls", "trilinear", "bspline"}));
             } else if (name == "basis") {
-                rec.basis = Basis(choice(node, what, {"constant", "linear"}));
+                rec.basis = Basis(choice(node, what, {"constant", "linear", "quadratic"}));
+            } else if (name == "weight") {
+                rec.weight = Weight(choice(node, what, {"wendland", "interpolating"}));
             } else if (name == "support") {
                 rec.support = number(node, what);
                 if (!(rec.support >= 1.0))
@@ -354,7 +355,7 @@ private:
             } else if (name == "gradient") {
                 rec.gradient = Gradient(choice(node, what, {"approximate", "analytic"}));
             } else {
-                unknownKey(key, "reconstruction", "method, basis, support, gradient");
+                unknownKey(key, "reconstruction", "method, basis, weight, support, gradient");
             }
         }
     }
@@ -610,7 +611,25 @@ std::string_view toString(DType dtype) {
 }
 
 std::string_view toString(Basis basis) {
-    return basis == Basis::Constant ? "constant" : "linear";
+    switch (basis) {
+        case Basis::Constant: return "constant";
+        case Basis::Linear: return "linear";
+        case Basis::Quadratic: return "quadratic";
+    }
+    return "?";
+}
+
+std::string_view toString(Weight weight) {
+    return weight == Weight::Interpolating ? "interpolating" : "wendland";
+}
+
+std::string_view toString(Method method) {
+    switch (method) {
+        case Method::Mls: return "mls";
+        case Method::Trilinear: return "trilinear";
+        case Method::Bspline: return "bspline";
+    }
+    return "?";
 }
 
 std::string_view toString(Gradient gradient) {

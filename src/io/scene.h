@@ -40,15 +40,27 @@ struct VolumeDesc {
     uint64_t headerBytes = 0;         // raw: bytes skipped at the start of the file
 };
 
-enum class Basis { Constant = 0, Linear = 1 };
+/// The polynomial basis of MLS (Sec. 3.1.1): (1), (1, x, y, z), or the 10 monomials of degree <= 2.
+enum class Basis { Constant = 0, Linear = 1, Quadratic = 2 };
+
+/// The MLS weight theta: the compactly supported (1-x^2)^4 of Eq. 6, or the interpolating
+/// ln(x)^2 - x^2 + 2x - 1 of Eq. 8 (Adamson et al.), singular at the samples.
+enum class Weight { Wendland = 0, Interpolating = 1 };
+
+/// The reconstruction of a regular grid: MLS (the subject of the paper) or a reference method.
+/// Trilinear: value and central-difference gradients trilinearly interpolated; Bspline: cubic
+/// B-spline convolution with its analytic derivative. Both extend the grid linearly by one sample
+/// beyond its faces.
+enum class Method { Mls = 0, Trilinear = 1, Bspline = 2 };
 
 /// Approximate: gradient of the local fit (Eq. 10); Analytic: of the MLS function (Eq. 9).
 enum class Gradient { Approximate = 0, Analytic = 1 };
 
-/// [reconstruction]: MLS with the (1-x^2)^4 weight (Eq. 6).
+/// [reconstruction]: the method; for MLS its basis, weight, support and gradient.
 struct ReconstructionDesc {
-    std::string method = "mls";   // only "mls" for now
-    Basis basis = Basis::Linear;  // "constant" | "linear"
+    Method method = Method::Mls;  // "mls" | "trilinear" | "bspline"
+    Basis basis = Basis::Linear;  // "constant" | "linear" | "quadratic"
+    Weight weight = Weight::Wendland;  // "wendland" | "interpolating"
     double support = 2.4;         // support radius in grid spacings (per axis), >= 1
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
 };
@@ -139,6 +151,8 @@ size_t dtypeSize(DType dtype);
 /// The scene-file spelling of an enum value ("u16", "linear", "standard", "raw"), for messages.
 std::string_view toString(DType dtype);
 std::string_view toString(Basis basis);
+std::string_view toString(Weight weight);
+std::string_view toString(Method method);
 std::string_view toString(Gradient gradient);
 std::string_view toString(Scheme scheme);
 std::string_view toString(VolumeSource source);

@@ -38,7 +38,7 @@ End lerpEnd(const End& a, const End& b, double u) {
 
 }  // namespace
 
-RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
                             const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
     RayResult out;
@@ -51,7 +51,7 @@ RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
     const double lFinest = tables.lengths[finest];
 
     auto evaluate = [&](double t) {
-        MlsSample m = mlsGrid(grid, mls, eye + t * dir);
+        FieldSample m = reconstruct(grid, mls, eye + t * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         return End{m.value, glm::dot(m.gradient, dir) * unit, 0,

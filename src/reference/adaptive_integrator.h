@@ -18,7 +18,7 @@ struct AdaptiveSettings {
 /// Integrates one ray: the segment inside the box is cut into l_max intervals from the entry point
 /// (the last one clipped, then cut into table lengths); an interval is split while Eq. 17 or
 /// Eq. 18 asks for it, down to l_min. tables.lengths must be adaptiveLengths(lMax, lMin).
-RayResult integrateAdaptive(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams& mls,
                             const PreintTables& tables, const AdaptiveSettings& settings,
                             const Lighting& lighting, const dvec3& eye, const dvec3& dir);
 

@@ -22,7 +22,7 @@ std::vector<double> tableLengths(const IntegratorSettings& settings) {
     return standardLengths(settings.standard.step);
 }
 
-RayResult integrateRay(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateRay(const RegularGrid& grid, const ReconstructionParams& mls,
                        const PreintTables& tables, const IntegratorSettings& settings,
                        const dvec3& eye, const dvec3& dir) {
     if (settings.scheme == Scheme::Adaptive)

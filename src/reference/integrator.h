@@ -25,7 +25,7 @@ IntegratorSettings integratorSettings(const IntegrationDesc& desc);
 std::vector<double> tableLengths(const IntegratorSettings& settings);
 
 /// Integrates one ray with the scheme.
-RayResult integrateRay(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateRay(const RegularGrid& grid, const ReconstructionParams& mls,
                        const PreintTables& tables, const IntegratorSettings& settings,
                        const dvec3& eye, const dvec3& dir);
 

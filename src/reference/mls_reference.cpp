@@ -9,7 +9,7 @@ namespace vmls {
 
 double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
 
-MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dvec3& x) {
+FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
     const dvec3 g = (x - grid.origin) / grid.spacing;
     const double h = params.support;
     const double invH2 = 1.0 / (h * h);
@@ -53,7 +53,7 @@ MlsSample mlsGrid(const RegularGrid& grid, const MlsGridParams& params, const dv
         }
     });
 
-    MlsSample out;
+    FieldSample out;
     if (sw <= 0.0) {
         out.fallback = true;
         return out;

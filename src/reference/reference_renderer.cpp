@@ -30,7 +30,7 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
     stats.laneOccupancy = lanes ? double(stats.mlsEvaluations) / double(lanes) : 1.0;
 }
 
-Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
+Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& mls,
                           const PreintTables& tables, const IntegratorSettings& settings,
                           const CameraBasis& camera) {
     Rendering out;

@@ -19,7 +19,7 @@ struct Rendering {
 };
 
 /// Renders every pixel with integrateRay; stats.renderMs is host wall time.
-Rendering renderReference(const RegularGrid& grid, const MlsGridParams& mls,
+Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& mls,
                           const PreintTables& tables, const IntegratorSettings& settings,
                           const CameraBasis& camera);
 

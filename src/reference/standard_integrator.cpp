@@ -5,7 +5,7 @@
 
 namespace vmls {
 
-RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateStandard(const RegularGrid& grid, const ReconstructionParams& mls,
                             const PreintTables& tables, const StandardSettings& settings,
                             const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
     RayResult out;
@@ -14,7 +14,7 @@ RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
     const double unit = grid.unit();
     const double stepWorld = settings.step * unit;
 
-    MlsSample m = mlsGrid(grid, mls, eye + tEnter * dir);
+    FieldSample m = reconstruct(grid, mls, eye + tEnter * dir);
     out.evaluations = 1;
     out.fallbacks = m.fallback ? 1 : 0;
     double t = tEnter;
@@ -25,7 +25,7 @@ RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
     dvec4 acc(0.0);
     while (true) {
         double tNext = std::min(double(k) * stepWorld, tExit);
-        m = mlsGrid(grid, mls, eye + tNext * dir);
+        m = reconstruct(grid, mls, eye + tNext * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         const double r = (tNext - t) / unit;

@@ -34,7 +34,7 @@ struct RayResult {
 /// and last intervals through PreintTables::lookupLength, front-to-back compositing (Eq. 14, 15).
 /// tables.lengths must be standardLengths(settings.step). `dir` is normalized.
 /// With lighting enabled the tables must be weighted (front/back parts, Lum et al.).
-RayResult integrateStandard(const RegularGrid& grid, const MlsGridParams& mls,
+RayResult integrateStandard(const RegularGrid& grid, const ReconstructionParams& mls,
                             const PreintTables& tables, const StandardSettings& settings,
                             const Lighting& lighting, const dvec3& eye, const dvec3& dir);
 

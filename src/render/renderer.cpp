@@ -47,14 +47,16 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
     m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
 }
 
-uint32_t loopTripsPerEvaluation(const MlsGridParams& mls) {
+uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls) {
+    // The 4 x 4 x 4 kernel window, should the compiler keep its loops.
+    if (mls.method != Method::Mls) return 4 + 16 + 64 + 4;
     uint32_t w = uint32_t(std::floor(2.0 * mls.support)) + 1;  // window width per axis
     uint32_t window = w + w * w + w * w * w;
     // The analytic gradient (Eq. 9) walks the window a second time.
     return (mls.gradient == Gradient::Analytic ? 2 : 1) * window + 4;
 }
 
-shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridParams& mls,
+shared::RenderParams makeRenderParams(const RegularGrid& grid, const ReconstructionParams& mls,
                                       const PreintTables* tables,
                                       const IntegratorSettings& settings,
                                       const CameraBasis& camera) {
@@ -92,7 +94,7 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridPara
     return p;
 }
 
-Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGridParams& mls,
+Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const ReconstructionParams& mls,
                    const PreintTables& tables, const IntegratorSettings& settings)
     : m_ctx(ctx),
       m_grid(grid),
@@ -157,6 +159,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_WORKGROUP_Y, kWorkgroup},
                           {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
                           {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
+                          {VMLS_SC_METHOD, uint32_t(m_mls.method)},
+                          {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
                           {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u}},
                          sizeof(shared::BandPush));
     kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
@@ -240,7 +244,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
 }
 
 std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
-                                          const MlsGridParams& mls,
+                                          const ReconstructionParams& mls,
                                           const std::vector<dvec3>& points) {
     using T = vk::DescriptorType;
     GpuGrid gpuGrid(ctx, grid);
@@ -263,7 +267,9 @@ std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGr
                          {{VMLS_SC_WORKGROUP_X, kGroup},
                           {VMLS_SC_WORKGROUP_Y, 1u},
                           {VMLS_SC_BASIS, uint32_t(mls.basis)},
-                          {VMLS_SC_GRADIENT, uint32_t(mls.gradient)}});
+                          {VMLS_SC_GRADIENT, uint32_t(mls.gradient)},
+                          {VMLS_SC_METHOD, uint32_t(mls.method)},
+                          {VMLS_SC_WEIGHT, uint32_t(mls.weight)}});
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());

@@ -29,17 +29,17 @@ private:
 };
 
 /// Fills the uniform parameters shared by the ray casters and the probe.
-shared::RenderParams makeRenderParams(const RegularGrid& grid, const MlsGridParams& mls,
+shared::RenderParams makeRenderParams(const RegularGrid& grid, const ReconstructionParams& mls,
                                       const PreintTables* tables,
                                       const IntegratorSettings& settings,
                                       const CameraBasis& camera);
 
 /// Loop trips one MLS evaluation may take (index window rows and candidates), for the pass budget.
-uint32_t loopTripsPerEvaluation(const MlsGridParams& mls);
+uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls);
 
 class Renderer {
 public:
-    Renderer(const GpuContext& ctx, const RegularGrid& grid, const MlsGridParams& mls,
+    Renderer(const GpuContext& ctx, const RegularGrid& grid, const ReconstructionParams& mls,
              const PreintTables& tables, const IntegratorSettings& settings);
 
     /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over all passes.
@@ -53,7 +53,7 @@ public:
 private:
     const GpuContext& m_ctx;
     const RegularGrid& m_grid;
-    MlsGridParams m_mls;
+    ReconstructionParams m_mls;
     const PreintTables& m_tables;
     IntegratorSettings m_settings;
     GpuGrid m_gpuGrid;
@@ -65,7 +65,7 @@ private:
 
 /// Evaluates MLS at given points on the GPU with the same code the ray casters use.
 std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
-                                          const MlsGridParams& mls,
+                                          const ReconstructionParams& mls,
                                           const std::vector<dvec3>& points);
 
 }  // namespace vmls

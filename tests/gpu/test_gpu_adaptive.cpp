@@ -19,7 +19,7 @@ double rmseRgb(const Image& a, const Image& b) { return compareImages(a, b).rmse
 struct DefaultScene {
     Scene scene;
     RegularGrid grid;
-    MlsGridParams mls;
+    ReconstructionParams mls;
     TransferFunction tf{{}, {0.0, 1.0}};
     CameraBasis camera;
     explicit DefaultScene(uint32_t size) {

@@ -64,12 +64,12 @@ TEST_F(GpuMls, MatchesCpuReferenceOnMarschnerLobb) {
     RegularGrid g = marschnerLobbGrid();
     auto pts = randomPoints(g.box(), 10000, 5);
     for (Basis basis : {Basis::Linear, Basis::Constant}) {
-        MlsGridParams params{basis, 2.4};
+        ReconstructionParams params{basis, 2.4};
         auto res = probeMls(ctx(), g, params, pts);
         double worstValue = 0.0, worstGrad = 0.0;
         size_t fallbackMismatch = 0;
         for (size_t i = 0; i < pts.size(); ++i) {
-            MlsSample ref = mlsGrid(g, params, pts[i]);
+            FieldSample ref = mlsGrid(g, params, pts[i]);
             double v = res[i].valueGradient.x;
             dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
             worstValue = std::max(worstValue, std::abs(v - ref.value));
@@ -91,11 +91,11 @@ TEST_F(GpuMls, AnalyticAndApproximateGradientsMatchCpu) {
     RegularGrid g = marschnerLobbGrid();
     auto pts = randomPoints(g.box(), 10000, 23);
     for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
-        MlsGridParams params{Basis::Linear, 2.4, gradient};
+        ReconstructionParams params{Basis::Linear, 2.4, gradient};
         auto res = probeMls(ctx(), g, params, pts);
         double worstValue = 0.0, worstGrad = 0.0;
         for (size_t i = 0; i < pts.size(); ++i) {
-            MlsSample ref = mlsGrid(g, params, pts[i]);
+            FieldSample ref = mlsGrid(g, params, pts[i]);
             dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
             worstValue = std::max(worstValue, std::abs(res[i].valueGradient.x - ref.value));
             worstGrad = std::max(worstGrad, glm::length(grad - ref.gradient) /
@@ -133,11 +133,11 @@ TEST_F(GpuMls, FallbackMatchesCpuAndIsFinite) {
     for (uint32_t i = 0; i < 9; ++i) pts.push_back(g.position(i, (i * 3) % 9, (i * 5) % 9));
     auto more = randomPoints(g.box(), 500, 9);
     pts.insert(pts.end(), more.begin(), more.end());
-    MlsGridParams params{Basis::Linear, 1.0};
+    ReconstructionParams params{Basis::Linear, 1.0};
     auto res = probeMls(ctx(), g, params, pts);
     size_t fallbacks = 0;
     for (size_t i = 0; i < pts.size(); ++i) {
-        MlsSample ref = mlsGrid(g, params, pts[i]);
+        FieldSample ref = mlsGrid(g, params, pts[i]);
         ASSERT_TRUE(std::isfinite(res[i].valueGradient.x));
         EXPECT_NEAR(res[i].valueGradient.x, ref.value, 1e-4);
         fallbacks += res[i].flags.x;

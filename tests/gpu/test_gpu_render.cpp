@@ -15,7 +15,7 @@ namespace {
 
 struct RenderCase {
     RegularGrid grid;
-    MlsGridParams mls{Basis::Linear, 2.4};
+    ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings settings;
     PreintTables tables;
     CameraBasis camera;

@@ -68,7 +68,7 @@ TEST_F(GpuShading, MatchesCpuReferenceForBothSchemesAndGradients) {
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
             IntegratorSettings s = c.settings(scheme, 0.5);
             PreintTables tables = c.tables(s);
-            MlsGridParams mls{Basis::Linear, 2.4, gradient};
+            ReconstructionParams mls{Basis::Linear, 2.4, gradient};
             Rendering gpu = Renderer(ctx(), c.grid, mls, tables, s).render(c.camera);
             Rendering cpu = renderReference(c.grid, mls, tables, s, c.camera);
             size_t equal = 0;
@@ -120,7 +120,7 @@ TEST_F(GpuShading, PreintegratedLightingHalvesTheErrorOfOneNormalPerInterval) {
     auto tables = [&](const IntegratorSettings& s) {
         return buildPreintTables(tf, 512, tableLengths(s), tableLengths(s).back() / 4, {}, true);
     };
-    const MlsGridParams mls{Basis::Linear, 2.4};
+    const ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings truth = settings(0.01);
     Image reference = Renderer(ctx(), g, mls, tables(truth), truth).render(camera).image;
     IntegratorSettings s = settings(1.0);

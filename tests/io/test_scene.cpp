@@ -50,7 +50,7 @@ TEST(Scene, EmptyFileGivesDefaults) {
     EXPECT_EQ(s.volume.dtype, DType::U8);
     EXPECT_FALSE(s.volume.bigEndian);
     EXPECT_EQ(s.volume.headerBytes, 0u);
-    EXPECT_EQ(s.reconstruction.method, "mls");
+    EXPECT_EQ(s.reconstruction.method, Method::Mls);
     EXPECT_EQ(s.reconstruction.basis, Basis::Linear);
     EXPECT_EQ(s.reconstruction.support, 2.4);
     EXPECT_TRUE(s.transfer.points.empty());

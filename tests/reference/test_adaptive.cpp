@@ -54,7 +54,7 @@ TEST(AdaptiveReference, ConstantTransferFunctionOverLinearFieldNeverSubdivides) 
     IntegratorSettings s = adaptive(0.16, 2.6, 0.03);
     s.adaptive.opacityCutoff = 1.0;
     PreintTables tables = tablesFor(tf, s, 64);
-    const MlsGridParams mls{Basis::Linear, 2.4};
+    const ReconstructionParams mls{Basis::Linear, 2.4};
     int rays = 0;
     for (double y = 1.0; y <= 7.0; y += 0.37)
         for (double z = 1.0; z <= 7.0; z += 0.41) {
@@ -88,15 +88,15 @@ struct BumpCase {
 
 TEST(AdaptiveReference, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     BumpCase b;
-    const MlsGridParams mls{Basis::Linear, 2.4};
+    const ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings on = adaptive(0.25, 16.0, 0.03, true);
     IntegratorSettings off = adaptive(0.25, 16.0, 0.03, false);
     PreintTables tables = tablesFor(b.tf, on);
     RayResult found = integrateRay(b.grid, mls, tables, on, b.eye, b.dir);
     RayResult missed = integrateRay(b.grid, mls, tables, off, b.eye, b.dir);
     // The ends of the first interval see (almost) the same value: the bump hides between them.
-    MlsSample e0 = mlsGrid(b.grid, mls, {0.0, 6.0, 6.0});
-    MlsSample e1 = mlsGrid(b.grid, mls, {16.0, 6.0, 6.0});
+    FieldSample e0 = mlsGrid(b.grid, mls, {0.0, 6.0, 6.0});
+    FieldSample e1 = mlsGrid(b.grid, mls, {16.0, 6.0, 6.0});
     EXPECT_NEAR(e0.value, e1.value, 1e-4);
     EXPECT_LT(e0.gradient.x * e1.gradient.x, 0.0);
     std::printf("bump: alpha %.4f with the extrema test (%llu evaluations), %.4f without (%llu)\n",
@@ -118,7 +118,7 @@ TEST(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
     cam.target = dvec3(0.0);
     cam.width = cam.height = 24;
     CameraBasis camera = makeCameraBasis(cam);
-    const MlsGridParams mls{Basis::Linear, 2.4};
+    const ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings standard;
     standard.standard = {adaptiveLengths(2.6, 0.16).back(), 0.99};
     Rendering reference =

@@ -42,7 +42,7 @@ TEST(MlsReference, LinearBasisReproducesLinearFieldExactly) {
         double worst = 0.0, worstGrad = 0.0;
         for (int n = 0; n < 500; ++n) {
             dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
-            MlsSample m = mlsGrid(g, {Basis::Linear, support}, x);
+            FieldSample m = mlsGrid(g, {Basis::Linear, support}, x);
             double truth = coef.w + glm::dot(dvec3(coef), x);
             ASSERT_FALSE(m.fallback) << "support " << support << " at " << x.x << "," << x.y << "," << x.z;
             worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
@@ -55,7 +55,7 @@ TEST(MlsReference, LinearBasisReproducesLinearFieldExactly) {
 
 TEST(MlsReference, ConstantBasisReproducesConstants) {
     RegularGrid g = linearGrid({8, 8, 8}, dvec3(0.0), dvec3(1.0), {0.0, 0.0, 0.0, 3.0});
-    MlsSample m = mlsGrid(g, {Basis::Constant, 2.0}, {3.3, 4.1, 2.7});
+    FieldSample m = mlsGrid(g, {Basis::Constant, 2.0}, {3.3, 4.1, 2.7});
     EXPECT_NEAR(m.value, 3.0, 1e-12);
     EXPECT_NEAR(glm::length(m.gradient), 0.0, 1e-12);
     EXPECT_FALSE(m.fallback);
@@ -65,12 +65,12 @@ TEST(MlsReference, UndeterminedNeighbourhoodFallsBackNeverNaN) {
     // Support 1 at a grid node: only the node itself has weight > 0, so the linear basis is
     // undetermined; the result must be the constant fit (the node value), flagged.
     RegularGrid g = linearGrid({6, 6, 6}, dvec3(0.0), dvec3(1.0), {1.0, 2.0, 3.0, 0.0});
-    MlsSample m = mlsGrid(g, {Basis::Linear, 1.0}, {2.0, 3.0, 1.0});
+    FieldSample m = mlsGrid(g, {Basis::Linear, 1.0}, {2.0, 3.0, 1.0});
     EXPECT_TRUE(m.fallback);
     EXPECT_NEAR(m.value, 2.0 + 6.0 + 3.0, 1e-12);
     EXPECT_TRUE(std::isfinite(m.gradient.x));
     // Slightly off the node along x only: neighbours are collinear, still undetermined.
-    MlsSample c = mlsGrid(g, {Basis::Linear, 1.0}, {2.5, 3.0, 1.0});
+    FieldSample c = mlsGrid(g, {Basis::Linear, 1.0}, {2.5, 3.0, 1.0});
     EXPECT_TRUE(c.fallback);
     EXPECT_TRUE(std::isfinite(c.value));
 }
@@ -125,7 +125,7 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-0.85, 0.85);
     for (Basis basis : {Basis::Linear, Basis::Constant}) {
-        MlsGridParams params{basis, 2.4, Gradient::Analytic};
+        ReconstructionParams params{basis, 2.4, Gradient::Analytic};
         double worst = 0.0, worstApprox = 0.0;
         for (int n = 0; n < 400; ++n) {
             dvec3 x(u(rng), u(rng), u(rng));
@@ -136,10 +136,10 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
                 e[a] = h;
                 fd[a] = (mlsGrid(g, params, x + e).value - mlsGrid(g, params, x - e).value) / (2 * h);
             }
-            MlsSample m = mlsGrid(g, params, x);
+            FieldSample m = mlsGrid(g, params, x);
             double scale = std::max(glm::length(fd), 0.1);
             worst = std::max(worst, glm::length(m.gradient - fd) / scale);
-            MlsSample approx = mlsGrid(g, {basis, 2.4, Gradient::Approximate}, x);
+            FieldSample approx = mlsGrid(g, {basis, 2.4, Gradient::Approximate}, x);
             worstApprox = std::max(worstApprox, glm::length(approx.gradient - fd) / scale);
         }
         std::printf("%s basis: analytic gradient vs central differences max rel error %.3g "
@@ -160,7 +160,7 @@ TEST(MlsReference, ApproximateGradientIsExactOnLinearFields) {
     for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
         for (int n = 0; n < 300; ++n) {
             dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
-            MlsSample m = mlsGrid(g, {Basis::Linear, 2.4, gradient}, x);
+            FieldSample m = mlsGrid(g, {Basis::Linear, 2.4, gradient}, x);
             EXPECT_LE(glm::length(m.gradient - dvec3(coef)), 1e-9 * glm::length(dvec3(coef)));
         }
 }
