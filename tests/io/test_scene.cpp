@@ -211,8 +211,10 @@ TEST(SceneErrors, UnknownEnum) {
     EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\nbyte_order = \"middle\"\n",
                  "x.toml:4:", "[volume] byte_order");
     EXPECT_ERROR("[reconstruction]\nmethod = \"rbf\"\n", "x.toml:2:", "[reconstruction] method");
-    EXPECT_ERROR("[reconstruction]\nbasis = \"quadratic\"\n", "x.toml:2:",
-                 "[reconstruction] basis");
+    EXPECT_ERROR("[reconstruction]\nbasis = \"cubic\"\n", "x.toml:2:",
+                 "[reconstruction] basis", "\"quadratic\"");
+    EXPECT_ERROR("[reconstruction]\nweight = \"gaussian\"\n", "x.toml:2:",
+                 "[reconstruction] weight", "\"interpolating\"");
     EXPECT_ERROR("[integration]\nscheme = \"preintegrated\"\n", "x.toml:2:",
                  "[integration] scheme");
 }
