@@ -1,0 +1,125 @@
+// The reference reconstructions on the GPU (shaders/lib/kernel_grid.glsl) against the CPU reference
+// and analytic truth, point by point and in renders of both integration schemes.
+#include <cmath>
+#include <random>
+
+#include "gpu_fixture.h"
+#include "io/image_compare.h"
+#include "reference/reconstruction.h"
+#include "reference/reference_renderer.h"
+#include "render/renderer.h"
+
+using namespace vmls;
+using vmls::testing::GpuTest;
+
+namespace {
+
+std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<dvec3> pts;
+    for (size_t i = 0; i < n; ++i)
+        pts.push_back(box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo));
+    return pts;
+}
+
+ReconstructionParams method(Method m) {
+    ReconstructionParams p;
+    p.method = m;
+    return p;
+}
+
+}  // namespace
+
+class GpuKernels : public GpuTest {};
+
+TEST_F(GpuKernels, ReproduceLinearFields) {
+    RegularGrid g;
+    g.dims = {9, 7, 6};
+    g.origin = {-1.0, 0.5, 2.0};
+    g.spacing = {0.25, 0.25, 0.5};
+    const dvec3 a(0.5, -0.25, 0.125);
+    const double b = 2.0;
+    for (uint32_t k = 0; k < g.dims.z; ++k)
+        for (uint32_t j = 0; j < g.dims.y; ++j)
+            for (uint32_t i = 0; i < g.dims.x; ++i)
+                g.values.push_back(float(b + glm::dot(a, g.position(i, j, k))));
+    auto pts = randomPoints(g.box(), 4000, 3);
+    for (Method m : {Method::Trilinear, Method::Bspline}) {
+        auto res = probeMls(ctx(), g, method(m), pts);
+        double worst = 0.0, worstGrad = 0.0;
+        for (size_t i = 0; i < pts.size(); ++i) {
+            double truth = b + glm::dot(a, pts[i]);
+            worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
+            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
+            worstGrad = std::max(worstGrad, glm::length(grad - a) / glm::length(a));
+        }
+        std::printf("%s on the GPU, linear field: max rel error value %.3g, gradient %.3g\n",
+                    std::string(toString(m)).c_str(), worst, worstGrad);
+        EXPECT_LE(worst, 1e-5);
+        EXPECT_LE(worstGrad, 1e-4);
+    }
+}
+
+TEST_F(GpuKernels, MatchCpuReferenceOnMarschnerLobb) {
+    VolumeDesc desc;
+    RegularGrid g = loadRegularGrid(desc, "marschner_lobb.toml");
+    auto pts = randomPoints(g.box(), 10000, 8);
+    for (Method m : {Method::Trilinear, Method::Bspline}) {
+        auto res = probeMls(ctx(), g, method(m), pts);
+        double worstValue = 0.0, worstGrad = 0.0;
+        for (size_t i = 0; i < pts.size(); ++i) {
+            FieldSample ref = reconstruct(g, method(m), pts[i]);
+            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
+            worstValue = std::max(worstValue, std::abs(res[i].valueGradient.x - ref.value));
+            worstGrad = std::max(worstGrad, glm::length(grad - ref.gradient) /
+                                                std::max(glm::length(ref.gradient), 0.1));
+            EXPECT_EQ(res[i].flags.x, 0u);
+        }
+        std::printf("%s, 10000 points: GPU vs CPU max |df| %.3g, gradient rel error %.3g\n",
+                    std::string(toString(m)).c_str(), worstValue, worstGrad);
+        EXPECT_LE(worstValue, 1e-5);
+        EXPECT_LE(worstGrad, 1e-3);
+    }
+}
+
+TEST_F(GpuKernels, RendersMatchCpuReference) {
+    VolumeDesc desc;
+    RegularGrid g = loadRegularGrid(desc, "marschner_lobb.toml");
+    TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
+                         {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
+                         {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
+                         {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
+                         {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
+                        {0.0, 1.0});
+    CameraDesc cam;
+    cam.eye = dvec3(2.6, -3.9, 2.2);
+    cam.target = dvec3(0.0);
+    cam.fov = 32.0;
+    cam.width = 48;
+    cam.height = 48;
+    CameraBasis camera = makeCameraBasis(cam);
+    for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
+        IntegrationDesc integration;
+        integration.scheme = scheme;
+        IntegratorSettings settings = integratorSettings(integration);
+        std::vector<double> lengths = tableLengths(settings);
+        PreintTables tables = buildPreintTables(tf, 128, lengths, lengths.back() / 4);
+        for (Method m : {Method::Trilinear, Method::Bspline}) {
+            Renderer renderer(ctx(), g, method(m), tables, settings);
+            Rendering gpu = renderer.render(camera);
+            Rendering cpu = renderReference(g, method(m), tables, settings, camera);
+            double e = compareImages(gpu.image, cpu.image).rmse;
+            uint64_t ge = 0, ce = 0;
+            for (auto v : gpu.evaluations) ge += v;
+            for (auto v : cpu.evaluations) ce += v;
+            std::printf("%s, %s 48x48: GPU vs CPU RMSE %.3g, evaluations %llu vs %llu\n",
+                        std::string(toString(m)).c_str(), std::string(toString(scheme)).c_str(), e,
+                        (unsigned long long)ge, (unsigned long long)ce);
+            // Adaptive: float and double may split a handful of intervals differently where the
+            // error estimate sits at epsilon (trilinear's kinks make that likelier).
+            EXPECT_LE(e, scheme == Scheme::Adaptive ? 5e-4 : 1e-4);
+            EXPECT_NEAR(double(ge), double(ce), 0.002 * double(ce));
+        }
+    }
+}
