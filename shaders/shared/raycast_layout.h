@@ -20,7 +20,7 @@
 #define VMLS_SC_BASIS 2        // 0 constant, 1 linear, 2 quadratic (Sec. 3.1.1)
 #define VMLS_SC_GRADIENT 3     // 0 approximate (Eq. 10), 1 analytic (Eq. 9)
 #define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
-#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline (reference methods)
+#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb
 #define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
 
 // Directional lights besides the headlight.

@@ -83,6 +83,10 @@ public:
             if (name == "integration") parseIntegration(*table, scene.integration);
             if (name == "lighting") parseLighting(*table, scene.lighting);
         }
+        if (scene.reconstruction.method == Method::Analytic &&
+            scene.volume.source != VolumeSource::MarschnerLobb)
+            fail(m_file.string(), ": [reconstruction] method = \"analytic\" evaluates the "
+                 "Marschner-Lobb function itself and needs [volume] source = \"marschner_lobb\"");
         return scene;
     }
 
@@ -341,7 +345,7 @@ private:
             const std::string_view name = key.str();
             const std::string what = cat("[reconstruction] ", name);
             if (name == "method") {
-                rec.method = Method(choice(node, what, {"mls", "trilinear", "bspline"}));
+                rec.method = Method(choice(node, what, {"mls", "trilinear", "bspline", "analytic"}));
             } else if (name == "basis") {
                 rec.basis = Basis(choice(node, what, {"constant", "linear", "quadratic"}));
             } else if (name == "weight") {
@@ -628,6 +632,7 @@ std::string_view toString(Method method) {
         case Method::Mls: return "mls";
         case Method::Trilinear: return "trilinear";
         case Method::Bspline: return "bspline";
+        case Method::Analytic: return "analytic";
     }
     return "?";
 }

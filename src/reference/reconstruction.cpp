@@ -102,6 +102,7 @@ FieldSample reconstruct(const RegularGrid& grid, const ReconstructionParams& par
         case Method::Mls: return mlsGrid(grid, params, x);
         case Method::Trilinear: return trilinearGrid(grid, x);
         case Method::Bspline: return bsplineGrid(grid, x);
+        case Method::Analytic: return {marschnerLobb(x), marschnerLobbGradient(x), false};
     }
     fail("internal: unknown reconstruction method");
 }
@@ -113,6 +114,7 @@ std::string describe(const ReconstructionParams& p) {
                        p.support, " spacings, ", toString(p.gradient), " gradient");
         case Method::Trilinear: return "trilinear, central-difference gradients";
         case Method::Bspline: return "cubic B-spline, analytic gradient";
+        case Method::Analytic: return "the analytic Marschner-Lobb function (ground truth)";
     }
     return "?";
 }

@@ -49,6 +49,7 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
 
 uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls) {
     // The 4 x 4 x 4 kernel window, should the compiler keep its loops.
+    if (mls.method == Method::Analytic) return 4;
     if (mls.method != Method::Mls) return 4 + 16 + 64 + 4;
     uint32_t w = uint32_t(std::floor(2.0 * mls.support)) + 1;  // window width per axis
     uint32_t window = w + w * w + w * w * w;
