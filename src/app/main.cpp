@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "app/bench.h"
+#include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/vulkan_context.h"
@@ -41,6 +43,11 @@ constexpr const char* kUsage = R"(usage:
   vmls info SCENE [--set TABLE.KEY=VALUE ...]
                          Prints what the scene resolves to (volume, units, camera, tables).
   vmls devices           Lists Vulkan devices and why any is rejected.
+  vmls bench [BENCH.toml] [--quick] [-o DIR] [--no-charts] [--device N]
+      Renders every configuration of BENCH.toml (default bench/table1.toml) on the GPU: median
+      GPU time, evaluations, RMSE against each reconstruction's ground truth and the analytic
+      truth; writes DIR/bench.csv, table1.md, quality.csv/.md and charts (default DIR out/bench).
+      --quick runs the file's [quick] sweep.
 Options: --device N picks a device from 'vmls devices'; --validate enables the Vulkan validation
 layer and fails on any message (also VMLS_VALIDATION=1).
 )";
@@ -55,6 +62,8 @@ struct Args {
     std::vector<std::string> overrides;  // --set table.key=value
     bool reference = false;
     bool truth = false;
+    bool quick = false;
+    bool charts = true;
     GpuOptions gpu;
 };
 
@@ -76,6 +85,10 @@ Args parseArgs(int argc, char** argv) {
             a.overrides.push_back(value("TABLE.KEY=VALUE"));
         } else if (s == "--truth") {
             a.truth = true;
+        } else if (s == "--quick") {
+            a.quick = true;
+        } else if (s == "--no-charts") {
+            a.charts = false;
         } else if (s == "--heatmap") {
             a.heatmap = value("a PNG path");
         } else if (s == "--diff") {
@@ -110,41 +123,8 @@ fs::path sceneArgument(const Args& args) {
     return args.inputs[0];
 }
 
-/// Everything a render needs, resolved from the scene file.
-struct Prepared {
-    Scene scene;
-    RegularGrid grid;
-    dvec2 range;
-    ReconstructionParams mls;
-    IntegratorSettings settings;
-};
-
 Prepared prepare(const Args& args) {
-    Prepared p;
-    p.scene = loadScene(sceneArgument(args), args.overrides);
-    if (args.truth) p.scene.integration.scheme = Scheme::Truth;
-    p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
-    resolveCamera(p.scene.camera, p.grid);
-    p.range = transferRange(p.scene.volume, p.grid);
-    p.mls = reconstructionParams(p.scene.reconstruction);
-    p.settings = integratorSettings(p.scene.integration);
-    p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.grid.unit());
-    return p;
-}
-
-PreintTables buildTables(const Prepared& p, double& ms) {
-    TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
-                        p.range);
-    std::vector<double> lengths = tableLengths(p.settings);
-    double start = nowMs();
-    Progress progress("preintegration tables", 1.0);
-    PreintTables tables =
-        buildPreintTables(tf, p.scene.integration.tableSize, lengths, lengths.back() / 4.0,
-                          [&](double done, double total) { progress.update(done / total); },
-                          p.settings.lighting.enabled);
-    progress.finish();
-    ms = nowMs() - start;
-    return tables;
+    return vmls::prepare(sceneArgument(args), args.overrides, args.truth);
 }
 
 int cmdDevices() {
@@ -309,6 +289,16 @@ int main(int argc, char** argv) {
         if (args.command == "info") return cmdInfo(args);
         if (args.command == "compare") return cmdCompare(args);
         if (args.command == "devices") return cmdDevices();
+        if (args.command == "bench") {
+            if (args.inputs.size() > 1) fail("vmls bench takes at most one benchmark file\n", kUsage);
+            BenchOptions options;
+            options.file = args.inputs.empty() ? fs::path("bench/table1.toml") : args.inputs[0];
+            options.out = args.output ? *args.output : fs::path("out/bench");
+            options.quick = args.quick;
+            options.charts = args.charts;
+            options.gpu = args.gpu;
+            return runBench(options);
+        }
         if (args.command == "-h" || args.command == "--help" || args.command == "help") {
             std::cout << kUsage;
             return 0;

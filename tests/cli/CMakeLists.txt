@@ -79,3 +79,32 @@ set_tests_properties(cli.render_tiny_reference PROPERTIES FIXTURES_SETUP cli_tin
 set_tests_properties(cli.compare_size_mismatch PROPERTIES FIXTURES_REQUIRED "cli_adaptive_images;cli_tiny_image")
 vmls_cli_test(compare_missing_file fail "no_such.exr" cpu
               ARGS compare ${CLI_OUT}/no_such.exr ${CLI_OUT}/no_such.exr)
+
+# vmls bench --quick (the smoke sweep of bench/table1.toml), then its outputs checked: the CSV's
+# columns, finite errors, and the standard scheme's RMSE falling as the step shrinks.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli.bench_quick
+         COMMAND $<TARGET_FILE:vmls> bench ${PROJECT_SOURCE_DIR}/bench/table1.toml --quick
+                 --no-charts -o ${CLI_OUT}/bench_quick)
+set_tests_properties(cli.bench_quick PROPERTIES LABELS "gpu;bench" FIXTURES_SETUP bench_quick
+                     TIMEOUT 300)
+add_test(NAME cli.bench_quick_outputs
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py ${CLI_OUT}/bench_quick)
+set_tests_properties(cli.bench_quick_outputs PROPERTIES LABELS "gpu;bench"
+                     FIXTURES_REQUIRED bench_quick)
+
+# The stent scene's raw file is derived from the shared .npz by a script of the project.
+add_test(NAME cli.make_stent_raw
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scenes/make_stent_raw.py)
+set_tests_properties(cli.make_stent_raw PROPERTIES LABELS cpu FIXTURES_SETUP stent_raw)
+vmls_cli_test(scene_stent ok "128 x 128 x 256 regular grid" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/stent.toml)
+set_tests_properties(cli.scene_stent PROPERTIES FIXTURES_REQUIRED stent_raw)
+
+# Reference methods: a bad method, and analytic on a volume that is not Marschner-Lobb.
+vmls_cli_test(unknown_method fail "\\[reconstruction\\] method = \"rbf\" must be one of" cpu
+              ARGS info ${DATA}/ml_small.toml --set reconstruction.method=rbf)
+vmls_cli_test(analytic_needs_ml fail "bucky.toml: .*analytic.*marschner_lobb" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/bucky.toml --set reconstruction.method=analytic)
+vmls_cli_test(bench_missing_file fail "no_such_bench.toml" cpu
+              ARGS bench ${DATA}/no_such_bench.toml)

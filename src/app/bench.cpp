@@ -1,0 +1,421 @@
+// The benchmark runner. Each configuration is rendered on the GPU (untimed warm-up renders, then
+// `repeats` timed ones whose median GPU time is reported) and compared with the ground truth of
+// the same reconstruction (the truth scheme at the scene's truth step) and, where the scene has
+// one, with the analytic truth (the Marschner-Lobb function integrated the same way).
+#include "app/bench.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <optional>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+#include "app/prepared.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "io/bench_file.h"
+#include "io/image_compare.h"
+#include "io/image_io.h"
+#include "render/renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace vmls {
+namespace {
+
+/// One measured configuration: a row of bench.csv.
+struct Row {
+    std::string scene, grid, dims, reconstruction, scheme;
+    double step = 0.0, lMin = 0.0, lMax = 0.0, epsilon = 0.0;
+    uint64_t evaluations = 0, fallbacks = 0, rays = 0;
+    double gpuMs = 0.0, gpuMsMin = 0.0, gpuMsMax = 0.0, tableMs = 0.0;
+    double rmse = NAN, maxAbs = NAN;                  // against the reconstruction's ground truth
+    double rmseAnalytic = NAN, maxAbsAnalytic = NAN;  // against the analytic truth
+    std::string device;
+};
+
+std::string num(double v) {
+    if (std::isnan(v)) return "";
+    std::ostringstream s;
+    s << std::setprecision(6) << v;
+    return s.str();
+}
+
+std::string fixed(double v, int digits) {
+    if (std::isnan(v)) return "-";
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(digits) << v;
+    return s.str();
+}
+
+std::string sci(double v) {
+    if (std::isnan(v)) return "-";
+    std::ostringstream s;
+    s << std::scientific << std::setprecision(2) << v;
+    return s.str();
+}
+
+/// A GPU render of one configuration with its timing.
+struct Measured {
+    Image image;
+    RenderStats stats;
+    double tableMs = 0.0;
+    std::vector<double> ms;
+};
+
+class BenchRunner {
+public:
+    BenchRunner(const BenchOptions& options, const BenchFile& bench)
+        : m_options(options), m_bench(bench), m_ctx(options.gpu) {}
+
+    int run() {
+        fs::create_directories(m_options.out);
+        size_t total = 0;
+        for (const auto& s : m_bench.scenes)
+            total += s.reconstructions.size() * (1 + s.standardSteps.size() + s.adaptive.size()) +
+                     (s.analytic ? 1 : 0);
+        m_total = total;
+        double start = nowMs();
+        for (const auto& scene : m_bench.scenes) runScene(scene);
+        if (!m_bench.scenes.empty()) {
+            writeCsv();
+            writeTable1();
+        }
+        if (m_bench.quality.enabled) runQuality();
+        std::cout << "bench: " << m_done << " renders in " << fixed((nowMs() - start) / 1000.0, 1)
+                  << " s on " << m_device << "; results in " << m_options.out.string() << "\n";
+        if (m_options.charts) plot();
+        if (m_ctx.validation().errors + m_ctx.validation().warnings > 0)
+            fail("the Vulkan validation layer reported ", m_ctx.validation().errors.load(),
+                 " errors and ", m_ctx.validation().warnings.load(), " warnings");
+        return 0;
+    }
+
+private:
+    const BenchOptions& m_options;
+    const BenchFile& m_bench;
+    GpuContext m_ctx;
+    std::vector<Row> m_rows;
+    size_t m_total = 0, m_done = 0;
+    std::string m_device = "?";
+
+    std::vector<std::string> sceneSets(const BenchScene& scene) const {
+        std::vector<std::string> sets = scene.sets;
+        sets.push_back(cat("camera.width=", m_bench.size));
+        sets.push_back(cat("camera.height=", m_bench.size));
+        return sets;
+    }
+
+    Measured measure(const BenchScene& scene, const std::vector<std::string>& sets, bool truth,
+                     Prepared* preparedOut = nullptr) {
+        Prepared p = prepare(scene.file, sets, truth);
+        Measured m;
+        PreintTables tables = buildTables(p, m.tableMs);
+        CameraBasis camera = makeCameraBasis(p.scene.camera);
+        Renderer renderer(m_ctx, p.grid, p.mls, tables, p.settings);
+        // The ground truth is rendered once: it is not timed.
+        const uint32_t warmup = truth ? 0 : m_bench.warmup;
+        const uint32_t repeats = truth ? 1 : m_bench.repeats;
+        for (uint32_t i = 0; i < warmup; ++i) renderer.render(camera);
+        Rendering last;
+        for (uint32_t i = 0; i < repeats; ++i) {
+            last = renderer.render(camera);
+            if (last.stats.unfinishedRays > 0)
+                fail(scene.name, ": ", last.stats.unfinishedRays, " rays did not finish");
+            m.ms.push_back(last.stats.renderMs);
+        }
+        for (const vec4& v : last.image.pixels)
+            if (!std::isfinite(v.x + v.y + v.z + v.w))
+                fail(scene.name, ": a non-finite pixel; this is a bug, please report it");
+        m.image = std::move(last.image);
+        m.stats = last.stats;
+        m_device = m.stats.device;
+        if (preparedOut) *preparedOut = std::move(p);
+        return m;
+    }
+
+    Row rowOf(const BenchScene& scene, const Prepared& p, const std::string& reconstruction,
+              const Measured& m) {
+        Row r;
+        r.scene = scene.name;
+        r.grid = "regular";
+        r.dims = cat(p.grid.dims.x, "x", p.grid.dims.y, "x", p.grid.dims.z);
+        r.reconstruction = reconstruction;
+        r.scheme = std::string(toString(p.settings.scheme));
+        if (p.settings.scheme == Scheme::Adaptive) {
+            r.lMin = p.settings.adaptive.lMin;
+            r.lMax = p.settings.adaptive.lMax;
+            r.epsilon = p.settings.adaptive.epsilon;
+        } else {
+            r.step = p.settings.standard.step;
+        }
+        r.evaluations = m.stats.mlsEvaluations;
+        r.fallbacks = m.stats.fallbacks;
+        r.rays = m.stats.rays;
+        std::vector<double> ms = m.ms;
+        std::sort(ms.begin(), ms.end());
+        r.gpuMs = ms[ms.size() / 2];
+        r.gpuMsMin = ms.front();
+        r.gpuMsMax = ms.back();
+        r.tableMs = m.tableMs;
+        r.device = m.stats.device;
+        return r;
+    }
+
+    void report(const Row& r, const std::string& what) {
+        ++m_done;
+        std::cout << "[" << m_done << "/" << m_total << "] " << r.scene << ", " << r.reconstruction
+                  << ", " << what << ": " << fixed(r.gpuMs, 1) << " ms, " << r.evaluations
+                  << " evaluations, rmse " << sci(r.rmse)
+                  << (std::isnan(r.rmseAnalytic) ? "" : cat(", vs analytic ", sci(r.rmseAnalytic)))
+                  << std::endl;
+    }
+
+    void runScene(const BenchScene& scene) {
+        const std::vector<std::string> base = sceneSets(scene);
+        const std::string truthStep = cat("integration.truth_step=", scene.truthStep);
+        std::optional<Image> analytic;
+        if (scene.analytic) {
+            std::vector<std::string> sets = base;
+            sets.push_back("reconstruction.method=analytic");
+            sets.push_back(truthStep);
+            Prepared p;
+            Measured m = measure(scene, sets, true, &p);
+            Row r = rowOf(scene, p, "analytic", m);
+            r.rmse = r.rmseAnalytic = 0.0;
+            r.maxAbs = r.maxAbsAnalytic = 0.0;
+            m_rows.push_back(r);
+            report(r, cat("analytic truth, step ", scene.truthStep));
+            writeExr(m_options.out / cat(scene.name, "_analytic_truth.exr"), m.image);
+            analytic = std::move(m.image);
+        }
+        for (const std::string& recName : scene.reconstructions) {
+            const auto& rec = *std::find_if(m_bench.reconstructions.begin(),
+                                            m_bench.reconstructions.end(),
+                                            [&](auto& r) { return r.name == recName; });
+            std::vector<std::string> sets = base;
+            sets.insert(sets.end(), rec.sets.begin(), rec.sets.end());
+            // The ground truth of this reconstruction.
+            Image truth;
+            {
+                std::vector<std::string> t = sets;
+                t.push_back(truthStep);
+                Prepared p;
+                Measured m = measure(scene, t, true, &p);
+                Row r = rowOf(scene, p, rec.name, m);
+                r.rmse = r.maxAbs = 0.0;
+                compareTo(analytic, m.image, r);
+                m_rows.push_back(r);
+                report(r, cat("ground truth, step ", scene.truthStep));
+                writeExr(m_options.out / cat(scene.name, "_", rec.name, "_truth.exr"), m.image);
+                truth = std::move(m.image);
+            }
+            for (double step : scene.standardSteps) {
+                std::vector<std::string> t = sets;
+                t.push_back("integration.scheme=standard");
+                t.push_back(cat("integration.step=", step));
+                Prepared p;
+                Measured m = measure(scene, t, false, &p);
+                Row r = rowOf(scene, p, rec.name, m);
+                ImageDiff d = compareImages(m.image, truth);
+                r.rmse = d.rmse;
+                r.maxAbs = d.maxAbs;
+                compareTo(analytic, m.image, r);
+                m_rows.push_back(r);
+                report(r, cat("standard, step ", step));
+            }
+            for (const BenchAdaptive& a : scene.adaptive) {
+                std::vector<std::string> t = sets;
+                t.push_back("integration.scheme=adaptive");
+                t.push_back(cat("integration.l_min=", a.lMin));
+                t.push_back(cat("integration.l_max=", a.lMax));
+                t.push_back(cat("integration.epsilon=", a.epsilon));
+                Prepared p;
+                Measured m = measure(scene, t, false, &p);
+                Row r = rowOf(scene, p, rec.name, m);
+                ImageDiff d = compareImages(m.image, truth);
+                r.rmse = d.rmse;
+                r.maxAbs = d.maxAbs;
+                compareTo(analytic, m.image, r);
+                m_rows.push_back(r);
+                report(r, cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
+            }
+        }
+    }
+
+    static void compareTo(const std::optional<Image>& analytic, const Image& image, Row& r) {
+        if (!analytic) return;
+        ImageDiff d = compareImages(image, *analytic);
+        r.rmseAnalytic = d.rmse;
+        r.maxAbsAnalytic = d.maxAbs;
+    }
+
+    void writeCsv() const {
+        const fs::path path = m_options.out / "bench.csv";
+        std::ofstream f(path);
+        f << "scene,grid,dims,reconstruction,scheme,step,l_min,l_max,epsilon,width,height,"
+             "evaluations,evaluations_per_ray,fallbacks,gpu_ms,gpu_ms_min,gpu_ms_max,fps,table_ms,"
+             "rmse,max_abs,rmse_analytic,max_abs_analytic,device\n";
+        for (const Row& r : m_rows) {
+            const bool adaptive = r.scheme == "adaptive";
+            f << r.scene << "," << r.grid << "," << r.dims << "," << r.reconstruction << ","
+              << r.scheme << "," << (adaptive ? "" : num(r.step)) << ","
+              << (adaptive ? num(r.lMin) : "") << "," << (adaptive ? num(r.lMax) : "") << ","
+              << (adaptive ? num(r.epsilon) : "") << "," << m_bench.size << "," << m_bench.size
+              << "," << r.evaluations << "," << num(double(r.evaluations) / double(r.rays)) << ","
+              << r.fallbacks << "," << num(r.gpuMs) << "," << num(r.gpuMsMin) << ","
+              << num(r.gpuMsMax) << "," << num(1000.0 / r.gpuMs) << "," << num(r.tableMs) << ","
+              << num(r.rmse) << "," << num(r.maxAbs) << "," << num(r.rmseAnalytic) << ","
+              << num(r.maxAbsAnalytic) << ",\"" << r.device << "\"\n";
+        }
+        std::cout << "wrote " << path.string() << "\n";
+    }
+
+    /// The paper's Table 1 per scene and reconstruction: the first adaptive configuration (the
+    /// paper's parameters) against the largest standard step of at most its RMSE.
+    void writeTable1() const {
+        const fs::path path = m_options.out / "table1.md";
+        std::ofstream f(path);
+        f << "# Adaptive vs standard preintegration at equal accuracy (Table 1)\n\n"
+          << "Device: " << m_device << ". Images " << m_bench.size << "x" << m_bench.size
+          << ", GPU time the median of " << m_bench.repeats << " after " << m_bench.warmup
+          << " warm-up render(s). RMSE over premultiplied RGB against the ground truth of the "
+             "same reconstruction (step in the `truth` rows of bench.csv). Standard: the largest "
+             "step of the sweep whose RMSE is at most the adaptive scheme's. Lengths in units of "
+             "the smallest grid spacing.\n\n"
+          << "| Data set | Grid | Size | Reconstruction | FPS std | FPS adapt | Evaluations std | "
+             "Evaluations adapt | l_min/l_max | eps | RMSE adapt | Std step (RMSE) | "
+             "Evaluations adapt/std | Time adapt/std |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const BenchScene& scene : m_bench.scenes) {
+            for (const std::string& rec : scene.reconstructions) {
+                const Row* adaptive = nullptr;
+                std::vector<const Row*> standard;
+                for (const Row& r : m_rows) {
+                    if (r.scene != scene.name || r.reconstruction != rec) continue;
+                    if (r.scheme == "adaptive" && !adaptive) adaptive = &r;
+                    if (r.scheme == "standard") standard.push_back(&r);
+                }
+                if (!adaptive || standard.empty()) continue;
+                const Row* match = nullptr;
+                for (const Row* s : standard)
+                    if (s->rmse <= adaptive->rmse && (!match || s->step > match->step)) match = s;
+                const bool matched = match != nullptr;
+                if (!match)
+                    match = *std::min_element(standard.begin(), standard.end(),
+                                              [](auto* a, auto* b) { return a->step < b->step; });
+                f << "| " << scene.name << " | " << adaptive->grid << " | " << adaptive->dims
+                  << " | " << rec << " | " << fixed(1000.0 / match->gpuMs, 2) << " | "
+                  << fixed(1000.0 / adaptive->gpuMs, 2) << " | " << match->evaluations << " | "
+                  << adaptive->evaluations << " | " << num(adaptive->lMin) << "/"
+                  << num(adaptive->lMax) << " | " << num(adaptive->epsilon) << " | "
+                  << sci(adaptive->rmse) << " | " << num(match->step) << " (" << sci(match->rmse)
+                  << (matched ? "" : ", none of the sweep reached the adaptive RMSE") << ") | "
+                  << fixed(double(adaptive->evaluations) / double(match->evaluations), 2) << " | "
+                  << fixed(adaptive->gpuMs / match->gpuMs, 2) << " |\n";
+            }
+        }
+        std::cout << "wrote " << path.string() << "\n";
+    }
+
+    /// Value and gradient errors of each reconstruction against the analytic Marschner-Lobb
+    /// function at random points of the 41^3 grid's box (CPU, double precision).
+    void runQuality() const {
+        const BenchQuality& q = m_bench.quality;
+        VolumeDesc desc;  // the default volume: Marschner-Lobb 41^3 on [-1, 1]^3
+        RegularGrid grid = loadRegularGrid(desc, m_bench.file);
+        std::mt19937 rng(q.seed);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        std::vector<dvec3> points(q.points);
+        for (auto& x : points) x = dvec3(u(rng), u(rng), u(rng));
+
+        struct Config {
+            std::string name;
+            ReconstructionParams params;
+        };
+        std::vector<Config> configs;
+        for (Method m : {Method::Trilinear, Method::Bspline}) {
+            ReconstructionParams p;
+            p.method = m;
+            configs.push_back({std::string(toString(m)), p});
+        }
+        for (Weight w : q.weights)
+            for (Basis b : q.bases)
+                for (double h : q.supports) {
+                    ReconstructionParams p;
+                    p.basis = b;
+                    p.weight = w;
+                    p.support = h;
+                    configs.push_back({cat("mls ", toString(b), " ", toString(w)), p});
+                }
+        const fs::path csv = m_options.out / "quality.csv";
+        const fs::path md = m_options.out / "quality.md";
+        std::ofstream c(csv), t(md);
+        c << "method,basis,weight,support,points,rms_value_error,max_value_error,"
+             "mean_gradient_angle_deg,fallback_share\n";
+        t << "# Reconstruction quality on Marschner-Lobb 41^3\n\n"
+          << q.points << " uniform random points in [-1, 1]^3, against the analytic function; "
+          << "CPU reference in double precision, approximate MLS gradients (Eq. 10; the constant "
+             "basis uses its analytic gradient).\n\n"
+          << "| Reconstruction | Support | RMS value error | Max value error | Mean gradient "
+             "angle error (deg) | Fallbacks |\n|---|---|---|---|---|---|\n";
+        Progress progress("reconstruction quality", double(configs.size()));
+        for (size_t ci = 0; ci < configs.size(); ++ci) {
+            const Config& config = configs[ci];
+            double sum2 = 0.0, worst = 0.0, angles = 0.0;
+            uint64_t angleCount = 0, fallbacks = 0;
+            for (const dvec3& x : points) {
+                FieldSample s = reconstruct(grid, config.params, x);
+                double e = s.value - marschnerLobb(x);
+                sum2 += e * e;
+                worst = std::max(worst, std::abs(e));
+                fallbacks += s.fallback ? 1 : 0;
+                dvec3 g = marschnerLobbGradient(x);
+                double lg = glm::length(g), ls = glm::length(s.gradient);
+                if (lg > 1e-9 && ls > 1e-12) {
+                    double cosine = std::clamp(glm::dot(g, s.gradient) / (lg * ls), -1.0, 1.0);
+                    angles += std::acos(cosine) * 180.0 / 3.14159265358979323846;
+                    ++angleCount;
+                }
+            }
+            const bool mls = config.params.method == Method::Mls;
+            const double rms = std::sqrt(sum2 / double(points.size()));
+            const double angle = angleCount ? angles / double(angleCount) : NAN;
+            const double share = double(fallbacks) / double(points.size());
+            c << toString(config.params.method) << ","
+              << (mls ? std::string(toString(config.params.basis)) : "") << ","
+              << (mls ? std::string(toString(config.params.weight)) : "") << ","
+              << (mls ? num(config.params.support) : "") << "," << points.size() << ","
+              << num(rms) << "," << num(worst) << "," << num(angle) << "," << num(share) << "\n";
+            t << "| " << config.name << " | " << (mls ? num(config.params.support) : "-") << " | "
+              << sci(rms) << " | " << sci(worst) << " | " << fixed(angle, 2) << " | "
+              << fixed(100.0 * share, 2) << "% |\n";
+            progress.update(double(ci + 1));
+        }
+        progress.finish();
+        std::cout << "wrote " << csv.string() << " and " << md.string() << "\n";
+    }
+
+    void plot() const {
+        const fs::path script = fs::path(VMLS_SOURCE_DIR) / "bench" / "plot_bench.py";
+        // Run by its #!/usr/bin/python3 line: Debian's python3-matplotlib lives there.
+        const std::string cmd = cat("\"", script.string(), "\" \"", m_options.out.string(), "\"");
+        std::cout.flush();
+        if (std::system(cmd.c_str()) != 0)
+            std::cout << "bench: charts not drawn (" << cmd << " failed; it needs python3 with "
+                      << "matplotlib: apt-get install python3-matplotlib)\n";
+    }
+};
+
+}  // namespace
+
+int runBench(const BenchOptions& options) {
+    BenchFile bench = loadBenchFile(options.file, options.quick);
+    return BenchRunner(options, bench).run();
+}
+
+}  // namespace vmls
