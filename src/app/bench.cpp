@@ -214,10 +214,10 @@ private:
                 writeExr(m_options.out / cat(scene.name, "_", rec.name, "_truth.exr"), m.image);
                 truth = std::move(m.image);
             }
-            for (double step : scene.standardSteps) {
+            // One timed configuration: the reconstruction's overrides plus `integration`.
+            auto configuration = [&](std::vector<std::string> integration, const std::string& what) {
                 std::vector<std::string> t = sets;
-                t.push_back("integration.scheme=standard");
-                t.push_back(cat("integration.step=", step));
+                t.insert(t.end(), integration.begin(), integration.end());
                 Prepared p;
                 Measured m = measure(scene, t, false, &p);
                 Row r = rowOf(scene, p, rec.name, m);
@@ -226,24 +226,16 @@ private:
                 r.maxAbs = d.maxAbs;
                 compareTo(analytic, m.image, r);
                 m_rows.push_back(r);
-                report(r, cat("standard, step ", step));
-            }
-            for (const BenchAdaptive& a : scene.adaptive) {
-                std::vector<std::string> t = sets;
-                t.push_back("integration.scheme=adaptive");
-                t.push_back(cat("integration.l_min=", a.lMin));
-                t.push_back(cat("integration.l_max=", a.lMax));
-                t.push_back(cat("integration.epsilon=", a.epsilon));
-                Prepared p;
-                Measured m = measure(scene, t, false, &p);
-                Row r = rowOf(scene, p, rec.name, m);
-                ImageDiff d = compareImages(m.image, truth);
-                r.rmse = d.rmse;
-                r.maxAbs = d.maxAbs;
-                compareTo(analytic, m.image, r);
-                m_rows.push_back(r);
-                report(r, cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
-            }
+                report(r, what);
+            };
+            for (double step : scene.standardSteps)
+                configuration({"integration.scheme=standard", cat("integration.step=", step)},
+                              cat("standard, step ", step));
+            for (const BenchAdaptive& a : scene.adaptive)
+                configuration({"integration.scheme=adaptive", cat("integration.l_min=", a.lMin),
+                               cat("integration.l_max=", a.lMax),
+                               cat("integration.epsilon=", a.epsilon)},
+                              cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
         }
     }
 
