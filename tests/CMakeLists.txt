@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(preint)
 add_subdirectory(io)
 add_subdirectory(reference)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/test_grids.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "reference/reconstruction.h"
@@ -11,17 +12,9 @@
 
 using namespace vmls;
 using vmls::testing::GpuTest;
+using vmls::testing::randomPoints;
 
 namespace {
-
-std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<dvec3> pts;
-    for (size_t i = 0; i < n; ++i)
-        pts.push_back(box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo));
-    return pts;
-}
 
 ReconstructionParams method(Method m) {
     ReconstructionParams p;

@@ -5,41 +5,19 @@
 #include <cmath>
 #include <random>
 
+#include "common/test_grids.h"
 #include "reference/reconstruction.h"
 
 using namespace vmls;
+using vmls::testing::gridOf;
+using vmls::testing::randomPoints;
 
 namespace {
-
-template <class F>
-RegularGrid gridOf(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
-    RegularGrid g;
-    g.dims = dims;
-    g.origin = origin;
-    g.spacing = spacing;
-    g.values.resize(size_t(dims.x) * dims.y * dims.z);
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i)
-                g.values[g.index(i, j, k)] = float(field(g.position(i, j, k)));
-    g.minValue = *std::min_element(g.values.begin(), g.values.end());
-    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
-    return g;
-}
 
 RegularGrid noiseGrid(uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     return gridOf({7, 6, 5}, {0.5, -1.0, 2.0}, {0.5, 0.25, 1.0}, [&](dvec3) { return u(rng); });
-}
-
-std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<dvec3> pts;
-    for (size_t i = 0; i < n; ++i)
-        pts.push_back(box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo));
-    return pts;
 }
 
 // Coefficients exactly representable so that float samples hold the exact linear field.

@@ -1,0 +1,39 @@
+// Small regular grids and random points shared by the CPU and GPU tests.
+#pragma once
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "volume/regular_grid.h"
+
+namespace vmls::testing {
+
+/// A grid with the samples field(position), x fastest.
+template <class F>
+RegularGrid gridOf(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
+    RegularGrid g;
+    g.dims = dims;
+    g.origin = origin;
+    g.spacing = spacing;
+    g.values.resize(size_t(dims.x) * dims.y * dims.z);
+    for (uint32_t k = 0; k < dims.z; ++k)
+        for (uint32_t j = 0; j < dims.y; ++j)
+            for (uint32_t i = 0; i < dims.x; ++i)
+                g.values[g.index(i, j, k)] = float(field(g.position(i, j, k)));
+    g.minValue = *std::min_element(g.values.begin(), g.values.end());
+    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
+    return g;
+}
+
+/// n points uniform in the box.
+inline std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<dvec3> pts;
+    for (size_t i = 0; i < n; ++i)
+        pts.push_back(box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo));
+    return pts;
+}
+
+}  // namespace vmls::testing
