@@ -6,22 +6,66 @@
 #include "shared/raycast_layout.h"
 
 namespace vmls {
+namespace {
 
-double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
+// r^2 = |d|^2 / h^2 below which the evaluation point is taken to be on a sample, where the
+// interpolating weight (Eq. 8) is infinite. The GLSL uses a larger one (float positions).
+constexpr double kOnSample = 1e-12;
 
-FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
-    const dvec3 g = (x - grid.origin) / grid.spacing;
+// The weight w(q) of a sample at q = |d|^2 / h^2 < 1 and gw(q) with grad_x w = scale * gw * d
+// (d = x_i - x, grid units; scale from gradientScale). Wendland (Eq. 6): w = (1 - q)^4,
+// grad w = 8 (1 - q)^3 d / h^2. Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with r = sqrt(q),
+// dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2), so grad w = (-ln q / q + 2 - 2 / r) d / h^2.
+struct SampleWeight {
+    double w, gw;
+};
+
+SampleWeight sampleWeight(Weight weight, double q) {
+    if (weight == Weight::Wendland) {
+        double om = 1.0 - q;
+        double om3 = om * om * om;
+        return {om3 * om, om3};
+    }
+    double lnq = std::log(q), r = std::sqrt(q);
+    // Both vanish at r = 1 by cancellation (w ~ (1 - r)^3): no rounding below zero.
+    return {std::max(0.25 * lnq * lnq - q + 2.0 * r - 1.0, 0.0), -lnq / q + 2.0 - 2.0 / r};
+}
+
+double gradientScale(Weight weight, double invH2) {
+    return weight == Weight::Wendland ? 8.0 * invH2 : invH2;
+}
+
+// The shifted basis at d: (1), (1, d) or (1, d, dx^2, dy^2, dz^2, dx dy, dy dz, dz dx).
+template <int N>
+void basisAt(const dvec3& d, double b[N]) {
+    b[0] = 1.0;
+    if constexpr (N > 1) {
+        b[1] = d.x;
+        b[2] = d.y;
+        b[3] = d.z;
+    }
+    if constexpr (N > 4) {
+        b[4] = d.x * d.x;
+        b[5] = d.y * d.y;
+        b[6] = d.z * d.z;
+        b[7] = d.x * d.y;
+        b[8] = d.y * d.z;
+        b[9] = d.z * d.x;
+    }
+}
+
+// MLS with the N-term basis (1 constant, 4 linear, 10 quadratic) at g, grid coordinates.
+template <int N>
+FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& g) {
     const double h = params.support;
     const double invH2 = 1.0 / (h * h);
-    const bool linear = params.basis == Basis::Linear;
+    const double gScale = gradientScale(params.weight, invH2);
+    const bool interpolating = params.weight == Weight::Interpolating;
 
-    // Normal equations in the shifted basis b = (1, d), d = x_i - x in grid spacings.
-    double a[4][4] = {};
-    double rhs[4] = {};
-    double sw = 0.0, swf = 0.0;
-    dvec3 sw3d(0.0), sw3fd(0.0);
-    // Visits every sample with a positive weight as visit(d, 1 - q, f_i): d = x_i - x in grid
-    // spacings, q = |d|^2 / h^2.
+    // Visits every sample with a positive weight as visit(d, w, gw, f_i), d = x_i - x in grid
+    // spacings, except a sample the point lies on (interpolating weight), which is only noted.
+    bool onSample = false;
+    double fOnSample = 0.0;
     ivec3 lo, hi;
     for (int ax = 0; ax < 3; ++ax) {
         lo[ax] = std::max(int(std::ceil(g[ax] - h)), 0);
@@ -34,93 +78,133 @@ FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params,
                     dvec3 d = dvec3(i, j, k) - g;
                     double q = glm::dot(d, d) * invH2;
                     if (q >= 1.0) continue;
-                    visit(d, 1.0 - q, double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
+                    double f = double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
+                    if (interpolating && q < kOnSample) {
+                        onSample = true;
+                        fOnSample = f;
+                        continue;
+                    }
+                    SampleWeight sw = sampleWeight(params.weight, q);
+                    visit(d, sw.w, sw.gw, f);
                 }
     };
-    forEachNeighbour([&](const dvec3& d, double om, double f) {
-        double w = om * om * om * om;
-        sw += w;
-        swf += w * f;
-        if (!linear) {
-            sw3d += om * om * om * d;
-            sw3fd += om * om * om * f * d;
-            return;
+
+    // Normal equations in the shifted basis: A = sum w b b^T (lower triangle), rhs = sum w f b.
+    double a[N][N] = {};
+    double rhs[N] = {};
+    dvec3 sgd(0.0), sgfd(0.0);  // constant basis' analytic gradient: sum gw d, sum gw f d
+    forEachNeighbour([&](const dvec3& d, double w, double gw, double f) {
+        if constexpr (N == 1) {
+            sgd += gw * d;
+            sgfd += gw * f * d;
         }
-        double b[4] = {1.0, d.x, d.y, d.z};
-        for (int r = 0; r < 4; ++r) {
+        double b[N];
+        basisAt<N>(d, b);
+        for (int r = 0; r < N; ++r) {
             rhs[r] += w * f * b[r];
             for (int c = 0; c <= r; ++c) a[r][c] += w * b[r] * b[c];
         }
     });
 
     FieldSample out;
+    const double sw = a[0][0];
     if (sw <= 0.0) {
-        out.fallback = true;
+        // On a sample with no other one in reach: its value, and no gradient to speak of.
+        out.value = onSample ? fOnSample : 0.0;
+        out.fallback = !onSample || N > 1;
         return out;
     }
-    const double mean = swf / sw;
-    out.value = mean;
-    if (!linear) {
-        out.gradient = 8.0 * invH2 * (sw3fd - mean * sw3d) / sw / grid.spacing;
+    if constexpr (N == 1) {
+        // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i.
+        const double mean = rhs[0] / sw;
+        out.value = onSample ? fOnSample : mean;
+        out.gradient = gScale * (sgfd - mean * sgd) / sw / grid.spacing;
         return out;
     }
 
     // LDL^T without square roots (Eq. 20); a pivot below the threshold means rank deficiency.
-    double l[4][4] = {};
-    double dg[4] = {};
-    bool determined = true;
-    for (int jc = 0; jc < 4 && determined; ++jc) {
+    // The leading 4 x 4 block of the quadratic A is the linear A, and its factors are the first 4
+    // steps of the full factorization: a failure at k >= 4 leaves the linear basis (rank 4), one
+    // at k in 1..3 the constant basis (rank 1).
+    double l[N][N] = {};
+    double dg[N] = {};
+    int rank = N;
+    for (int jc = 0; jc < N; ++jc) {
         double v = a[jc][jc];
         for (int p = 0; p < jc; ++p) v -= l[jc][p] * l[jc][p] * dg[p];
         if (jc > 0 && !(v > mlsPivotThreshold() * a[jc][jc])) {
-            determined = false;
+            rank = jc >= 4 ? 4 : 1;
             break;
         }
         dg[jc] = v;
         l[jc][jc] = 1.0;
-        for (int r = jc + 1; r < 4; ++r) {
+        for (int r = jc + 1; r < N; ++r) {
             double s = a[r][jc];
             for (int p = 0; p < jc; ++p) s -= l[r][p] * l[jc][p] * dg[p];
             l[r][jc] = s / v;
         }
     }
-    // Solves A x = b with the factors.
-    auto solve = [&](const double b[4], double x[4]) {
-        double y[4];
-        for (int r = 0; r < 4; ++r) {
+    // Solves the leading rank x rank block of A x = b with the factors; x is zero beyond.
+    auto solve = [&](const double b[N], double x[N]) {
+        double y[N];
+        for (int r = 0; r < rank; ++r) {
             y[r] = b[r];
             for (int p = 0; p < r; ++p) y[r] -= l[r][p] * y[p];
         }
-        for (int r = 3; r >= 0; --r) {
+        for (int r = N - 1; r >= 0; --r) {
+            if (r >= rank) {
+                x[r] = 0.0;
+                continue;
+            }
             x[r] = y[r] / dg[r];
-            for (int p = r + 1; p < 4; ++p) x[r] -= l[p][r] * x[p];
+            for (int p = r + 1; p < rank; ++p) x[r] -= l[p][r] * x[p];
         }
     };
-    // The fit c (the constant basis when the linear one is undetermined) and z = A^-1 e0.
-    double c[4] = {mean, 0.0, 0.0, 0.0};
-    double z[4] = {1.0 / sw, 0.0, 0.0, 0.0};
-    if (determined) {
-        solve(rhs, c);
-        const double e0[4] = {1.0, 0.0, 0.0, 0.0};
-        solve(e0, z);
-        out.value = c[0];
-        out.gradient = dvec3(c[1], c[2], c[3]);  // Eq. 10, grid units
-    } else {
-        out.fallback = true;
-    }
+    // The fit c and z = A^-1 e0, of the basis actually used.
+    double c[N], z[N];
+    double e0[N] = {1.0};
+    solve(rhs, c);
+    solve(e0, z);
+    out.value = c[0];
+    if constexpr (N > 1)
+        if (rank > 1) out.gradient = dvec3(c[1], c[2], c[3]);  // Eq. 10, grid units
+    out.fallback = rank < N;
     if (params.gradient == Gradient::Analytic) {
-        // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i p_i,
-        // with residuals r_i = f_i - p_i^T c and grad w_i = 8 (1 - q)^3 d_i / h^2.
+        // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i b_i,
+        // with residuals r_i = f_i - b_i^T c and grad w_i = scale * gw_i * d_i.
         dvec3 correction(0.0);
-        forEachNeighbour([&](const dvec3& d, double om, double f) {
-            double residual = f - (c[0] + c[1] * d.x + c[2] * d.y + c[3] * d.z);
-            double zp = z[0] + z[1] * d.x + z[2] * d.y + z[3] * d.z;
-            correction += (8.0 * invH2 * om * om * om * residual * zp) * d;
+        forEachNeighbour([&](const dvec3& d, double, double gw, double f) {
+            double b[N];
+            basisAt<N>(d, b);
+            double residual = f, zb = 0.0;
+            for (int r = 0; r < N; ++r) {
+                residual -= c[r] * b[r];
+                zb += z[r] * b[r];
+            }
+            correction += (gScale * gw * residual * zb) * d;
         });
         out.gradient += correction;
     }
+    // On a sample (interpolating weight) f is that sample's value; its gradient has no limit
+    // there in general (it grows like 1 / (r |ln r|^3)), so the gradient is that of the
+    // reconstruction from the other samples, at x.
+    if (onSample) out.value = fOnSample;
     out.gradient /= grid.spacing;  // to world units
     return out;
+}
+
+}  // namespace
+
+double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
+
+FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
+    const dvec3 g = (x - grid.origin) / grid.spacing;
+    switch (params.basis) {
+        case Basis::Constant: return mlsFit<1>(grid, params, g);
+        case Basis::Linear: return mlsFit<4>(grid, params, g);
+        case Basis::Quadratic: return mlsFit<10>(grid, params, g);
+    }
+    return mlsFit<4>(grid, params, g);
 }
 
 }  // namespace vmls

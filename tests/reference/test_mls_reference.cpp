@@ -29,6 +29,59 @@ RegularGrid linearGrid(uvec3 dims, dvec3 origin, dvec3 spacing, dvec4 coef) {
     return g;
 }
 
+// A grid sampling field(x); every sample must be exact in float so that reproduction tests can
+// ask for double-precision agreement.
+template <typename F>
+RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
+    RegularGrid g;
+    g.dims = dims;
+    g.origin = origin;
+    g.spacing = spacing;
+    g.values.resize(size_t(dims.x) * dims.y * dims.z);
+    for (uint32_t k = 0; k < dims.z; ++k)
+        for (uint32_t j = 0; j < dims.y; ++j)
+            for (uint32_t i = 0; i < dims.x; ++i) {
+                double v = field(g.position(i, j, k));
+                EXPECT_EQ(double(float(v)), v) << "sample not exact in float";
+                g.values[g.index(i, j, k)] = float(v);
+            }
+    g.minValue = *std::min_element(g.values.begin(), g.values.end());
+    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
+    return g;
+}
+
+// A quadratic with all 10 monomials (dyadic coefficients: exact samples on dyadic grids).
+struct Quadratic {
+    double c = 2.0;
+    dvec3 a{0.5, -0.25, 0.125};
+    dvec3 diag{0.375, -0.25, 0.125};  // xx, yy, zz
+    dvec3 off{0.5, -0.375, 0.25};     // xy, yz, zx
+    double operator()(const dvec3& x) const {
+        return c + glm::dot(a, x) + glm::dot(diag, x * x) +
+               glm::dot(off, dvec3(x.x * x.y, x.y * x.z, x.z * x.x));
+    }
+    dvec3 gradient(const dvec3& x) const {
+        return a + 2.0 * diag * x +
+               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z, off.y * x.y + off.z * x.x);
+    }
+};
+
+RegularGrid quadraticGrid(const Quadratic& q) {
+    return fieldGrid({10, 9, 8}, {-1.0, 0.5, -0.5}, {0.25, 0.25, 0.5}, q);
+}
+
+// Samples uniformly random in [0, 1): non-smooth data.
+RegularGrid randomGrid(uvec3 dims, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    return fieldGrid(dims, dvec3(0.0), dvec3(0.5), [&](const dvec3&) { return double(u(rng)); });
+}
+
+const char* name(Basis b) {
+    return b == Basis::Constant ? "constant" : b == Basis::Linear ? "linear" : "quadratic";
+}
+const char* name(Weight w) { return w == Weight::Wendland ? "wendland" : "interpolating"; }
+
 }  // namespace
 
 TEST(MlsReference, LinearBasisReproducesLinearFieldExactly) {
@@ -162,5 +215,206 @@ TEST(MlsReference, ApproximateGradientIsExactOnLinearFields) {
             dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
             FieldSample m = mlsGrid(g, {Basis::Linear, 2.4, gradient}, x);
             EXPECT_LE(glm::length(m.gradient - dvec3(coef)), 1e-9 * glm::length(dvec3(coef)));
+        }
+}
+
+TEST(MlsReference, QuadraticBasisReproducesQuadraticFieldExactly) {
+    const Quadratic field;
+    RegularGrid g = quadraticGrid(field);
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Box box = g.box();
+    for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+        for (double support : {2.4, 3.0, 3.5, 4.0}) {
+            double worst = 0.0, worstApprox = 0.0, worstAnalytic = 0.0;
+            for (int n = 0; n < 300; ++n) {
+                dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
+                double truth = field(x);
+                dvec3 grad = field.gradient(x);
+                double gradScale = std::max(glm::length(grad), 1.0);
+                for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+                    FieldSample m =
+                        mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
+                    ASSERT_FALSE(m.fallback) << "support " << support << " at " << x.x << ","
+                                             << x.y << "," << x.z;
+                    worst = std::max(worst, std::abs(m.value - truth) / std::max(std::abs(truth), 1.0));
+                    double e = glm::length(m.gradient - grad) / gradScale;
+                    (gradient == Gradient::Analytic ? worstAnalytic : worstApprox) =
+                        std::max(gradient == Gradient::Analytic ? worstAnalytic : worstApprox, e);
+                }
+            }
+            std::printf("quadratic basis, %s, support %.1f: quadratic field max rel error value "
+                        "%.3g, approximate gradient %.3g, analytic gradient %.3g\n",
+                        name(weight), support, worst, worstApprox, worstAnalytic);
+            EXPECT_LE(worst, 1e-9) << "support " << support;
+            EXPECT_LE(worstApprox, 1e-9) << "support " << support;
+            EXPECT_LE(worstAnalytic, 1e-9) << "support " << support;
+        }
+    // Negative control: the linear basis does not reproduce it.
+    FieldSample lin = mlsGrid(g, {Basis::Linear, 2.4}, {0.1, 1.3, 0.6});
+    EXPECT_GT(std::abs(lin.value - field({0.1, 1.3, 0.6})), 1e-3);
+}
+
+TEST(MlsReference, QuadraticFallsBackToLinearNotConstant) {
+    // Support 1.2 around a cell centre reaches only the 8 corners of the cell: the quadratic
+    // basis (10 terms) is undetermined, the linear one is not. The fallback must be linear: it
+    // reproduces a linear field exactly, value and gradient, which the constant one cannot.
+    dvec4 coef(0.5, -0.25, 0.125, 2.0);
+    RegularGrid g = linearGrid({8, 8, 8}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5}, coef);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.1, 0.1);
+    std::uniform_int_distribution<int> cell(0, 6);
+    for (double support : {1.0, 1.1, 1.2})
+        for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+            for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+                double worst = 0.0, worstGrad = 0.0;
+                int fallbacks = 0;
+                for (int n = 0; n < 200; ++n) {
+                    dvec3 gc = dvec3(cell(rng), cell(rng), cell(rng)) + 0.5 + dvec3(u(rng), u(rng), u(rng));
+                    dvec3 x = g.origin + gc * g.spacing;
+                    FieldSample m = mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
+                    double truth = coef.w + glm::dot(dvec3(coef), x);
+                    fallbacks += m.fallback;
+                    worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
+                    worstGrad = std::max(worstGrad, glm::length(m.gradient - dvec3(coef)) /
+                                                        glm::length(dvec3(coef)));
+                }
+                EXPECT_EQ(fallbacks, 200) << "support " << support;
+                EXPECT_LE(worst, 1e-9) << "support " << support << " " << name(weight);
+                EXPECT_LE(worstGrad, 1e-9) << "support " << support << " " << name(weight);
+                if (support == 1.2)
+                    std::printf("quadratic, support 1.2, %s, %s gradient: %d/200 fallbacks, "
+                                "linear field max rel error value %.3g, gradient %.3g\n",
+                                name(weight),
+                                gradient == Gradient::Analytic ? "analytic" : "approximate",
+                                fallbacks, worst, worstGrad);
+            }
+    // Where even the linear basis is undetermined (a node, support 1: the node alone) the
+    // fallback is the constant basis.
+    FieldSample node = mlsGrid(g, {Basis::Quadratic, 1.0}, g.position(3, 4, 5));
+    EXPECT_TRUE(node.fallback);
+    EXPECT_NEAR(node.value, double(g.values[g.index(3, 4, 5)]), 1e-12);
+}
+
+TEST(MlsReference, InterpolatingWeightIsExactOnSamples) {
+    RegularGrid g = randomGrid({9, 8, 7}, 13);
+    for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic})
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
+            for (double support : {1.5, 2.4, 3.5}) {
+                size_t exact = 0, nodes = 0;
+                double wendlandWorst = 0.0;
+                for (uint32_t k = 0; k < g.dims.z; ++k)
+                    for (uint32_t j = 0; j < g.dims.y; ++j)
+                        for (uint32_t i = 0; i < g.dims.x; ++i) {
+                            dvec3 x = g.position(i, j, k);
+                            double f = double(g.values[g.index(i, j, k)]);
+                            FieldSample m = mlsGrid(g, {basis, support, gradient, Method::Mls,
+                                                        Weight::Interpolating}, x);
+                            ++nodes;
+                            exact += m.value == f;
+                            ASSERT_TRUE(std::isfinite(m.gradient.x) && std::isfinite(m.gradient.y) &&
+                                        std::isfinite(m.gradient.z));
+                            FieldSample w = mlsGrid(g, {basis, support, gradient}, x);
+                            wendlandWorst = std::max(wendlandWorst, std::abs(w.value - f));
+                        }
+                EXPECT_EQ(exact, nodes) << name(basis) << " support " << support;
+                // Negative control: the Wendland weight approximates.
+                EXPECT_GT(wendlandWorst, 1e-2) << name(basis) << " support " << support;
+                if (gradient == Gradient::Analytic && support == 2.4)
+                    std::printf("%s basis, interpolating, support 2.4: %zu/%zu nodes exact "
+                                "(wendland: max |f - f_i| = %.3g)\n",
+                                name(basis), exact, nodes, wendlandWorst);
+            }
+}
+
+TEST(MlsReference, InterpolatingWeightReproducesPolynomials) {
+    dvec4 coef(0.5, -0.25, 0.125, 2.0);
+    RegularGrid lin = linearGrid({14, 12, 10}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5}, coef);
+    std::mt19937 rng(19);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Box box = lin.box();
+    for (double support : {1.5, 2.4, 3.0, 4.0}) {
+        double worst = 0.0, worstGrad = 0.0;
+        for (int n = 0; n < 400; ++n) {
+            dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
+            // Every other point on a node: the fit from the other samples is exact there too.
+            if (n % 2) x = lin.position(uint32_t(n % 14), uint32_t(n % 12), uint32_t(n % 10));
+            for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+                FieldSample m = mlsGrid(lin, {Basis::Linear, support, gradient, Method::Mls,
+                                              Weight::Interpolating}, x);
+                double truth = coef.w + glm::dot(dvec3(coef), x);
+                ASSERT_FALSE(m.fallback);
+                worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
+                worstGrad = std::max(worstGrad, glm::length(m.gradient - dvec3(coef)) /
+                                                    glm::length(dvec3(coef)));
+            }
+        }
+        std::printf("linear basis, interpolating, support %.1f: linear field max rel error value "
+                    "%.3g, gradient %.3g\n", support, worst, worstGrad);
+        EXPECT_LE(worst, 1e-9);
+        EXPECT_LE(worstGrad, 1e-9);
+    }
+}
+
+TEST(MlsReference, InterpolatingValueConvergesToSampleAndStaysFinite) {
+    RegularGrid g = randomGrid({9, 9, 9}, 31);
+    std::mt19937 rng(37);
+    std::normal_distribution<double> nd;
+    // Offsets in grid spacings. Near a sample f - f_i = O(1 / ln(r)^2) + O(r): slow, and not
+    // monotonic along one ray, but the worst over many converges.
+    const double offsets[] = {1e-1, 1e-3, 1e-5, 1e-7};
+    for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic})
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            ReconstructionParams params{basis, 2.4, gradient, Method::Mls, Weight::Interpolating};
+            double worst[4] = {}, largestGrad = 0.0;
+            for (int n = 0; n < 50; ++n) {
+                uvec3 node(2 + n % 5, 2 + (n * 3) % 5, 2 + (n * 7) % 5);
+                double f = double(g.values[g.index(node.x, node.y, node.z)]);
+                dvec3 dir = glm::normalize(dvec3(nd(rng), nd(rng), nd(rng)));
+                for (int e = 0; e < 4; ++e) {
+                    dvec3 x = g.position(node.x, node.y, node.z) + offsets[e] * dir * g.spacing;
+                    FieldSample m = mlsGrid(g, params, x);
+                    ASSERT_TRUE(std::isfinite(m.value));
+                    ASSERT_TRUE(std::isfinite(m.gradient.x) && std::isfinite(m.gradient.y) &&
+                                std::isfinite(m.gradient.z)) << "offset " << offsets[e];
+                    largestGrad = std::max(largestGrad, glm::length(m.gradient));
+                    worst[e] = std::max(worst[e], std::abs(m.value - f));
+                }
+            }
+            std::printf("%s basis, %s gradient, interpolating: max |f - f_i| at 1e-1, 1e-3, 1e-5, "
+                        "1e-7 spacings %.3g, %.3g, %.3g, %.3g; largest |grad| %.3g\n", name(basis),
+                        gradient == Gradient::Analytic ? "analytic" : "approximate", worst[0],
+                        worst[1], worst[2], worst[3], largestGrad);
+            EXPECT_LT(worst[1], worst[0]);
+            EXPECT_LT(worst[2], 0.5 * worst[1]);
+            EXPECT_LT(worst[2], 0.02);  // of samples in [0, 1)
+            EXPECT_EQ(worst[3], 0.0);  // within the on-sample threshold: the sample itself
+        }
+}
+
+TEST(MlsReference, AnalyticGradientMatchesCentralDifferencesAllBasesAndWeights) {
+    VolumeDesc desc;
+    RegularGrid g = loadRegularGrid(desc, "ml.toml");
+    for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+        for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic}) {
+            std::mt19937 rng(23);
+            std::uniform_real_distribution<double> u(-0.85, 0.85);
+            ReconstructionParams params{basis, 2.4, Gradient::Analytic, Method::Mls, weight};
+            double worst = 0.0;
+            for (int n = 0; n < 300; ++n) {
+                dvec3 x(u(rng), u(rng), u(rng));
+                const double h = 1e-5;  // world units
+                dvec3 fd;
+                for (int a = 0; a < 3; ++a) {
+                    dvec3 e(0.0);
+                    e[a] = h;
+                    fd[a] = (mlsGrid(g, params, x + e).value - mlsGrid(g, params, x - e).value) / (2 * h);
+                }
+                FieldSample m = mlsGrid(g, params, x);
+                worst = std::max(worst, glm::length(m.gradient - fd) / std::max(glm::length(fd), 0.1));
+            }
+            std::printf("%s basis, %s weight: analytic gradient vs central differences max rel "
+                        "error %.3g\n", name(basis), name(weight), worst);
+            EXPECT_LE(worst, 1e-4) << name(basis) << " " << name(weight);
         }
 }
