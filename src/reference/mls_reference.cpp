@@ -15,7 +15,8 @@ constexpr double kOnSample = 1e-12;
 // The weight w(q) of a sample at q = |d|^2 / h^2 < 1 and gw(q) with grad_x w = scale * gw * d
 // (d = x_i - x, grid units; scale from gradientScale). Wendland (Eq. 6): w = (1 - q)^4,
 // grad w = 8 (1 - q)^3 d / h^2. Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with r = sqrt(q),
-// dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2), so grad w = (-ln q / q + 2 - 2 / r) d / h^2.
+// dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2) (d and h in grid units), so
+// grad w = -(dw/dr) / r * d / h^2.
 struct SampleWeight {
     double w, gw;
 };
@@ -26,9 +27,10 @@ SampleWeight sampleWeight(Weight weight, double q) {
         double om3 = om * om * om;
         return {om3 * om, om3};
     }
-    double lnq = std::log(q), r = std::sqrt(q);
-    // Both vanish at r = 1 by cancellation (w ~ (1 - r)^3): no rounding below zero.
-    return {std::max(0.25 * lnq * lnq - q + 2.0 * r - 1.0, 0.0), -lnq / q + 2.0 - 2.0 / r};
+    // In factored form, w = (ln r - (1 - r)) (ln r + (1 - r)), gw = -2 (ln r + r (1 - r)) / r^2:
+    // both vanish at r = 1 by cancellation (w ~ (1 - r)^3), and no rounding below zero.
+    double r = std::sqrt(q), lnr = 0.5 * std::log(q), s = 1.0 - r;
+    return {std::max((lnr - s) * (lnr + s), 0.0), -2.0 * (lnr + r * s) / q};
 }
 
 double gradientScale(Weight weight, double invH2) {

@@ -28,6 +28,71 @@ std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
     return pts;
 }
 
+// A quadratic with all 10 monomials; dyadic coefficients on a dyadic grid, so that the float
+// samples hold the exact field.
+struct Quadratic {
+    double c = 2.0;
+    dvec3 a{0.5, -0.25, 0.125};
+    dvec3 diag{0.375, -0.25, 0.125};  // xx, yy, zz
+    dvec3 off{0.5, -0.375, 0.25};     // xy, yz, zx
+    double operator()(const dvec3& x) const {
+        return c + glm::dot(a, x) + glm::dot(diag, x * x) +
+               glm::dot(off, dvec3(x.x * x.y, x.y * x.z, x.z * x.x));
+    }
+    dvec3 gradient(const dvec3& x) const {
+        return a + 2.0 * diag * x +
+               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z, off.y * x.y + off.z * x.x);
+    }
+};
+
+template <typename F>
+RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
+    RegularGrid g;
+    g.dims = dims;
+    g.origin = origin;
+    g.spacing = spacing;
+    for (uint32_t k = 0; k < dims.z; ++k)
+        for (uint32_t j = 0; j < dims.y; ++j)
+            for (uint32_t i = 0; i < dims.x; ++i) g.values.push_back(float(field(g.position(i, j, k))));
+    return g;
+}
+
+dvec3 gradientOf(const shared::ProbeResult& r) {
+    return dvec3(r.valueGradient.y, r.valueGradient.z, r.valueGradient.w);
+}
+
+bool finite(const shared::ProbeResult& r) {
+    return std::isfinite(r.valueGradient.x) && std::isfinite(r.valueGradient.y) &&
+           std::isfinite(r.valueGradient.z) && std::isfinite(r.valueGradient.w);
+}
+
+std::string describeCase(const ReconstructionParams& p) {
+    return std::string(toString(p.basis)) + " basis, " + std::string(toString(p.weight)) + ", " +
+           (p.gradient == Gradient::Analytic ? "analytic" : "approximate") + " gradient";
+}
+
+// GPU against the CPU reference at the points: worst value and relative gradient error (floor
+// 0.1 as in MatchesCpuReferenceOnMarschnerLobb) and the number of differing fallback flags.
+struct Agreement {
+    double value = 0.0, gradient = 0.0;
+    size_t fallbackMismatch = 0, fallbacks = 0;
+};
+
+Agreement agreement(const GpuContext& ctx, const RegularGrid& g, const ReconstructionParams& params,
+                    const std::vector<dvec3>& pts) {
+    auto res = probeMls(ctx, g, params, pts);
+    Agreement a;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        FieldSample ref = mlsGrid(g, params, pts[i]);
+        a.value = std::max(a.value, std::abs(double(res[i].valueGradient.x) - ref.value));
+        a.gradient = std::max(a.gradient, glm::length(gradientOf(res[i]) - ref.gradient) /
+                                              std::max(glm::length(ref.gradient), 0.1));
+        a.fallbackMismatch += (res[i].flags.x != 0u) != ref.fallback;
+        a.fallbacks += ref.fallback;
+    }
+    return a;
+}
+
 }  // namespace
 
 class GpuMls : public GpuTest {};
@@ -144,4 +209,128 @@ TEST_F(GpuMls, FallbackMatchesCpuAndIsFinite) {
         if (i < 9) EXPECT_EQ(res[i].flags.x, 1u) << "grid node with support 1 must fall back";
     }
     EXPECT_GE(fallbacks, 9u);
+}
+
+TEST_F(GpuMls, QuadraticBasisReproducesQuadraticField) {
+    const Quadratic field;
+    RegularGrid g = fieldGrid({10, 9, 8}, {-1.0, 0.5, -0.5}, {0.25, 0.25, 0.5}, field);
+    auto pts = randomPoints(g.box(), 2000, 43);
+    for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
+            for (double support : {2.4, 3.0, 3.5, 4.0}) {
+                ReconstructionParams params{Basis::Quadratic, support, gradient, Method::Mls, weight};
+                auto res = probeMls(ctx(), g, params, pts);
+                double worst = 0.0, worstGrad = 0.0;
+                for (size_t i = 0; i < pts.size(); ++i) {
+                    ASSERT_EQ(res[i].flags.x, 0u) << "unexpected fallback, support " << support;
+                    double truth = field(pts[i]);
+                    worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) /
+                                                std::max(std::abs(truth), 1.0));
+                    dvec3 grad = field.gradient(pts[i]);
+                    worstGrad = std::max(worstGrad, glm::length(gradientOf(res[i]) - grad) /
+                                                        std::max(glm::length(grad), 1.0));
+                }
+                // Float: values to 1e-5 relative as the linear test; the gradient, a difference
+                // quotient of the fit's float sums in effect, to 1e-3.
+                EXPECT_LE(worst, 1e-5) << describeCase(params) << ", support " << support;
+                EXPECT_LE(worstGrad, 1e-3) << describeCase(params) << ", support " << support;
+                std::printf("support %.1f, %s: GPU quadratic reproduction max rel error value "
+                            "%.3g, gradient %.3g\n",
+                            support, describeCase(params).c_str(), worst, worstGrad);
+            }
+}
+
+TEST_F(GpuMls, QuadraticAndInterpolatingMatchCpuOnMarschnerLobb) {
+    RegularGrid g = marschnerLobbGrid();
+    auto pts = randomPoints(g.box(), 10000, 47);
+    const ReconstructionParams cases[] = {
+        {Basis::Quadratic, 2.4, Gradient::Approximate},
+        {Basis::Quadratic, 2.4, Gradient::Analytic},
+        {Basis::Quadratic, 3.0, Gradient::Analytic},
+        {Basis::Constant, 2.4, Gradient::Analytic, Method::Mls, Weight::Interpolating},
+        {Basis::Linear, 2.4, Gradient::Approximate, Method::Mls, Weight::Interpolating},
+        {Basis::Linear, 2.4, Gradient::Analytic, Method::Mls, Weight::Interpolating},
+        {Basis::Quadratic, 2.4, Gradient::Approximate, Method::Mls, Weight::Interpolating},
+        {Basis::Quadratic, 2.4, Gradient::Analytic, Method::Mls, Weight::Interpolating},
+    };
+    for (const ReconstructionParams& params : cases) {
+        Agreement a = agreement(ctx(), g, params, pts);
+        std::printf("%s, support %.1f, 10000 points: max |f_gpu - f_cpu| = %.3g, max gradient rel "
+                    "error = %.3g, %zu CPU fallbacks, %zu flag mismatches\n",
+                    describeCase(params).c_str(), params.support, a.value, a.gradient, a.fallbacks,
+                    a.fallbackMismatch);
+        EXPECT_LE(a.value, 1e-4) << describeCase(params);
+        EXPECT_LE(a.gradient, 1e-3) << describeCase(params);
+        EXPECT_EQ(a.fallbackMismatch, 0u) << describeCase(params);
+    }
+}
+
+TEST_F(GpuMls, QuadraticFallsBackToLinearLikeCpu) {
+    // Support 1.2 around cell centres reaches only the cell's 8 corners: quadratic undetermined,
+    // linear determined, so the GPU must flag a fallback and still reproduce a linear field.
+    const dvec3 a(0.5, -0.25, 0.125);
+    RegularGrid g = fieldGrid({8, 8, 8}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
+                              [&](const dvec3& x) { return 2.0 + glm::dot(a, x); });
+    std::mt19937 rng(53);
+    std::uniform_real_distribution<double> u(-0.1, 0.1);
+    std::uniform_int_distribution<int> cell(0, 6);
+    std::vector<dvec3> pts;
+    for (int n = 0; n < 500; ++n)
+        pts.push_back(g.origin + (dvec3(cell(rng), cell(rng), cell(rng)) + 0.5 +
+                                  dvec3(u(rng), u(rng), u(rng))) * g.spacing);
+    for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            ReconstructionParams params{Basis::Quadratic, 1.2, gradient, Method::Mls, weight};
+            auto res = probeMls(ctx(), g, params, pts);
+            double worst = 0.0, worstGrad = 0.0;
+            size_t fallbacks = 0;
+            for (size_t i = 0; i < pts.size(); ++i) {
+                double truth = 2.0 + glm::dot(a, pts[i]);
+                fallbacks += res[i].flags.x;
+                worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
+                worstGrad = std::max(worstGrad, glm::length(gradientOf(res[i]) - a) / glm::length(a));
+            }
+            std::printf("quadratic, support 1.2, %s: %zu/%zu GPU fallbacks, linear field max rel "
+                        "error value %.3g, gradient %.3g\n", describeCase(params).c_str(), fallbacks,
+                        pts.size(), worst, worstGrad);
+            EXPECT_EQ(fallbacks, pts.size());
+            EXPECT_LE(worst, 1e-5);
+            EXPECT_LE(worstGrad, 1e-3);  // the constant fallback would be off by 100%
+        }
+}
+
+TEST_F(GpuMls, InterpolatingWeightOnAndNearSamplesIsFiniteAndMatchesCpu) {
+    RegularGrid g = marschnerLobbGrid(17);
+    std::vector<dvec3> onNodes, nearNodes;
+    std::mt19937 rng(59);
+    std::normal_distribution<double> nd;
+    // Every node of the grid, boundary ones included, and a point 1e-6 spacings off each.
+    for (uint32_t k = 0; k < g.dims.z; ++k)
+        for (uint32_t j = 0; j < g.dims.y; ++j)
+            for (uint32_t i = 0; i < g.dims.x; ++i) {
+                dvec3 x = g.position(i, j, k);
+                onNodes.push_back(x);
+                dvec3 dir = glm::normalize(dvec3(nd(rng), nd(rng), nd(rng)));
+                nearNodes.push_back(glm::clamp(x + 1e-6 * dir * g.spacing, g.box().lo, g.box().hi));
+            }
+    for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic})
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            ReconstructionParams params{basis, 2.4, gradient, Method::Mls, Weight::Interpolating};
+            for (const auto* pts : {&onNodes, &nearNodes}) {
+                auto res = probeMls(ctx(), g, params, *pts);
+                size_t nonFinite = 0;
+                for (const auto& r : res) nonFinite += !finite(r);
+                EXPECT_EQ(nonFinite, 0u) << describeCase(params);
+                // On (or within the on-sample threshold of) a node: the node's value, and the
+                // gradient of the reconstruction from the other samples, on both.
+                Agreement a = agreement(ctx(), g, params, *pts);
+                std::printf("%s, %s: %zu non-finite; max |f_gpu - f_cpu| = %.3g, gradient rel "
+                            "error %.3g\n", describeCase(params).c_str(),
+                            pts == &onNodes ? "on nodes" : "1e-6 off nodes", nonFinite, a.value,
+                            a.gradient);
+                EXPECT_LE(a.value, 1e-4) << describeCase(params);
+                EXPECT_LE(a.gradient, 1e-3) << describeCase(params);
+                EXPECT_EQ(a.fallbackMismatch, 0u) << describeCase(params);
+            }
+        }
 }
