@@ -15,7 +15,7 @@ const float kOnSample = 1e-10;
 struct MlsResult {
     float value;
     vec3 gradient;  // world units
-    bool fallback;  // the neighbourhood did not determine the linear basis
+    bool fallback;  // the requested basis was undetermined: a smaller one was used
 };
 
 // Sums of one MLS evaluation's normal equations over the neighbourhood.
@@ -237,8 +237,8 @@ MlsResult mlsGrid(vec3 xWorld) {
     float invH2 = 1.0 / (h * h);
     // grad w_i = gScale * gw_i * d_i: 8 (1-q)^3 d / h^2 (Wendland), -theta'(r) d / (r h^2).
     float gScale = kWeight == 0 ? 8.0 * invH2 : invH2;
-    MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
-                           false, 0.0);
+    MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
+                           vec3(0.0), false, 0.0);
     MlsQuadSums qsums = MlsQuadSums(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, vec3(0.0), vec3(0.0),
                                     vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
     MlsPoly none = MlsPoly(vec4(0.0), vec3(0.0), vec3(0.0));
@@ -268,7 +268,8 @@ MlsResult mlsGrid(vec3 xWorld) {
         return r;
     }
 
-    // The fit c and, for Eq. 9, z = A^-1 e0; the constant basis where the linear one is undetermined.
+    // The fit c and, for Eq. 9, z = A^-1 e0; the constant basis where the requested one is
+    // undetermined (the quadratic falls back to the linear basis first).
     MlsPoly c = MlsPoly(vec4(mean, 0.0, 0.0, 0.0), vec3(0.0), vec3(0.0));
     MlsPoly z = MlsPoly(vec4(1.0 / sw, 0.0, 0.0, 0.0), vec3(0.0), vec3(0.0));
     if (kBasis == 2) {

@@ -14,8 +14,8 @@ constexpr double kOnSample = 1e-12;
 
 // The weight w(q) of a sample at q = |d|^2 / h^2 < 1 and gw(q) with grad_x w = scale * gw * d
 // (d = x_i - x, grid units; scale from gradientScale). Wendland (Eq. 6): w = (1 - q)^4,
-// grad w = 8 (1 - q)^3 d / h^2. Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with r = sqrt(q),
-// dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2) (d and h in grid units), so
+// grad w = 8 (1 - q)^3 d / h^2. Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with
+// r = sqrt(q), dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2) (d and h in grid units), so
 // grad w = -(dw/dr) / r * d / h^2.
 struct SampleWeight {
     double w, gw;
@@ -80,7 +80,8 @@ FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, 
                     dvec3 d = dvec3(i, j, k) - g;
                     double q = glm::dot(d, d) * invH2;
                     if (q >= 1.0) continue;
-                    double f = double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
+                    double f =
+                        double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
                     if (interpolating && q < kOnSample) {
                         onSample = true;
                         fOnSample = f;

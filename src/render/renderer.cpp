@@ -52,7 +52,9 @@ uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls) {
     if (mls.method != Method::Mls) return 4 + 16 + 64 + 4;
     uint32_t w = uint32_t(std::floor(2.0 * mls.support)) + 1;  // window width per axis
     uint32_t window = w + w * w + w * w * w;
-    // The analytic gradient (Eq. 9) walks the window a second time.
+    // The analytic gradient (Eq. 9) walks the window a second time. The quadratic basis' 10 x 10
+    // solve adds no trips: its loops are [[unroll]]ed with constant bounds (with [[dont_unroll]]
+    // ~1,000 trips per evaluation, which GpuRender.QuadraticRaysBeyondTheLoopCap... catches).
     return (mls.gradient == Gradient::Analytic ? 2 : 1) * window + 4;
 }
 

@@ -41,7 +41,8 @@ struct Quadratic {
     }
     dvec3 gradient(const dvec3& x) const {
         return a + 2.0 * diag * x +
-               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z, off.y * x.y + off.z * x.x);
+               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z,
+                     off.y * x.y + off.z * x.x);
     }
 };
 
@@ -53,7 +54,8 @@ RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
     g.spacing = spacing;
     for (uint32_t k = 0; k < dims.z; ++k)
         for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i) g.values.push_back(float(field(g.position(i, j, k))));
+            for (uint32_t i = 0; i < dims.x; ++i)
+                g.values.push_back(float(field(g.position(i, j, k))));
     return g;
 }
 
@@ -218,7 +220,8 @@ TEST_F(GpuMls, QuadraticBasisReproducesQuadraticField) {
     for (Weight weight : {Weight::Wendland, Weight::Interpolating})
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
             for (double support : {2.4, 3.0, 3.5, 4.0}) {
-                ReconstructionParams params{Basis::Quadratic, support, gradient, Method::Mls, weight};
+                ReconstructionParams params{Basis::Quadratic, support, gradient, Method::Mls,
+                                            weight};
                 auto res = probeMls(ctx(), g, params, pts);
                 double worst = 0.0, worstGrad = 0.0;
                 for (size_t i = 0; i < pts.size(); ++i) {
@@ -288,11 +291,12 @@ TEST_F(GpuMls, QuadraticFallsBackToLinearLikeCpu) {
                 double truth = 2.0 + glm::dot(a, pts[i]);
                 fallbacks += res[i].flags.x;
                 worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
-                worstGrad = std::max(worstGrad, glm::length(gradientOf(res[i]) - a) / glm::length(a));
+                worstGrad =
+                    std::max(worstGrad, glm::length(gradientOf(res[i]) - a) / glm::length(a));
             }
             std::printf("quadratic, support 1.2, %s: %zu/%zu GPU fallbacks, linear field max rel "
-                        "error value %.3g, gradient %.3g\n", describeCase(params).c_str(), fallbacks,
-                        pts.size(), worst, worstGrad);
+                        "error value %.3g, gradient %.3g\n", describeCase(params).c_str(),
+                        fallbacks, pts.size(), worst, worstGrad);
             EXPECT_EQ(fallbacks, pts.size());
             EXPECT_LE(worst, 1e-5);
             EXPECT_LE(worstGrad, 1e-3);  // the constant fallback would be off by 100%

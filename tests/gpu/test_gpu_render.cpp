@@ -176,3 +176,46 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
     EXPECT_GT(hits, 500);
     EXPECT_LE(worst, 1e-5);
 }
+
+TEST_F(GpuRender, QuadraticAndInterpolatingMatchCpuReference64) {
+    const ReconstructionParams cases[] = {
+        {Basis::Quadratic, 2.4},
+        {Basis::Linear, 2.4, Gradient::Approximate, Method::Mls, Weight::Interpolating},
+        {Basis::Quadratic, 2.4, Gradient::Approximate, Method::Mls, Weight::Interpolating},
+    };
+    for (const ReconstructionParams& mls : cases) {
+        RenderCase s = marschnerLobb(64, 0.5);
+        s.mls = mls;
+        Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+        Rendering g = renderer.render(s.camera);
+        Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
+        double e = rmse(g.image, c.image);
+        std::printf("64x64 %s: GPU vs CPU reference RMSE %.3g, fallbacks %llu vs %llu\n",
+                    describe(mls).c_str(), e, (unsigned long long)g.stats.fallbacks,
+                    (unsigned long long)c.stats.fallbacks);
+        EXPECT_LE(e, 1e-4) << describe(mls);
+        EXPECT_EQ(g.stats.unfinishedRays, 0u);
+        EXPECT_NEAR(double(g.stats.mlsEvaluations), double(c.stats.mlsEvaluations),
+                    1e-3 * double(c.stats.mlsEvaluations));
+    }
+}
+
+TEST_F(GpuRender, QuadraticRaysBeyondTheLoopCapFinishAndMatch) {
+    // As RaysFarBeyondTheLoopCapFinishAndMatch with the quadratic basis and the analytic
+    // gradient: the pass budget counts only the window walks, so any loop of the 10 x 10 solve
+    // left by the compiler (~1,000 trips per evaluation) would cut rays short here.
+    RenderCase s = marschnerLobb(16, 0.02);
+    s.mls = {Basis::Quadratic, 2.4, Gradient::Analytic};
+    s.settings.standard.opacityCutoff = 1.0;
+    Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
+    Rendering g = renderer.render(s.camera);
+    Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
+    std::printf("quadratic loop cap: %llu evaluations/ray on average, %u passes, RMSE %.3g\n",
+                (unsigned long long)(c.stats.mlsEvaluations / c.stats.rays), g.stats.passes,
+                rmse(g.image, c.image));
+    EXPECT_GT(g.stats.passes, 4u);
+    EXPECT_EQ(g.stats.unfinishedRays, 0u);
+    EXPECT_NEAR(double(g.stats.mlsEvaluations), double(c.stats.mlsEvaluations),
+                1e-4 * double(c.stats.mlsEvaluations));
+    EXPECT_LE(rmse(g.image, c.image), 1e-3);
+}

@@ -62,7 +62,8 @@ struct Quadratic {
     }
     dvec3 gradient(const dvec3& x) const {
         return a + 2.0 * diag * x +
-               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z, off.y * x.y + off.z * x.x);
+               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z,
+                     off.y * x.y + off.z * x.x);
     }
 };
 
@@ -237,7 +238,8 @@ TEST(MlsReference, QuadraticBasisReproducesQuadraticFieldExactly) {
                         mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
                     ASSERT_FALSE(m.fallback) << "support " << support << " at " << x.x << ","
                                              << x.y << "," << x.z;
-                    worst = std::max(worst, std::abs(m.value - truth) / std::max(std::abs(truth), 1.0));
+                    worst = std::max(worst,
+                                     std::abs(m.value - truth) / std::max(std::abs(truth), 1.0));
                     double e = glm::length(m.gradient - grad) / gradScale;
                     (gradient == Gradient::Analytic ? worstAnalytic : worstApprox) =
                         std::max(gradient == Gradient::Analytic ? worstAnalytic : worstApprox, e);
@@ -270,9 +272,11 @@ TEST(MlsReference, QuadraticFallsBackToLinearNotConstant) {
                 double worst = 0.0, worstGrad = 0.0;
                 int fallbacks = 0;
                 for (int n = 0; n < 200; ++n) {
-                    dvec3 gc = dvec3(cell(rng), cell(rng), cell(rng)) + 0.5 + dvec3(u(rng), u(rng), u(rng));
+                    dvec3 gc = dvec3(cell(rng), cell(rng), cell(rng)) + 0.5 +
+                               dvec3(u(rng), u(rng), u(rng));
                     dvec3 x = g.origin + gc * g.spacing;
-                    FieldSample m = mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
+                    FieldSample m =
+                        mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
                     double truth = coef.w + glm::dot(dvec3(coef), x);
                     fallbacks += m.fallback;
                     worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
@@ -312,8 +316,8 @@ TEST(MlsReference, InterpolatingWeightIsExactOnSamples) {
                                                         Weight::Interpolating}, x);
                             ++nodes;
                             exact += m.value == f;
-                            ASSERT_TRUE(std::isfinite(m.gradient.x) && std::isfinite(m.gradient.y) &&
-                                        std::isfinite(m.gradient.z));
+                            ASSERT_TRUE(std::isfinite(m.gradient.x) &&
+                                        std::isfinite(m.gradient.y) && std::isfinite(m.gradient.z));
                             FieldSample w = mlsGrid(g, {basis, support, gradient}, x);
                             wendlandWorst = std::max(wendlandWorst, std::abs(w.value - f));
                         }
@@ -408,10 +412,12 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferencesAllBasesAndWeights) 
                 for (int a = 0; a < 3; ++a) {
                     dvec3 e(0.0);
                     e[a] = h;
-                    fd[a] = (mlsGrid(g, params, x + e).value - mlsGrid(g, params, x - e).value) / (2 * h);
+                    fd[a] = (mlsGrid(g, params, x + e).value - mlsGrid(g, params, x - e).value) /
+                            (2 * h);
                 }
                 FieldSample m = mlsGrid(g, params, x);
-                worst = std::max(worst, glm::length(m.gradient - fd) / std::max(glm::length(fd), 0.1));
+                worst = std::max(worst,
+                                 glm::length(m.gradient - fd) / std::max(glm::length(fd), 0.1));
             }
             std::printf("%s basis, %s weight: analytic gradient vs central differences max rel "
                         "error %.3g\n", name(basis), name(weight), worst);
