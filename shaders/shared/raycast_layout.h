@@ -114,7 +114,7 @@ VMLS_ASSERT_SIZE(BandPush, 16);
 /// One MLS evaluation of the probe kernel.
 struct ProbeResult {
     vec4 valueGradient;  // x = f, yzw = gradient (world units)
-    uvec4 flags;         // x = 1 if the evaluation fell back to the constant basis
+    uvec4 flags;         // x = 1 if the evaluation fell back to a smaller basis
 };
 VMLS_ASSERT_SIZE(ProbeResult, 32);
 

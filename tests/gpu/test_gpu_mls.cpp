@@ -3,12 +3,14 @@
 #include <cmath>
 #include <random>
 
+#include "common/test_grids.h"
 #include "gpu_fixture.h"
 #include "reference/mls_reference.h"
 #include "render/renderer.h"
 
 using namespace vmls;
 using vmls::testing::GpuTest;
+using vmls::testing::randomPoints;
 
 namespace {
 
@@ -18,14 +20,6 @@ RegularGrid marschnerLobbGrid(uint32_t n = 41) {
     desc.origin = dvec3(-1.0);
     desc.spacing = dvec3(2.0 / (n - 1));
     return loadRegularGrid(desc, "marschner_lobb.toml");
-}
-
-std::vector<dvec3> randomPoints(const Box& box, size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<dvec3> pts;
-    for (size_t i = 0; i < n; ++i) pts.push_back(box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo));
-    return pts;
 }
 
 // A quadratic with all 10 monomials; dyadic coefficients on a dyadic grid, so that the float

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/test_grids.h"
 #include "preint/preint_table.h"
 #include "reference/mls_reference.h"
 #include "reference/standard_integrator.h"
@@ -13,41 +14,19 @@ using namespace vmls;
 namespace {
 
 RegularGrid linearGrid(uvec3 dims, dvec3 origin, dvec3 spacing, dvec4 coef) {
-    RegularGrid g;
-    g.dims = dims;
-    g.origin = origin;
-    g.spacing = spacing;
-    g.values.resize(size_t(dims.x) * dims.y * dims.z);
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i) {
-                dvec3 p = g.position(i, j, k);
-                g.values[g.index(i, j, k)] = float(coef.w + glm::dot(dvec3(coef), p));
-            }
-    g.minValue = *std::min_element(g.values.begin(), g.values.end());
-    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
-    return g;
+    return vmls::testing::gridOf(dims, origin, spacing,
+                                 [&](dvec3 p) { return coef.w + glm::dot(dvec3(coef), p); });
 }
 
 // A grid sampling field(x); every sample must be exact in float so that reproduction tests can
 // ask for double-precision agreement.
 template <typename F>
 RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
-    RegularGrid g;
-    g.dims = dims;
-    g.origin = origin;
-    g.spacing = spacing;
-    g.values.resize(size_t(dims.x) * dims.y * dims.z);
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i) {
-                double v = field(g.position(i, j, k));
-                EXPECT_EQ(double(float(v)), v) << "sample not exact in float";
-                g.values[g.index(i, j, k)] = float(v);
-            }
-    g.minValue = *std::min_element(g.values.begin(), g.values.end());
-    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
-    return g;
+    return vmls::testing::gridOf(dims, origin, spacing, [&](dvec3 p) {
+        double v = field(p);
+        EXPECT_EQ(double(float(v)), v) << "sample not exact in float";
+        return v;
+    });
 }
 
 // A quadratic with all 10 monomials (dyadic coefficients: exact samples on dyadic grids).
