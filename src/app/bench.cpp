@@ -267,8 +267,26 @@ private:
         std::cout << "wrote " << path.string() << "\n";
     }
 
+    /// The standard scheme's cost at the given RMSE, interpolated log-log between the two steps
+    /// of the sweep that bracket it; NaN outside the sweep.
+    static double costAtRmse(std::vector<const Row*> standard, double rmse, bool time) {
+        std::sort(standard.begin(), standard.end(),
+                  [](auto* a, auto* b) { return a->step > b->step; });  // RMSE falling
+        for (size_t i = 0; i + 1 < standard.size(); ++i) {
+            const Row* a = standard[i];
+            const Row* b = standard[i + 1];
+            if (!(a->rmse >= rmse && rmse >= b->rmse && a->rmse > b->rmse)) continue;
+            const double s = std::log(rmse / a->rmse) / std::log(b->rmse / a->rmse);
+            const double ca = time ? a->gpuMs : double(a->evaluations);
+            const double cb = time ? b->gpuMs : double(b->evaluations);
+            return std::exp(std::log(ca) + s * (std::log(cb) - std::log(ca)));
+        }
+        return NAN;
+    }
+
     /// The paper's Table 1 per scene and reconstruction: the first adaptive configuration (the
-    /// paper's parameters) against the largest standard step of at most its RMSE.
+    /// paper's parameters) against the standard scheme at the same RMSE, interpolated between
+    /// the steps of the sweep, and against the largest step of at most that RMSE.
     void writeTable1() const {
         const fs::path path = m_options.out / "table1.md";
         std::ofstream f(path);
@@ -276,13 +294,16 @@ private:
           << "Device: " << m_device << ". Images " << m_bench.size << "x" << m_bench.size
           << ", GPU time the median of " << m_bench.repeats << " after " << m_bench.warmup
           << " warm-up render(s). RMSE over premultiplied RGB against the ground truth of the "
-             "same reconstruction (step in the `truth` rows of bench.csv). Standard: the largest "
-             "step of the sweep whose RMSE is at most the adaptive scheme's. Lengths in units of "
-             "the smallest grid spacing.\n\n"
+             "same reconstruction (step in the `truth` rows of bench.csv). Lengths in units of "
+             "the smallest grid spacing. *At equal RMSE*: the standard scheme's evaluations and "
+             "time interpolated log-log between the two steps of the sweep whose RMSE brackets "
+             "the adaptive one (ratios below 1: adaptive is cheaper). *Matched step*: the "
+             "largest step of the sweep whose RMSE is at most the adaptive scheme's.\n\n"
           << "| Data set | Grid | Size | Reconstruction | FPS std | FPS adapt | Evaluations std | "
-             "Evaluations adapt | l_min/l_max | eps | RMSE adapt | Std step (RMSE) | "
-             "Evaluations adapt/std | Time adapt/std |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "Evaluations adapt | l_min/l_max | eps | RMSE adapt | Evaluations adapt/std at "
+             "equal RMSE | Time adapt/std at equal RMSE | Matched step (RMSE) | Evaluations, "
+             "time adapt/std at it |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const BenchScene& scene : m_bench.scenes) {
             for (const std::string& rec : scene.reconstructions) {
                 const Row* adaptive = nullptr;
@@ -300,14 +321,21 @@ private:
                 if (!match)
                     match = *std::min_element(standard.begin(), standard.end(),
                                               [](auto* a, auto* b) { return a->step < b->step; });
+                const double evalsEqual = costAtRmse(standard, adaptive->rmse, false);
+                const double msEqual = costAtRmse(standard, adaptive->rmse, true);
                 f << "| " << scene.name << " | " << adaptive->grid << " | " << adaptive->dims
-                  << " | " << rec << " | " << fixed(1000.0 / match->gpuMs, 2) << " | "
-                  << fixed(1000.0 / adaptive->gpuMs, 2) << " | " << match->evaluations << " | "
+                  << " | " << rec << " | "
+                  << (std::isnan(msEqual) ? "-" : fixed(1000.0 / msEqual, 2)) << " | "
+                  << fixed(1000.0 / adaptive->gpuMs, 2) << " | "
+                  << (std::isnan(evalsEqual) ? "-" : fixed(evalsEqual, 0)) << " | "
                   << adaptive->evaluations << " | " << num(adaptive->lMin) << "/"
                   << num(adaptive->lMax) << " | " << num(adaptive->epsilon) << " | "
-                  << sci(adaptive->rmse) << " | " << num(match->step) << " (" << sci(match->rmse)
+                  << sci(adaptive->rmse) << " | "
+                  << fixed(double(adaptive->evaluations) / evalsEqual, 2) << " | "
+                  << fixed(adaptive->gpuMs / msEqual, 2) << " | " << num(match->step) << " ("
+                  << sci(match->rmse)
                   << (matched ? "" : ", none of the sweep reached the adaptive RMSE") << ") | "
-                  << fixed(double(adaptive->evaluations) / double(match->evaluations), 2) << " | "
+                  << fixed(double(adaptive->evaluations) / double(match->evaluations), 2) << ", "
                   << fixed(adaptive->gpuMs / match->gpuMs, 2) << " |\n";
             }
         }
