@@ -62,7 +62,7 @@ def rmse(args, a, b):
 
 def montage(path, title, panels, cols=3):
     rows = (len(panels) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.9 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 4.1 * rows), squeeze=False)
     for ax, (label, png) in zip(axes.flat, panels):
         ax.imshow(plt.imread(png))
         ax.set_title(label, fontsize=8)

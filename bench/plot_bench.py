@@ -45,9 +45,11 @@ def panels(rows):
     against the analytic truth where the scene has one."""
     out = []
     for scene in dict.fromkeys(r["scene"] for r in rows):
-        out.append((f"{scene}: vs ground truth of each reconstruction", scene, "rmse"))
+        out.append((f"{scene}: vs each reconstruction's own truth (integration error)", scene,
+                    "rmse"))
         if any(r["scene"] == scene and r["reconstruction"] == "analytic" for r in rows):
-            out.append((f"{scene}: vs analytic truth", scene, "rmse_analytic"))
+            out.append((f"{scene}: vs analytic truth (reconstruction + integration)", scene,
+                        "rmse_analytic"))
     return out
 
 
@@ -68,10 +70,17 @@ def speed_accuracy(rows, cost, xlabel, path):
                 continue
             curves.setdefault((r["reconstruction"], r["scheme"]), []).append((x, y, r))
             all_points.append((x, y))
+        recs = sorted({rec for rec, _ in curves})
+        colors = {rec: f"C{i}" for i, rec in enumerate(recs)}
         for (rec, scheme), pts in sorted(curves.items()):
-            pts.sort(key=lambda p: p[0])
+            # The standard scheme as a curve over its steps (in step order), adaptive dashed.
+            if scheme == "standard":
+                pts.sort(key=lambda p: -float(p[2]["step"]))
+            else:
+                pts.sort(key=lambda p: float(p[2]["epsilon"]))
             style = "-o" if scheme == "standard" else "--s"
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, ms=4, label=f"{rec} {scheme}")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, ms=4, color=colors[rec],
+                    label=f"{rec} {scheme}")
         front = pareto(all_points)
         if front:
             ax.step([p[0] for p in front], [p[1] for p in front], "k-", where="post", lw=1.0,
