@@ -56,40 +56,30 @@ void basisAt(const dvec3& d, double b[N]) {
     }
 }
 
-// MLS with the N-term basis (1 constant, 4 linear, 10 quadratic) at g, grid coordinates.
-template <int N>
-FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& g) {
-    const double h = params.support;
-    const double invH2 = 1.0 / (h * h);
-    const double gScale = gradientScale(params.weight, invH2);
+}  // namespace
+
+// MLS with the N-term basis (1 constant, 4 linear, 10 quadratic) over a neighbourhood:
+// enumerate(visit) calls visit(d, q, invH2, f) for every sample with q = |d|^2 / h_i^2 < 1, where
+// d = x_i - x in the caller's local units and h_i the sample's support radius in them (invH2 =
+// 1 / h_i^2). The gradient comes out in local units; the caller converts it.
+template <int N, class Enumerate>
+FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
     const bool interpolating = params.weight == Weight::Interpolating;
 
-    // Visits every sample with a positive weight as visit(d, w, gw, f_i), d = x_i - x in grid
-    // spacings, except a sample the point lies on (interpolating weight), which is only noted.
+    // Visits every sample with a positive weight as visit(d, w, gw, f_i) with grad_x w_i =
+    // gw * d, except a sample the point lies on (interpolating weight), which is only noted.
     bool onSample = false;
     double fOnSample = 0.0;
-    ivec3 lo, hi;
-    for (int ax = 0; ax < 3; ++ax) {
-        lo[ax] = std::max(int(std::ceil(g[ax] - h)), 0);
-        hi[ax] = std::min(int(std::floor(g[ax] + h)), int(grid.dims[ax]) - 1);
-    }
     auto forEachNeighbour = [&](auto&& visit) {
-        for (int k = lo.z; k <= hi.z; ++k)
-            for (int j = lo.y; j <= hi.y; ++j)
-                for (int i = lo.x; i <= hi.x; ++i) {
-                    dvec3 d = dvec3(i, j, k) - g;
-                    double q = glm::dot(d, d) * invH2;
-                    if (q >= 1.0) continue;
-                    double f =
-                        double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
-                    if (interpolating && q < kOnSample) {
-                        onSample = true;
-                        fOnSample = f;
-                        continue;
-                    }
-                    SampleWeight sw = sampleWeight(params.weight, q);
-                    visit(d, sw.w, sw.gw, f);
-                }
+        enumerate([&](const dvec3& d, double q, double invH2, double f) {
+            if (interpolating && q < kOnSample) {
+                onSample = true;
+                fOnSample = f;
+                return;
+            }
+            SampleWeight sw = sampleWeight(params.weight, q);
+            visit(d, sw.w, gradientScale(params.weight, invH2) * sw.gw, f);
+        });
     };
 
     // Normal equations in the shifted basis: A = sum w b b^T (lower triangle), rhs = sum w f b.
@@ -121,7 +111,7 @@ FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, 
         // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i.
         const double mean = rhs[0] / sw;
         out.value = onSample ? fOnSample : mean;
-        out.gradient = gScale * (sgfd - mean * sgd) / sw / grid.spacing;
+        out.gradient = (sgfd - mean * sgd) / sw;
         return out;
     }
 
@@ -184,7 +174,7 @@ FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, 
                 residual -= c[r] * b[r];
                 zb += z[r] * b[r];
             }
-            correction += (gScale * gw * residual * zb) * d;
+            correction += (gw * residual * zb) * d;
         });
         out.gradient += correction;
     }
@@ -192,22 +182,82 @@ FieldSample mlsFit(const RegularGrid& grid, const ReconstructionParams& params, 
     // there in general (it grows like 1 / (r |ln r|^3)), so the gradient is that of the
     // reconstruction from the other samples, at x.
     if (onSample) out.value = fOnSample;
+    return out;
+}
+
+template <class Enumerate>
+FieldSample mlsFitBasis(const ReconstructionParams& params, Enumerate&& enumerate) {
+    switch (params.basis) {
+        case Basis::Constant: return mlsFit<1>(params, enumerate);
+        case Basis::Linear: return mlsFit<4>(params, enumerate);
+        case Basis::Quadratic: return mlsFit<10>(params, enumerate);
+    }
+    return mlsFit<4>(params, enumerate);
+}
+
+double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
+
+FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
+    // Grid coordinates: d in spacings, so the support is per axis.
+    const dvec3 g = (x - grid.origin) / grid.spacing;
+    const double h = params.support;
+    const double invH2 = 1.0 / (h * h);
+    ivec3 lo, hi;
+    for (int ax = 0; ax < 3; ++ax) {
+        lo[ax] = std::max(int(std::ceil(g[ax] - h)), 0);
+        hi[ax] = std::min(int(std::floor(g[ax] + h)), int(grid.dims[ax]) - 1);
+    }
+    FieldSample out = mlsFitBasis(params, [&](auto&& visit) {
+        for (int k = lo.z; k <= hi.z; ++k)
+            for (int j = lo.y; j <= hi.y; ++j)
+                for (int i = lo.x; i <= hi.x; ++i) {
+                    dvec3 d = dvec3(i, j, k) - g;
+                    double q = glm::dot(d, d) * invH2;
+                    if (q >= 1.0) continue;
+                    visit(d, q, invH2,
+                          double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
+                }
+    });
     out.gradient /= grid.spacing;  // to world units
+    return out;
+}
+
+namespace {
+
+// MLS over scattered samples: candidates(visit) calls visit(i) for a superset of the samples
+// whose support contains x. Local units: the point set's unit (median nearest-neighbour distance).
+template <class Candidates>
+FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& params,
+                          const dvec3& x, Candidates&& candidates) {
+    const double unit = points.unit;
+    FieldSample out = mlsFitBasis(params, [&](auto&& visit) {
+        candidates([&](uint32_t i) {
+            const dvec3 dw = points.positions[i] - x;
+            const double r2 = glm::dot(dw, dw);
+            const double h = points.radii[i];
+            if (!(r2 < h * h)) return;
+            const double hu = h / unit;
+            visit(dw / unit, r2 / (h * h), 1.0 / (hu * hu), double(points.values[i]));
+        });
+    });
+    out.gradient /= unit;  // to world units
     return out;
 }
 
 }  // namespace
 
-double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
+FieldSample mlsPoints(const PointSet& points, const RedundantOctree& octree,
+                      const ReconstructionParams& params, const dvec3& x) {
+    return mlsPointsWith(points, params, x, [&](auto&& visit) {
+        for (uint32_t i : octree.leafList(x)) visit(i);
+    });
+}
 
-FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
-    const dvec3 g = (x - grid.origin) / grid.spacing;
-    switch (params.basis) {
-        case Basis::Constant: return mlsFit<1>(grid, params, g);
-        case Basis::Linear: return mlsFit<4>(grid, params, g);
-        case Basis::Quadratic: return mlsFit<10>(grid, params, g);
-    }
-    return mlsFit<4>(grid, params, g);
+FieldSample mlsPointsBruteForce(const PointSet& points, const ReconstructionParams& params,
+                                const dvec3& x) {
+    return mlsPointsWith(points, params, x, [&](auto&& visit) {
+        for (uint32_t i = 0; i < uint32_t(points.positions.size()); ++i) visit(i);
+    });
 }
 
 }  // namespace vmls

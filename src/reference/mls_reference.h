@@ -1,6 +1,8 @@
 // CPU reference MLS on regular grids in double precision (Sec. 3, 5.1): the oracle of the GPU tests.
 #pragma once
 
+#include "points/octree.h"
+#include "points/point_set.h"
 #include "reference/reconstruction.h"
 
 namespace vmls {
@@ -9,6 +11,16 @@ namespace vmls {
 /// weight of params.weight, basis shifted to x, LDL^T solve with a relative pivot threshold and
 /// the fallback quadratic -> linear -> constant where the neighbourhood does not determine it.
 FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x);
+
+/// MLS over scattered samples (tet-mesh vertices or points) with per-sample support radii
+/// (Sec. 3.1.2): the candidates are the octree leaf's list of the leaf holding x. Lengths in the
+/// point set's unit; gradient in world units.
+FieldSample mlsPoints(const PointSet& points, const RedundantOctree& octree,
+                      const ReconstructionParams& params, const dvec3& x);
+
+/// The same over every sample (the oracle of the octree tests).
+FieldSample mlsPointsBruteForce(const PointSet& points, const ReconstructionParams& params,
+                                const dvec3& x);
 
 /// Relative LDL^T pivot threshold shared with the shaders (VMLS_PIVOT_RELATIVE).
 double mlsPivotThreshold();

@@ -1,0 +1,54 @@
+// The redundant octree of Guennebaud et al. 2008 (MLS paper Sec. 5.2) for neighbour search: a
+// sample is referenced by every leaf its support ball overlaps, so the samples whose support
+// holds a point x are all in the one leaf that holds x. A query descends from the root to that
+// leaf and reads its contiguous list: no stack, no backtracking. Flat index-only encoding, the
+// same on the host and in the shaders (shaders/lib/octree.glsl).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/math.h"
+#include "points/point_set.h"
+
+namespace vmls {
+
+struct OctreeParams {
+    uint32_t leafSamples = 24;  // stop subdividing at this many references or fewer
+    uint32_t maxDepth = 10;     // and at this depth (root = 0)
+    // and at a node smaller than the mean support radius of its samples (edge < radius)
+};
+
+struct OctreeStats {
+    uint32_t depth = 0;  // deepest leaf
+    uint32_t nodes = 0, leaves = 0;
+    double meanLeafList = 0.0;  // references per leaf, over leaves that hold a point of the box
+    uint32_t maxLeafList = 0;
+    double referencesPerSample = 0.0;
+    size_t bytes = 0;  // nodes + references
+    double buildMs = 0.0;
+};
+
+/// Bit of OctreeNode.x that marks a leaf.
+constexpr uint32_t kOctreeLeaf = 0x80000000u;
+
+class RedundantOctree {
+public:
+    /// Builds over the points' support balls; the root is the cube around their bounding box.
+    static RedundantOctree build(const PointSet& points, const OctreeParams& params = {});
+
+    /// The reference list of the leaf that holds x (empty outside the root cube).
+    std::span<const uint32_t> leafList(const dvec3& x) const;
+
+    /// Flat encoding: node.x = first child (8 consecutive, octant = (x >= mid) | (y >= mid) << 1 |
+    /// (z >= mid) << 2) for an inner node; for a leaf kOctreeLeaf | offset into refs, node.y =
+    /// its count.
+    std::vector<glm::uvec2> nodes;
+    std::vector<uint32_t> refs;
+    dvec3 lo{0.0};      // root cube's lowest corner
+    double size = 0.0;  // root cube's edge
+    OctreeStats stats;
+};
+
+}  // namespace vmls
