@@ -2,6 +2,7 @@
 #include "shader_registry.h"
 
 #include "shaders/mls_probe_spv.h"
+#include "shaders/octree_probe_spv.h"
 #include "shaders/raycast_adaptive_spv.h"
 #include "shaders/raycast_standard_spv.h"
 
@@ -12,6 +13,7 @@ std::span<const uint32_t> shaderSpirv(ShaderId id) {
         case ShaderId::RaycastStandard: return raycast_standard_spv;
         case ShaderId::RaycastAdaptive: return raycast_adaptive_spv;
         case ShaderId::MlsProbe: return mls_probe_spv;
+        case ShaderId::OctreeProbe: return octree_probe_spv;
     }
     return {};
 }

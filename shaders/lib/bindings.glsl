@@ -10,8 +10,13 @@ layout(constant_id = VMLS_SC_GRADIENT) const int kGradient = 0;
 layout(constant_id = VMLS_SC_LIGHTING) const int kLighting = 0;
 layout(constant_id = VMLS_SC_METHOD) const int kMethod = 0;
 layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
+layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
+layout(set = 0, binding = VMLS_BINDING_POINTS) uniform samplerBuffer pointSamples;
+layout(set = 0, binding = VMLS_BINDING_POINT_RADII) uniform samplerBuffer pointRadii;
+layout(set = 0, binding = VMLS_BINDING_OCTREE_NODES) uniform usamplerBuffer octreeNodes;
+layout(set = 0, binding = VMLS_BINDING_OCTREE_REFS) uniform usamplerBuffer octreeRefs;
 
 #endif

@@ -50,16 +50,80 @@ float mlsPolyAt(MlsPoly p, vec3 d) {
     return v;
 }
 
-// One walk over the samples with a positive weight, the rows of the support ball in grid
-// coordinates (d = x_i - x in spacings, so the support is per axis): pass 0 accumulates the
-// normal equations, pass 1 the Eq. 9 correction sum_i gw_i r_i (z . b_i) d_i from the fit c and
-// z = A^-1 e0, where grad w_i = scale * gw_i * d_i. Each call passes a literal, so inlining folds
-// the other pass away. A sample the point is on (interpolating weight) is only noted.
+// One sample of a walk: d = x_i - x in local units, q = |d|^2 / h_i^2 < 1, gScale with
+// grad w_i = gScale * gw_i * d_i (8 / h_i^2 for Wendland, 1 / h_i^2 for the interpolating
+// weight, h_i in local units). Pass 0 accumulates the normal equations, pass 1 the Eq. 9
+// correction sum_i grad w_i r_i (z . b_i) from the fit c and z = A^-1 e0. Each call passes a
+// literal pass, so inlining folds the other away. A sample the point is on (interpolating
+// weight) is only noted.
+void mlsVisit(const int pass, vec3 d, float q, float gScale, float f, inout MlsSums s,
+              inout MlsQuadSums qs, MlsPoly c, MlsPoly z, inout vec3 correction) {
+    float w, gw;
+    if (kWeight == 0) {
+        float om = 1.0 - q;
+        float om2 = om * om;
+        gw = om2 * om;
+        w = om2 * om2;
+    } else {
+        if (q < kOnSample) {
+            if (pass == 0) {
+                s.onSample = true;
+                s.fOnSample = f;
+            }
+            return;
+        }
+        // ln(r)^2 - (1 - r)^2 and -theta'(r) / r = -2 (ln r + r (1 - r)) / r^2 in factored
+        // form: both vanish at r = 1 by cancellation.
+        float lnr = 0.5 * log(q);
+        float r = sqrt(q);
+        float s1 = 1.0 - r;
+        w = max((lnr - s1) * (lnr + s1), 0.0);
+        gw = -2.0 * (lnr + r * s1) / q;
+    }
+    gw *= gScale;
+    if (pass == 1) {
+        float residual = f - mlsPolyAt(c, d);
+        correction += (gw * residual * mlsPolyAt(z, d)) * d;
+        return;
+    }
+    s.sw += w;
+    s.swf += w * f;
+    if (kBasis == 0) {
+        s.sw3d += gw * d;
+        s.sw3fd += (gw * f) * d;
+    } else {
+        vec3 wd = w * d;
+        s.swd += wd;
+        s.swfd += wd * f;
+        vec3 wdd = wd * d;
+        vec3 wdo = wd * d.yzx;
+        s.swdDiag += wdd;
+        s.swdOff += wdo;  // (xy, yz, zx)
+        if (kBasis == 2) {
+            vec3 wd3 = wdd * d;
+            qs.m3Diag += wd3;
+            qs.m3a += wdd * d.yzx;
+            qs.m3b += wdd * d.zxy;
+            qs.m3xyz += wdo.x * d.z;
+            qs.m4Diag += wd3 * d;
+            qs.m4Sq += wdd * (d.yzx * d.yzx);
+            qs.m4a += wd3 * d.yzx;
+            qs.m4b += wd3 * d.zxy;
+            qs.m4c += wdd * (d.yzx * d.zxy);
+            qs.swfDiag += wdd * f;
+            qs.swfOff += wdo * f;
+        }
+    }
+}
+
+// The walk over a regular grid: the rows of the support ball in grid coordinates g (d = x_i - x
+// in spacings, so the support is per axis).
 void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c, MlsPoly z,
                inout vec3 correction) {
     float h = params.gridOrigin.w;
     float h2 = h * h;
     float invH2 = 1.0 / h2;
+    float gScale = kWeight == 0 ? 8.0 * invH2 : invH2;
     ivec3 dims = ivec3(params.gridDims.xyz);
     int k0 = max(int(ceil(g.z - h)), 0);
     int k1 = min(int(floor(g.z + h)), dims.z - 1);
@@ -83,64 +147,61 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
                 float q = dot(d, d) * invH2;
                 if (q >= 1.0) continue;
                 float f = texelFetch(volumeSamples, row + i).r;
-                float w, gw;
-                if (kWeight == 0) {
-                    float om = 1.0 - q;
-                    float om2 = om * om;
-                    gw = om2 * om;
-                    w = om2 * om2;
-                } else {
-                    if (q < kOnSample) {
-                        if (pass == 0) {
-                            s.onSample = true;
-                            s.fOnSample = f;
-                        }
-                        continue;
-                    }
-                    // ln(r)^2 - (1 - r)^2 and -theta'(r) / r = -2 (ln r + r (1 - r)) / r^2 in
-                    // factored form: both vanish at r = 1 by cancellation.
-                    float lnr = 0.5 * log(q);
-                    float r = sqrt(q);
-                    float s1 = 1.0 - r;
-                    w = max((lnr - s1) * (lnr + s1), 0.0);
-                    gw = -2.0 * (lnr + r * s1) / q;
-                }
-                if (pass == 1) {
-                    float residual = f - mlsPolyAt(c, d);
-                    correction += (gw * residual * mlsPolyAt(z, d)) * d;
-                    continue;
-                }
-                s.sw += w;
-                s.swf += w * f;
-                if (kBasis == 0) {
-                    s.sw3d += gw * d;
-                    s.sw3fd += (gw * f) * d;
-                } else {
-                    vec3 wd = w * d;
-                    s.swd += wd;
-                    s.swfd += wd * f;
-                    vec3 wdd = wd * d;
-                    vec3 wdo = wd * d.yzx;
-                    s.swdDiag += wdd;
-                    s.swdOff += wdo;  // (xy, yz, zx)
-                    if (kBasis == 2) {
-                        vec3 wd3 = wdd * d;
-                        qs.m3Diag += wd3;
-                        qs.m3a += wdd * d.yzx;
-                        qs.m3b += wdd * d.zxy;
-                        qs.m3xyz += wdo.x * d.z;
-                        qs.m4Diag += wd3 * d;
-                        qs.m4Sq += wdd * (d.yzx * d.yzx);
-                        qs.m4a += wd3 * d.yzx;
-                        qs.m4b += wd3 * d.zxy;
-                        qs.m4c += wdd * (d.yzx * d.zxy);
-                        qs.swfDiag += wdd * f;
-                        qs.swfOff += wdo * f;
-                    }
-                }
+                mlsVisit(pass, d, q, gScale, f, s, qs, c, z, correction);
             }
         }
     }
+}
+
+// The leaf of the redundant octree that holds world position x (src/points/octree.h): its list's
+// offset and count; count 0 outside the root cube. At most octreeInfo.y + 1 loop trips.
+void octreeLeaf(vec3 x, out uint offset, out uint count) {
+    vec3 lo = params.octreeRoot.xyz;
+    float size = params.octreeRoot.w;
+    offset = 0u;
+    count = 0u;
+    if (any(lessThan(x, lo)) || any(greaterThan(x, lo + size))) return;
+    uvec2 node = texelFetch(octreeNodes, 0).xy;
+    uint depth = params.octreeInfo.y;
+    for (uint level = 0u; level < depth && (node.x & 0x80000000u) == 0u; ++level) {
+        size *= 0.5;
+        vec3 mid = lo + size;
+        uvec3 o = uvec3(greaterThanEqual(x, mid));
+        lo += size * vec3(o);
+        node = texelFetch(octreeNodes, int(node.x + o.x + 2u * o.y + 4u * o.z)).xy;
+    }
+    if ((node.x & 0x80000000u) == 0u) return;  // deeper than octreeInfo.y: a host bug
+    offset = node.x & 0x7fffffffu;
+    count = node.y;
+}
+
+// The walk over scattered samples: the list of the octree leaf that holds x (world), each
+// sample with its own support radius; local units are the length unit params.eye.w.
+void mlsOctree(const int pass, vec3 x, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c, MlsPoly z,
+               inout vec3 correction) {
+    uint offset, count;
+    octreeLeaf(x, offset, count);
+    float invUnit = 1.0 / params.eye.w;
+    for (uint k = 0u; k < count; ++k) {
+        int i = int(texelFetch(octreeRefs, int(offset + k)).r);
+        vec4 sample_ = texelFetch(pointSamples, i);
+        float h = texelFetch(pointRadii, i).r;
+        vec3 dw = sample_.xyz - x;
+        float r2 = dot(dw, dw);
+        float h2 = h * h;
+        if (r2 >= h2) continue;
+        float hu = h * invUnit;
+        float invH2 = 1.0 / (hu * hu);
+        mlsVisit(pass, dw * invUnit, r2 / h2, kWeight == 0 ? 8.0 * invH2 : invH2, sample_.w, s,
+                 qs, c, z, correction);
+    }
+}
+
+// The neighbourhood walk of kNeighbours: p is grid coordinates or a world position.
+void mlsNeighbours(const int pass, vec3 p, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c,
+                   MlsPoly z, inout vec3 correction) {
+    if (kNeighbours == 0) mlsWindow(pass, p, s, qs, c, z, correction);
+    else mlsOctree(pass, p, s, qs, c, z, correction);
 }
 
 // Solves L D L^T x = b for the leading rank x rank block; x is zero beyond. Unrolled with constant
@@ -231,19 +292,20 @@ int mlsQuadratic(MlsSums s, MlsQuadSums qs, out MlsPoly c, out MlsPoly z) {
     return rank;
 }
 
+// MLS at world position xWorld over the neighbourhood kNeighbours selects: a regular grid
+// (local units: grid spacings) or scattered samples (local units: the length unit).
 MlsResult mlsGrid(vec3 xWorld) {
-    vec3 g = (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz;
-    float h = params.gridOrigin.w;
-    float invH2 = 1.0 / (h * h);
-    // grad w_i = gScale * gw_i * d_i: 8 (1-q)^3 d / h^2 (Wendland), -theta'(r) d / (r h^2).
-    float gScale = kWeight == 0 ? 8.0 * invH2 : invH2;
+    vec3 p = kNeighbours == 0 ? (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz
+                              : xWorld;
+    // Local units to world: per axis for the grid.
+    vec3 toWorld = kNeighbours == 0 ? params.gridInvSpacing.xyz : vec3(1.0 / params.eye.w);
     MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
                            vec3(0.0), false, 0.0);
     MlsQuadSums qsums = MlsQuadSums(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, vec3(0.0), vec3(0.0),
                                     vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
     MlsPoly none = MlsPoly(vec4(0.0), vec3(0.0), vec3(0.0));
     vec3 unused = vec3(0.0);
-    mlsWindow(0, g, sums, qsums, none, none, unused);
+    mlsNeighbours(0, p, sums, qsums, none, none, unused);
     float sw = sums.sw, swf = sums.swf;
     vec3 swd = sums.swd, swfd = sums.swfd, swdDiag = sums.swdDiag, swdOff = sums.swdOff;
     vec3 sw3d = sums.sw3d, sw3fd = sums.sw3fd;
@@ -264,7 +326,7 @@ MlsResult mlsGrid(vec3 xWorld) {
     r.value = onSample ? sums.fOnSample : mean;
     if (kBasis == 0) {
         // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i.
-        r.gradient = gScale * (sw3fd - mean * sw3d) / sw * params.gridInvSpacing.xyz;
+        r.gradient = (sw3fd - mean * sw3d) / sw * toWorld;
         return r;
     }
 
@@ -329,11 +391,11 @@ MlsResult mlsGrid(vec3 xWorld) {
         // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i b_i,
         // residuals r_i = f_i - b_i^T c: a second walk.
         vec3 correction = vec3(0.0);
-        mlsWindow(1, g, sums, qsums, c, z, correction);
-        r.gradient += gScale * correction;
+        mlsNeighbours(1, p, sums, qsums, c, z, correction);
+        r.gradient += correction;
     }
     if (onSample) r.value = sums.fOnSample;
-    r.gradient *= params.gridInvSpacing.xyz;  // to world units
+    r.gradient *= toWorld;
     return r;
 }
 

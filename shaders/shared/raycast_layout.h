@@ -13,6 +13,15 @@
 #define VMLS_BINDING_COUNTERS 4  // storage buffer PassCounters
 #define VMLS_BINDING_PROBE_IN 5  // storage buffer vec4[]: xyz world position
 #define VMLS_BINDING_PROBE_OUT 6 // storage buffer ProbeResult[]
+// Scattered samples (tet-mesh vertices, points) and their redundant octree; 7..11 are the hull's.
+#define VMLS_BINDING_POINTS 12        // uniform texel buffer RGBA32F: xyz world position, w value
+#define VMLS_BINDING_POINT_RADII 13   // uniform texel buffer R32F: support radius h_i (world)
+#define VMLS_BINDING_OCTREE_NODES 14  // uniform texel buffer RG32UI: see src/points/octree.h
+#define VMLS_BINDING_OCTREE_REFS 15   // uniform texel buffer R32UI: leaf lists of sample indices
+#define VMLS_BINDING_OCTREE_OUT 16    // storage buffer uint[]: octree probe output
+
+// Octree probe output: per point, the neighbour count then up to STRIDE - 1 sample indices.
+#define VMLS_OCTREE_PROBE_STRIDE 512
 
 // Specialization constants.
 #define VMLS_SC_WORKGROUP_X 0  // local_size_x
@@ -22,6 +31,7 @@
 #define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
 #define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb
 #define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
+#define VMLS_SC_NEIGHBOURS 7   // MLS neighbours: 0 grid index window, 1 points by redundant octree
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4
@@ -61,8 +71,10 @@ struct RenderParams {
                           // shading along intervals (preintegrated), 0 for one normal per interval
     vec4 lights[VMLS_MAX_LIGHTS];  // xyz unit vector towards the light, w = intensity
     vec4 shadingMisc;     // x = |grad f| (per world unit) below which the normal is undefined
+    vec4 octreeRoot;      // xyz lowest corner of the octree's root cube (world), w = its edge
+    uvec4 octreeInfo;     // x = number of samples, y = deepest leaf, zw unused
 };
-VMLS_ASSERT_SIZE(RenderParams, 320);
+VMLS_ASSERT_SIZE(RenderParams, 352);
 
 /// State of one ray between passes (Sec. 5: a pass advances every live ray by a bounded amount).
 struct RayState {

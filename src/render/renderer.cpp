@@ -21,7 +21,37 @@ std::vector<KernelBinding> raycastBindings() {
             {VMLS_BINDING_TABLES, T::eUniformTexelBuffer},
             {VMLS_BINDING_PARAMS, T::eUniformBuffer},
             {VMLS_BINDING_RAYS, T::eStorageBuffer},
-            {VMLS_BINDING_COUNTERS, T::eStorageBuffer}};
+            {VMLS_BINDING_COUNTERS, T::eStorageBuffer},
+            {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
+            {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
+            {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
+            {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer}};
+}
+
+/// A texel buffer of `data` (one placeholder element when empty) and its view.
+template <class T>
+GpuBuffer texelBuffer(const GpuContext& ctx, const std::vector<T>& data) {
+    GpuBuffer b(ctx, std::max<size_t>(data.size(), 1) * sizeof(T),
+                vk::BufferUsageFlagBits::eUniformTexelBuffer);
+    if (data.size() > ctx.limits().maxTexelBufferElements)
+        fail("a buffer of ", data.size(), " elements exceeds the device's ",
+             ctx.limits().maxTexelBufferElements, " texel-buffer elements");
+    if (!data.empty()) b.upload(std::span<const T>(data));
+    return b;
+}
+
+std::vector<vec4> pointTexels(const PointSet* p) {
+    std::vector<vec4> out;
+    if (p)
+        for (size_t i = 0; i < p->size(); ++i) out.emplace_back(vec3(p->positions[i]), p->values[i]);
+    return out;
+}
+
+std::vector<float> radiusTexels(const PointSet* p) {
+    std::vector<float> out;
+    if (p)
+        for (double r : p->radii) out.push_back(float(r));
+    return out;
 }
 
 void barrierToHost(const vk::raii::CommandBuffer& cmd) {
@@ -45,6 +75,36 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
              ctx.limits().maxTexelBufferElements, " texel-buffer elements");
     m_buffer.upload(std::span<const float>(grid.values));
     m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
+}
+
+GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree)
+    : m_samples(texelBuffer(ctx, pointTexels(points))),
+      m_radii(texelBuffer(ctx, radiusTexels(points))),
+      m_nodes(texelBuffer(ctx, octree ? octree->nodes : std::vector<glm::uvec2>{})),
+      m_refs(texelBuffer(ctx, octree ? octree->refs : std::vector<uint32_t>{})) {
+    m_samplesView = m_samples.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
+    m_radiiView = m_radii.makeView(ctx, vk::Format::eR32Sfloat);
+    m_nodesView = m_nodes.makeView(ctx, vk::Format::eR32G32Uint);
+    m_refsView = m_refs.makeView(ctx, vk::Format::eR32Uint);
+}
+
+void GpuPoints::bind(ComputeKernel& kernel) const {
+    kernel.bindTexelView(VMLS_BINDING_POINTS, *m_samplesView);
+    kernel.bindTexelView(VMLS_BINDING_POINT_RADII, *m_radiiView);
+    kernel.bindTexelView(VMLS_BINDING_OCTREE_NODES, *m_nodesView);
+    kernel.bindTexelView(VMLS_BINDING_OCTREE_REFS, *m_refsView);
+}
+
+void describePoints(shared::RenderParams& params, const PointSet& points,
+                    const RedundantOctree& octree) {
+    params.eye.w = float(points.unit);
+    params.octreeRoot = vec4(vec3(octree.lo), float(octree.size));
+    params.octreeInfo = glm::uvec4(uint32_t(points.size()), octree.stats.depth, 0u, 0u);
+}
+
+uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls, const RedundantOctree& octree) {
+    uint32_t walk = octree.stats.depth + 1 + octree.stats.maxLeafList;
+    return (mls.gradient == Gradient::Analytic ? 2 : 1) * walk + 4;
 }
 
 uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls) {
@@ -105,6 +165,7 @@ Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const Reconst
       m_tables(tables),
       m_settings(settings),
       m_gpuGrid(ctx, grid),
+      m_gpuPoints(ctx, nullptr, nullptr),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
     std::vector<double> expected = tableLengths(settings);
     if (tables.lengths.size() != expected.size() ||
@@ -167,6 +228,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u}},
                          sizeof(shared::BandPush));
     kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
+    m_gpuPoints.bind(kernel);
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, rays.buffer());
@@ -246,42 +308,104 @@ Rendering Renderer::render(const CameraBasis& camera) {
     return out;
 }
 
-std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
-                                          const ReconstructionParams& mls,
-                                          const std::vector<dvec3>& points) {
+namespace {
+
+/// One probe dispatch over `points`: kernel `id` with the neighbours of `neighbours` (0 grid,
+/// 1 octree), output elements of `outBytes` each.
+GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
+                   const PointSet* samples, const RedundantOctree* octree,
+                   const ReconstructionParams& mls, const std::vector<dvec3>& points,
+                   size_t outBytes) {
     using T = vk::DescriptorType;
     GpuGrid gpuGrid(ctx, grid);
+    GpuPoints gpuPoints(ctx, samples, octree);
     shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, CameraBasis{});
+    if (samples) describePoints(params, *samples, *octree);
     params.image.z = uint32_t(points.size());
     GpuBuffer paramBuffer(ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     std::vector<vec4> in;
     for (const auto& p : points) in.emplace_back(vec3(p), 0.0f);
-    GpuBuffer inBuffer(ctx, in.size() * sizeof(vec4), vk::BufferUsageFlagBits::eStorageBuffer);
+    GpuBuffer inBuffer(ctx, std::max<size_t>(in.size(), 1) * sizeof(vec4),
+                       vk::BufferUsageFlagBits::eStorageBuffer);
     inBuffer.upload(std::span<const vec4>(in));
-    GpuBuffer outBuffer(ctx, points.size() * sizeof(shared::ProbeResult),
+    GpuBuffer outBuffer(ctx, std::max<size_t>(points.size(), 1) * outBytes,
                         vk::BufferUsageFlagBits::eStorageBuffer);
     constexpr uint32_t kGroup = 64;
-    ComputeKernel kernel(ctx, shaderSpirv(ShaderId::MlsProbe),
+    const uint32_t outBinding =
+        id == ShaderId::OctreeProbe ? VMLS_BINDING_OCTREE_OUT : VMLS_BINDING_PROBE_OUT;
+    ComputeKernel kernel(ctx, shaderSpirv(id),
                          {{VMLS_BINDING_VOLUME, T::eUniformTexelBuffer},
                           {VMLS_BINDING_PARAMS, T::eUniformBuffer},
                           {VMLS_BINDING_PROBE_IN, T::eStorageBuffer},
-                          {VMLS_BINDING_PROBE_OUT, T::eStorageBuffer}},
+                          {outBinding, T::eStorageBuffer},
+                          {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer}},
                          {{VMLS_SC_WORKGROUP_X, kGroup},
                           {VMLS_SC_WORKGROUP_Y, 1u},
                           {VMLS_SC_BASIS, uint32_t(mls.basis)},
                           {VMLS_SC_GRADIENT, uint32_t(mls.gradient)},
                           {VMLS_SC_METHOD, uint32_t(mls.method)},
-                          {VMLS_SC_WEIGHT, uint32_t(mls.weight)}});
+                          {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
+                          {VMLS_SC_NEIGHBOURS, samples ? 1u : 0u}});
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
+    gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());
-    kernel.bindBuffer(VMLS_BINDING_PROBE_OUT, T::eStorageBuffer, outBuffer.buffer());
+    kernel.bindBuffer(outBinding, T::eStorageBuffer, outBuffer.buffer());
     ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
         kernel.dispatch(cmd, (uint32_t(points.size()) + kGroup - 1) / kGroup, 1, 1);
         barrierToHost(cmd);
     });
-    return outBuffer.download<shared::ProbeResult>(points.size());
+    return outBuffer;
+}
+
+/// A 2^3 placeholder grid for the kernels over points.
+RegularGrid placeholderGrid() {
+    RegularGrid g;
+    g.dims = uvec3(2);
+    g.values.assign(8, 0.0f);
+    return g;
+}
+
+}  // namespace
+
+std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
+                                          const ReconstructionParams& mls,
+                                          const std::vector<dvec3>& points) {
+    return runProbe(ctx, ShaderId::MlsProbe, grid, nullptr, nullptr, mls, points,
+                    sizeof(shared::ProbeResult))
+        .download<shared::ProbeResult>(points.size());
+}
+
+std::vector<shared::ProbeResult> probeMlsPoints(const GpuContext& ctx, const PointSet& samples,
+                                                const RedundantOctree& octree,
+                                                const ReconstructionParams& mls,
+                                                const std::vector<dvec3>& points) {
+    if (mls.method != Method::Mls) fail("internal: scattered samples are reconstructed by MLS");
+    return runProbe(ctx, ShaderId::MlsProbe, placeholderGrid(), &samples, &octree, mls, points,
+                    sizeof(shared::ProbeResult))
+        .download<shared::ProbeResult>(points.size());
+}
+
+std::vector<std::vector<uint32_t>> probeOctree(const GpuContext& ctx, const PointSet& samples,
+                                               const RedundantOctree& octree,
+                                               const std::vector<dvec3>& points) {
+    constexpr size_t stride = VMLS_OCTREE_PROBE_STRIDE;
+    GpuBuffer out = runProbe(ctx, ShaderId::OctreeProbe, placeholderGrid(), &samples, &octree,
+                             ReconstructionParams{}, points, stride * sizeof(uint32_t));
+    std::vector<uint32_t> words = out.download<uint32_t>(points.size() * stride);
+    std::vector<std::vector<uint32_t>> result(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+        const uint32_t* w = words.data() + i * stride;
+        if (w[0] > stride - 1)
+            fail("internal: ", w[0], " neighbours at probe point ", i, ", more than the probe's ",
+                 stride - 1);
+        result[i].assign(w + 1, w + 1 + w[0]);
+    }
+    return result;
 }
 
 }  // namespace vmls

@@ -13,6 +13,8 @@
 #include "reference/camera.h"
 #include "reference/integrator.h"
 #include "reference/reference_renderer.h"
+#include "points/octree.h"
+#include "points/point_set.h"
 #include "shared/raycast_layout.h"
 
 namespace vmls {
@@ -27,6 +29,24 @@ private:
     GpuBuffer m_buffer;
     vk::raii::BufferView m_view{nullptr};
 };
+
+/// Scattered samples and their redundant octree on the GPU as uniform texel buffers (positions
+/// and values RGBA32F, radii R32F, nodes RG32UI, references R32UI); without points, one-texel
+/// placeholders, since every kernel declares the bindings.
+class GpuPoints {
+public:
+    GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree);
+    void bind(ComputeKernel& kernel) const;
+
+private:
+    GpuBuffer m_samples, m_radii, m_nodes, m_refs;
+    vk::raii::BufferView m_samplesView{nullptr}, m_radiiView{nullptr}, m_nodesView{nullptr},
+        m_refsView{nullptr};
+};
+
+/// The octree's part of the uniform parameters, and the length unit of the points.
+void describePoints(shared::RenderParams& params, const PointSet& points,
+                    const RedundantOctree& octree);
 
 /// Fills the uniform parameters shared by the ray casters and the probe.
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const ReconstructionParams& mls,
@@ -57,6 +77,7 @@ private:
     const PreintTables& m_tables;
     IntegratorSettings m_settings;
     GpuGrid m_gpuGrid;
+    GpuPoints m_gpuPoints;
     GpuBuffer m_tableBuffer;
     vk::raii::BufferView m_tableView{nullptr};
     uint32_t m_tripBudget = 60000;
@@ -67,5 +88,20 @@ private:
 std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGrid& grid,
                                           const ReconstructionParams& mls,
                                           const std::vector<dvec3>& points);
+
+/// The same over scattered samples, neighbours by the redundant octree.
+std::vector<shared::ProbeResult> probeMlsPoints(const GpuContext& ctx, const PointSet& samples,
+                                                const RedundantOctree& octree,
+                                                const ReconstructionParams& mls,
+                                                const std::vector<dvec3>& points);
+
+/// The octree query on the GPU: for each point the indices of the samples whose support holds
+/// it, as the shaders find them (the leaf's list filtered by distance), in list order.
+std::vector<std::vector<uint32_t>> probeOctree(const GpuContext& ctx, const PointSet& samples,
+                                               const RedundantOctree& octree,
+                                               const std::vector<dvec3>& points);
+
+/// Loop trips of one MLS evaluation over the octree: the descent and the longest leaf list.
+uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls, const RedundantOctree& octree);
 
 }  // namespace vmls

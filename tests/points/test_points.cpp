@@ -7,46 +7,18 @@
 #include <random>
 
 #include "common/test_grids.h"
+#include "common/test_points.h"
 #include "core/error.h"
 #include "points/octree.h"
 #include "points/point_set.h"
 #include "reference/mls_reference.h"
 
 using namespace vmls;
+using vmls::testing::jitteredLattice;
+using vmls::testing::makePoints;
 using vmls::testing::randomPoints;
 
 namespace {
-
-// n samples: uniform in the unit cube, or clustered (a dense ball inside a sparse cube), with
-// the value of a linear field.
-PointSet makePoints(size_t n, bool clustered, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::normal_distribution<double> g(0.0, 0.08);
-    PointSet p;
-    for (size_t i = 0; i < n; ++i) {
-        dvec3 x = clustered && i % 2 ? dvec3(0.3) + dvec3(g(rng), g(rng), g(rng))
-                                     : dvec3(u(rng), u(rng), u(rng));
-        p.positions.push_back(x);
-        p.values.push_back(float(0.5 + 0.25 * x.x - 0.125 * x.y + 0.375 * x.z));
-    }
-    return p;
-}
-
-// Jittered lattice samples (well spread, like mesh vertices) of a linear field.
-PointSet jitteredLattice(uint32_t n, double jitter, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(-jitter, jitter);
-    PointSet p;
-    for (uint32_t k = 0; k < n; ++k)
-        for (uint32_t j = 0; j < n; ++j)
-            for (uint32_t i = 0; i < n; ++i) {
-                dvec3 x = (dvec3(i, j, k) + dvec3(u(rng), u(rng), u(rng))) / double(n - 1);
-                p.positions.push_back(x);
-                p.values.push_back(float(2.0 + 0.5 * x.x - 0.25 * x.y + 0.125 * x.z));
-            }
-    return p;
-}
 
 std::vector<uint32_t> bruteForceNeighbours(const PointSet& p, const dvec3& x) {
     std::vector<uint32_t> out;

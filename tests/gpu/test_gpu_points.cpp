@@ -1,0 +1,101 @@
+// The redundant octree and MLS over scattered samples on the GPU (shaders/lib/mls_grid.glsl with
+// kNeighbours = 1) against brute force and the double-precision CPU reference.
+#include <algorithm>
+#include <cmath>
+
+#include "common/test_grids.h"
+#include "common/test_points.h"
+#include "gpu_fixture.h"
+#include "reference/mls_reference.h"
+#include "render/renderer.h"
+
+using namespace vmls;
+using vmls::testing::GpuTest;
+using vmls::testing::jitteredLattice;
+using vmls::testing::makePoints;
+using vmls::testing::randomPoints;
+
+class GpuPointSamples : public GpuTest {};
+
+// Every neighbour set the GPU finds equals brute force, except where a sample's distance is
+// within float rounding of its radius (counted separately: float vs double membership).
+TEST_F(GpuPointSamples, OctreeQueriesEqualBruteForce) {
+    struct Case {
+        const char* name;
+        PointSet points;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"uniform 20000", makePoints(20000, false, 5)});
+    cases.push_back({"clustered 20000", makePoints(20000, true, 6)});
+    cases.push_back({"lattice 24^3", jitteredLattice(24, 0.3, 7)});
+    for (Case& c : cases) {
+        assignSupports(c.points, 1.2, 12);
+        RedundantOctree tree = RedundantOctree::build(c.points);
+        std::vector<dvec3> queries = randomPoints(c.points.box(), 10000, 8);
+        auto gpu = probeOctree(ctx(), c.points, tree, queries);
+        size_t exact = 0, ties = 0, wrong = 0;
+        for (size_t q = 0; q < queries.size(); ++q) {
+            std::vector<uint32_t> got = gpu[q];
+            std::sort(got.begin(), got.end());
+            std::vector<uint32_t> expected, ambiguous;
+            for (uint32_t i = 0; i < c.points.size(); ++i) {
+                double r2 = glm::dot(c.points.positions[i] - queries[q], c.points.positions[i] - queries[q]);
+                double h2 = c.points.radii[i] * c.points.radii[i];
+                if (std::abs(r2 - h2) < 1e-5 * h2) ambiguous.push_back(i);
+                else if (r2 < h2) expected.push_back(i);
+            }
+            std::vector<uint32_t> unambiguousGot;
+            std::set_difference(got.begin(), got.end(), ambiguous.begin(), ambiguous.end(),
+                                std::back_inserter(unambiguousGot));
+            if (unambiguousGot != expected) ++wrong;
+            else if (ambiguous.empty()) ++exact;
+            else ++ties;
+        }
+        std::printf("%s: GPU octree query = brute force at %zu of %zu points (%zu more with a "
+                    "sample within 1e-5 of its radius), %zu wrong\n",
+                    c.name, exact, queries.size(), ties, wrong);
+        EXPECT_EQ(wrong, 0u) << c.name;
+    }
+}
+
+TEST_F(GpuPointSamples, MlsMatchesCpuAndReproducesLinearFields) {
+    PointSet p = jitteredLattice(16, 0.35, 9);
+    assignSupports(p, 1.3, 16);
+    RedundantOctree tree = RedundantOctree::build(p);
+    Box inner{dvec3(0.1), dvec3(0.9)};
+    std::vector<dvec3> queries = randomPoints(inner, 10000, 12);
+    for (Basis basis : {Basis::Linear, Basis::Constant, Basis::Quadratic}) {
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            ReconstructionParams params;
+            params.basis = basis;
+            params.gradient = gradient;
+            auto gpu = probeMlsPoints(ctx(), p, tree, params, queries);
+            double worstValue = 0.0, worstGrad = 0.0, worstTruth = 0.0;
+            size_t mismatch = 0;
+            for (size_t i = 0; i < queries.size(); ++i) {
+                FieldSample ref = mlsPoints(p, tree, params, queries[i]);
+                dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
+                worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value));
+                worstGrad = std::max(worstGrad, glm::length(g - ref.gradient) /
+                                                    std::max(glm::length(ref.gradient), 0.1));
+                mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
+                if (basis != Basis::Constant) {
+                    const dvec3& x = queries[i];
+                    double truth = 2.0 + 0.5 * x.x - 0.25 * x.y + 0.125 * x.z;
+                    worstTruth = std::max(worstTruth, std::abs(gpu[i].valueGradient.x - truth));
+                }
+            }
+            std::printf("points, %s basis, %s gradient: GPU vs CPU max |df| %.3g, gradient rel "
+                        "%.3g, fallback mismatches %zu; GPU vs linear truth %.3g\n",
+                        std::string(toString(basis)).c_str(),
+                        std::string(toString(gradient)).c_str(), worstValue, worstGrad, mismatch,
+                        worstTruth);
+            // The quadratic system (moments up to degree 4) loses about a digit more in float.
+            const bool quadratic = basis == Basis::Quadratic;
+            EXPECT_LE(worstValue, 1e-4);
+            EXPECT_LE(worstGrad, quadratic ? 3e-3 : 1e-3);
+            EXPECT_EQ(mismatch, 0u);
+            if (basis != Basis::Constant) EXPECT_LE(worstTruth, quadratic ? 5e-5 : 1e-5);
+        }
+    }
+}
