@@ -38,20 +38,18 @@ End lerpEnd(const End& a, const End& b, double u) {
 
 }  // namespace
 
-RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams& mls,
-                            const PreintTables& tables, const AdaptiveSettings& settings,
-                            const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
+RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
+                            const AdaptiveSettings& settings, const Lighting& lighting,
+                            const dvec3& eye, const dvec3& dir) {
     RayResult out;
-    double tEnter, tExit;
-    if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
-    const double unit = grid.unit();
+    const double unit = field.unit;
     const uint32_t finest = tables.levels() - 1;  // J
     const uint32_t tail = finest + 1;
     const double lMax = tables.lengths[0];
     const double lFinest = tables.lengths[finest];
 
     auto evaluate = [&](double t) {
-        FieldSample m = reconstruct(grid, mls, eye + t * dir);
+        FieldSample m = field.evaluate(eye + t * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         return End{m.value, glm::dot(m.gradient, dir) * unit, 0,
@@ -63,6 +61,11 @@ RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams&
         return shade(tables.lookupWeighted(j, from.s, to.s), intervalShading(lighting, from.k, to.k));
     };
 
+    dvec4 acc(0.0);
+    // Each span inside the domain on its own, from its entry point, with the opacity carried on.
+    for (const dvec2& span : field.spans(eye, dir)) {
+    if (acc.w >= settings.opacityCutoff) break;
+    const double tEnter = span.x, tExit = span.y;
     End a = evaluate(tEnter);  // start of the current interval
     End stack[VMLS_MAX_LEVELS];
     int n = 0;
@@ -74,7 +77,6 @@ RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams&
     bool clipped = false;   // the last l_max interval, clipped by the exit, has begun
     double tClip = 0.0, rClip = 0.0;
     End clipStart{}, clipEnd{};
-    dvec4 acc(0.0);
     while (true) {
         if (n == 0) {
             double remaining = (tExit - tTop) / unit;
@@ -157,6 +159,7 @@ RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams&
         --n;
         if (n == 0) tTop = toExit ? tExit : tTop + tables.lengths[piece] * unit;
         if (acc.w >= settings.opacityCutoff) break;
+    }
     }
     out.color = acc;
     return out;

@@ -15,11 +15,11 @@ struct AdaptiveSettings {
     bool extrema = true;          // Eq. 18: subdivide where the directional derivative changes sign
 };
 
-/// Integrates one ray: the segment inside the box is cut into l_max intervals from the entry point
+/// Integrates one ray: each span inside the field's domain is cut into l_max intervals from the entry point
 /// (the last one clipped, then cut into table lengths); an interval is split while Eq. 17 or
 /// Eq. 18 asks for it, down to l_min. tables.lengths must be adaptiveLengths(lMax, lMin).
-RayResult integrateAdaptive(const RegularGrid& grid, const ReconstructionParams& mls,
-                            const PreintTables& tables, const AdaptiveSettings& settings,
-                            const Lighting& lighting, const dvec3& eye, const dvec3& dir);
+RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
+                            const AdaptiveSettings& settings, const Lighting& lighting,
+                            const dvec3& eye, const dvec3& dir);
 
 }  // namespace vmls

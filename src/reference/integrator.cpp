@@ -22,12 +22,17 @@ std::vector<double> tableLengths(const IntegratorSettings& settings) {
     return standardLengths(settings.standard.step);
 }
 
+RayResult integrateRay(const Field& field, const PreintTables& tables,
+                       const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir) {
+    if (settings.scheme == Scheme::Adaptive)
+        return integrateAdaptive(field, tables, settings.adaptive, settings.lighting, eye, dir);
+    return integrateStandard(field, tables, settings.standard, settings.lighting, eye, dir);
+}
+
 RayResult integrateRay(const RegularGrid& grid, const ReconstructionParams& mls,
                        const PreintTables& tables, const IntegratorSettings& settings,
                        const dvec3& eye, const dvec3& dir) {
-    if (settings.scheme == Scheme::Adaptive)
-        return integrateAdaptive(grid, mls, tables, settings.adaptive, settings.lighting, eye, dir);
-    return integrateStandard(grid, mls, tables, settings.standard, settings.lighting, eye, dir);
+    return integrateRay(gridField(grid, mls), tables, settings, eye, dir);
 }
 
 }  // namespace vmls

@@ -24,7 +24,11 @@ IntegratorSettings integratorSettings(const IntegrationDesc& desc);
 /// The preintegration lengths the scheme can use (and nothing more).
 std::vector<double> tableLengths(const IntegratorSettings& settings);
 
-/// Integrates one ray with the scheme.
+/// Integrates one ray through the field with the scheme.
+RayResult integrateRay(const Field& field, const PreintTables& tables,
+                       const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir);
+
+/// The same through a regular grid's box.
 RayResult integrateRay(const RegularGrid& grid, const ReconstructionParams& mls,
                        const PreintTables& tables, const IntegratorSettings& settings,
                        const dvec3& eye, const dvec3& dir);

@@ -33,6 +33,11 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
 Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& mls,
                           const PreintTables& tables, const IntegratorSettings& settings,
                           const CameraBasis& camera) {
+    return renderReference(gridField(grid, mls), tables, settings, camera);
+}
+
+Rendering renderReference(const Field& field, const PreintTables& tables,
+                          const IntegratorSettings& settings, const CameraBasis& camera) {
     Rendering out;
     const size_t count = size_t(camera.width) * camera.height;
     out.image.width = camera.width;
@@ -47,8 +52,8 @@ Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& m
         for (uint32_t j = nextRow++; j < camera.height; j = nextRow++) {
             for (uint32_t i = 0; i < camera.width; ++i) {
                 size_t p = size_t(j) * camera.width + i;
-                RayResult r = integrateRay(grid, mls, tables, settings, camera.eye,
-                                           camera.rayDirection(i, j));
+                RayResult r =
+                    integrateRay(field, tables, settings, camera.eye, camera.rayDirection(i, j));
                 out.image.pixels[p] = vec4(r.color);
                 out.evaluations[p] = uint32_t(r.evaluations);
                 fallbacks[p] = r.fallbacks;

@@ -23,6 +23,10 @@ Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& m
                           const PreintTables& tables, const IntegratorSettings& settings,
                           const CameraBasis& camera);
 
+/// The same for any field (scattered samples, several spans per ray).
+Rendering renderReference(const Field& field, const PreintTables& tables,
+                          const IntegratorSettings& settings, const CameraBasis& camera);
+
 /// Fills the totals of stats (rays, evaluations, mean/max per ray, lane occupancy for groups of
 /// 8 horizontally neighbouring pixels, as a GPU subgroup of 8 sees them) from per-pixel counts.
 void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,

@@ -5,27 +5,29 @@
 
 namespace vmls {
 
-RayResult integrateStandard(const RegularGrid& grid, const ReconstructionParams& mls,
-                            const PreintTables& tables, const StandardSettings& settings,
-                            const Lighting& lighting, const dvec3& eye, const dvec3& dir) {
+RayResult integrateStandard(const Field& field, const PreintTables& tables,
+                            const StandardSettings& settings, const Lighting& lighting,
+                            const dvec3& eye, const dvec3& dir) {
     RayResult out;
-    double tEnter, tExit;
-    if (!intersectBox(grid.box(), eye, dir, tEnter, tExit)) return out;
-    const double unit = grid.unit();
+    const double unit = field.unit;
     const double stepWorld = settings.step * unit;
-
-    FieldSample m = reconstruct(grid, mls, eye + tEnter * dir);
-    out.evaluations = 1;
-    out.fallbacks = m.fallback ? 1 : 0;
+    dvec4 acc(0.0);
+    // Each span inside the domain on its own: samples at k*step from the eye, the first and last
+    // intervals clipped by the span's ends.
+    for (const dvec2& span : field.spans(eye, dir)) {
+    if (acc.w >= settings.opacityCutoff) break;
+    const double tEnter = span.x, tExit = span.y;
+    FieldSample m = field.evaluate(eye + tEnter * dir);
+    out.evaluations++;
+    out.fallbacks += m.fallback ? 1 : 0;
     double t = tEnter;
     double sPrev = m.value;
     dvec2 kPrev = shadeFactors(lighting, m.gradient, dir);
     uint64_t k = uint64_t(std::floor(tEnter / stepWorld)) + 1;
     if (double(k) * stepWorld <= tEnter) ++k;
-    dvec4 acc(0.0);
     while (true) {
         double tNext = std::min(double(k) * stepWorld, tExit);
-        m = reconstruct(grid, mls, eye + tNext * dir);
+        m = field.evaluate(eye + tNext * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         const double r = (tNext - t) / unit;
@@ -39,6 +41,7 @@ RayResult integrateStandard(const RegularGrid& grid, const ReconstructionParams&
         kPrev = shading;
         ++k;
         if (acc.w >= settings.opacityCutoff || t >= tExit) break;
+    }
     }
     out.color = acc;
     return out;

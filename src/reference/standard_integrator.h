@@ -6,6 +6,7 @@
 #include "core/math.h"
 #include "preint/preint_table.h"
 #include "reference/lighting.h"
+#include "reference/field.h"
 #include "reference/mls_reference.h"
 
 namespace vmls {
@@ -30,12 +31,12 @@ struct RayResult {
     uint64_t fallbacks = 0;
 };
 
-/// Integrates one ray through the grid's box: samples at k*step (units) from the eye, clipped first
+/// Integrates one ray through each span of the field's domain: samples at k*step (units) from the eye, clipped first
 /// and last intervals through PreintTables::lookupLength, front-to-back compositing (Eq. 14, 15).
 /// tables.lengths must be standardLengths(settings.step). `dir` is normalized.
 /// With lighting enabled the tables must be weighted (front/back parts, Lum et al.).
-RayResult integrateStandard(const RegularGrid& grid, const ReconstructionParams& mls,
-                            const PreintTables& tables, const StandardSettings& settings,
-                            const Lighting& lighting, const dvec3& eye, const dvec3& dir);
+RayResult integrateStandard(const Field& field, const PreintTables& tables,
+                            const StandardSettings& settings, const Lighting& lighting,
+                            const dvec3& eye, const dvec3& dir);
 
 }  // namespace vmls

@@ -128,7 +128,7 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
         double t0, t1;
         if (!intersectBox(box, eye, dir, t0, t1)) continue;
         ++hits;
-        RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, Lighting{}, eye, dir);
+        RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, Lighting{}, eye, dir);
         double expected = std::exp(-tau * (t1 - t0) / g.unit());
         worst = std::max(worst, std::abs((1.0 - r.color.w) - expected));
         EXPECT_NEAR(r.color.x, (1.0 - expected) * 1.0, 1e-5);
@@ -148,7 +148,8 @@ TEST(StandardIntegrator, EvaluationsAreDistinctIntervalEnds) {
     // at t = 12.25; samples sit at t = k * 0.5, so inside are t = 2.5 ... 12.0 (20 samples), and
     // the entry and exit points end the clipped first and last intervals.
     dvec3 eye(-2.25, 5.0, 5.0);
-    RayResult r = integrateStandard(g, {Basis::Linear, 2.0}, tables, settings, Lighting{}, eye, {1.0, 0.0, 0.0});
+    RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, Lighting{},
+                                    eye, {1.0, 0.0, 0.0});
     EXPECT_EQ(r.evaluations, 1u + 20u + 1u);
 }
 
