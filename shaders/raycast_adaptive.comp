@@ -46,15 +46,17 @@ void main() {
     uint offset = 0u, evaluations = 0u, fallbacks = 0u, n = 0u;
     int piece = 0;
     bool toExit = false, virtualEnd = false;
+    uint spanIndex = 0u;
     if (state == 0u) {
-        vec2 span = intersectDomain(eye, dir);
-        if (!(span.x < span.y)) {
+        vec2 span;
+        if (!raySpan(pixel, 0u, eye, dir, span)) {
             rays[index].info = uvec4(VMLS_RAY_DONE, 0u, 0u, 0u);
             rays[index].color = vec4(0.0);
             return;
         }
         segment = vec4(span.x, span.y, 0.0, 0.0);
     } else {
+        spanIndex = rays[index].span.x;
         acc = rays[index].color;
         segment = rays[index].segment;
         start = rays[index].start;
@@ -83,8 +85,21 @@ void main() {
         for (uint judged = 0u; kind == kNone && judged < 2u * uint(VMLS_MAX_LEVELS) + 2u; ++judged) {
             if (n == 0u) {
                 float remaining = (segment.y - segment.x) / unit;
-                if (remaining <= 1e-5 || acc.a >= cutoff) {
+                if (acc.a >= cutoff) {
                     done = true;
+                    break;
+                }
+                if (remaining <= 1e-5) {
+                    // The span is finished: enter the next one at its entry point, if any.
+                    vec2 next;
+                    if (!raySpan(pixel, spanIndex + 1u, eye, dir, next)) {
+                        done = true;
+                        break;
+                    }
+                    spanIndex += 1u;
+                    segment = vec4(next, 0.0, 0.0);
+                    kind = kEntry;
+                    tEval = next.x;
                     break;
                 }
                 offset = 0u;
@@ -203,5 +218,6 @@ void main() {
     rays[index].shade = shade;
     rays[index].info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, offset, evaluations, fallbacks);
     rays[index].depth = uvec4(n, uint(piece), toExit ? 1u : 0u, virtualEnd ? 1u : 0u);
+    rays[index].span = uvec4(spanIndex, 0u, 0u, 0u);
     if (!done) atomicAdd(counters.rays.x, 1u);
 }

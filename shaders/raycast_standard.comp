@@ -37,11 +37,12 @@ void main() {
     uint fallbacks = ray.info.w;
     vec2 kPrev = ray.shade.xy;  // shading factors at t
     bool done = false;
+    uint spanIndex = ray.span.x;
     if (ray.info.x == 0u) {
-        // First pass: enter the box, evaluate the entry point and finish the first interval,
-        // which is clipped by the entry (samples sit at k*step from the eye).
-        vec2 span = intersectDomain(eye, dir);
-        if (!(span.x < span.y)) {
+        // Entering span spanIndex: evaluate its entry point and finish its first interval, which
+        // is clipped by the entry (samples sit at k*step from the eye).
+        vec2 span;
+        if (!raySpan(pixel, spanIndex, eye, dir, span)) {
             ray.info.x = VMLS_RAY_DONE;
             rays[index] = ray;
             return;
@@ -52,14 +53,14 @@ void main() {
         float tFirst = min(float(k) * stepWorld, span.y);
         MlsResult m1 = reconstruct(eye + tFirst * dir);
         kPrev = shadeFactors(m1.gradient, dir);
-        acc = segmentLookup(m.value, m1.value, (tFirst - span.x) / unit,
-                                  shadeFactors(m.gradient, dir), kPrev);
+        acc = composeFrontToBack(acc, segmentLookup(m.value, m1.value, (tFirst - span.x) / unit,
+                                                    shadeFactors(m.gradient, dir), kPrev));
         t = tFirst;
         tExit = span.y;
         sPrev = m1.value;
         k += 1u;
-        evaluations = 2u;
-        fallbacks = (m.fallback ? 1u : 0u) + (m1.fallback ? 1u : 0u);
+        evaluations += 2u;
+        fallbacks += (m.fallback ? 1u : 0u) + (m1.fallback ? 1u : 0u);
         done = acc.a >= cutoff || t >= tExit;
         budget -= 2u;
     }
@@ -97,10 +98,21 @@ void main() {
         sPrev = m.value;
         done = true;
     }
+    // A finished span: the next one, if any, is entered at the start of the next pass.
+    bool entering = false;
+    if (done && acc.a < cutoff && t >= tExit) {
+        vec2 next;
+        entering = raySpan(pixel, spanIndex + 1u, eye, dir, next);
+        if (entering) {
+            spanIndex += 1u;
+            done = false;
+        }
+    }
     ray.color = acc;
     ray.position = vec4(t, sPrev, tExit, 0.0);
     ray.shade = vec4(kPrev, 0.0, 0.0);
-    ray.info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, k, evaluations, fallbacks);
+    ray.info = uvec4(done ? VMLS_RAY_DONE : entering ? 0u : VMLS_RAY_LIVE, k, evaluations, fallbacks);
+    ray.span = uvec4(spanIndex, 0u, 0u, 0u);
     rays[index] = ray;
     if (!done) atomicAdd(counters.rays.x, 1u);
 }

@@ -11,6 +11,7 @@ layout(constant_id = VMLS_SC_LIGHTING) const int kLighting = 0;
 layout(constant_id = VMLS_SC_METHOD) const int kMethod = 0;
 layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
 layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = 0;
+layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;

@@ -19,6 +19,10 @@
 #define VMLS_BINDING_OCTREE_NODES 14  // uniform texel buffer RG32UI: see src/points/octree.h
 #define VMLS_BINDING_OCTREE_REFS 15   // uniform texel buffer R32UI: leaf lists of sample indices
 #define VMLS_BINDING_OCTREE_OUT 16    // storage buffer uint[]: octree probe output
+#define VMLS_BINDING_SPANS 17         // storage buffer RaySpans[width*height] (domain = spans)
+
+// Spans inside the domain per ray, at most (a nonconvex hull gives several).
+#define VMLS_MAX_SPANS 8
 
 // Octree probe output: per point, the neighbour count then up to STRIDE - 1 sample indices.
 #define VMLS_OCTREE_PROBE_STRIDE 512
@@ -32,6 +36,7 @@
 #define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb
 #define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
 #define VMLS_SC_NEIGHBOURS 7   // MLS neighbours: 0 grid index window, 1 points by redundant octree
+#define VMLS_SC_DOMAIN 8       // where rays integrate: 0 the box, 1 the spans of RaySpans
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4
@@ -84,8 +89,9 @@ struct RayState {
     uvec4 info;     // x = VMLS_RAY_* state, y = index k of the next sample at k*step, z = MLS
                     // evaluations, w = fallbacks to the constant basis
     vec4 shade;     // xy = shading factors (k_d, k_s) at the last evaluated point, zw unused
+    uvec4 span;     // x = index of the current span (state 0: the span to enter next), yzw unused
 };
-VMLS_ASSERT_SIZE(RayState, 64);
+VMLS_ASSERT_SIZE(RayState, 80);
 
 /// State of one ray of the adaptive scheme between passes: the position inside the current piece
 /// (an l_max interval or a table-length part of the clipped last one) and the stack of pending
@@ -107,8 +113,16 @@ struct AdaptiveRayState {
     vec4 stack[VMLS_MAX_LEVELS];  // pending ends: x = scalar, y = derivative, z = level of the
                                   // interval ending there, w unused
     vec4 stackShade[VMLS_MAX_LEVELS];  // xy = shading factors (k_d, k_s) of those ends
+    uvec4 span;    // x = index of the current span, yzw unused
 };
-VMLS_ASSERT_SIZE(AdaptiveRayState, 528);
+VMLS_ASSERT_SIZE(AdaptiveRayState, 544);
+
+/// The spans of one ray inside the domain, ascending and disjoint (t from the eye, world).
+struct RaySpans {
+    uvec4 info;                          // x = number of spans, y = 1 if more were found
+    vec4 spans[VMLS_MAX_SPANS / 2];      // span k: spans[k / 2].xy for even k, .zw for odd k
+};
+VMLS_ASSERT_SIZE(RaySpans, 16 + 16 * (VMLS_MAX_SPANS / 2));
 
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {

@@ -25,7 +25,8 @@ std::vector<KernelBinding> raycastBindings() {
             {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
             {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
             {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
-            {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer}};
+            {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer},
+            {VMLS_BINDING_SPANS, T::eStorageBuffer}};
 }
 
 /// A texel buffer of `data` (one placeholder element when empty) and its view.
@@ -205,6 +206,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
                                  : diagonalUnits / m_tables.lengths[0] + 3.0;
     // (Adaptive: at most one evaluation per finest sub-interval and one per l_max end.)
     uint32_t maxPasses = uint32_t(std::ceil(iterations / budget)) + 2;
+    // Entering a span (of a nonconvex domain) may start a pass of its own.
+    if (!m_spans.empty()) maxPasses += 2 * VMLS_MAX_SPANS;
 
     const uint32_t width = camera.width;
     const uint32_t tileRows = std::max(kWorkgroup, m_tileRays / std::max(width, 1u) / kWorkgroup * kWorkgroup);
@@ -225,8 +228,16 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
                           {VMLS_SC_METHOD, uint32_t(m_mls.method)},
                           {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
-                          {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u}},
+                          {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
+                          {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u}},
                          sizeof(shared::BandPush));
+    if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
+        fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
+             " image");
+    GpuBuffer spanBuffer(m_ctx, std::max<size_t>(m_spans.size(), 1) * sizeof(shared::RaySpans),
+                         vk::BufferUsageFlagBits::eStorageBuffer);
+    if (!m_spans.empty()) spanBuffer.upload(std::span<const shared::RaySpans>(m_spans));
+    kernel.bindBuffer(VMLS_BINDING_SPANS, T::eStorageBuffer, spanBuffer.buffer());
     kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
     m_gpuPoints.bind(kernel);
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);

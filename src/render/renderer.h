@@ -69,6 +69,8 @@ public:
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
     /// Rays per tile (ray states are allocated for one tile); tests may lower it.
     void setTileRays(uint32_t rays) { m_tileRays = rays; }
+    /// Integrate over these spans per pixel (row-major, the image's size) instead of the box.
+    void setSpans(std::vector<shared::RaySpans> spans) { m_spans = std::move(spans); }
 
 private:
     const GpuContext& m_ctx;
@@ -80,6 +82,7 @@ private:
     GpuPoints m_gpuPoints;
     GpuBuffer m_tableBuffer;
     vk::raii::BufferView m_tableView{nullptr};
+    std::vector<shared::RaySpans> m_spans;
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 65536;
 };
