@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/bench.h"
+#include "app/mesh_command.h"
 #include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -48,6 +49,8 @@ constexpr const char* kUsage = R"(usage:
       GPU time, evaluations, RMSE against each reconstruction's ground truth and the analytic
       truth; writes DIR/bench.csv, table1.md, quality.csv/.md and charts (default DIR out/bench).
       --quick runs the file's [quick] sweep.
+  vmls mesh box|surface|torus|info|convert ...
+      Tetrahedral meshes with TetGen, and mesh file statistics ('vmls mesh' lists the options).
 Options: --device N picks a device from 'vmls devices'; --validate enables the Vulkan validation
 layer and fails on any message (also VMLS_VALIDATION=1).
 )";
@@ -284,6 +287,7 @@ int cmdRender(const Args& args) {
 
 int main(int argc, char** argv) {
     try {
+        if (argc >= 2 && std::string(argv[1]) == "mesh") return runMeshCommand(argc, argv);
         Args args = parseArgs(argc, argv);
         if (args.command == "render") return cmdRender(args);
         if (args.command == "info") return cmdInfo(args);

@@ -1,0 +1,590 @@
+#include "mesh/mesh_io.h"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#define TETLIBRARY  // libtet is built with it: TetGen errors are thrown as int, never exit()
+#include <tetgen.h>
+
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+
+namespace vmls {
+
+namespace {
+
+std::string readWholeFile(const fs::path& file) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) fail(file.string(), ": is a directory, not a mesh file");
+    std::ifstream in(file, std::ios::binary);
+    if (!in) fail("cannot open mesh file ", file.string());
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) fail(file.string(), ": read error");
+    return s.str();
+}
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return s;
+}
+
+/// Strict number parsing: the whole token must be the number ("1.2.3", "1e", "abc" are errors).
+bool parseDouble(std::string_view t, double& v) {
+    if (t.empty()) return false;
+    const char* b = t.data();
+    if (*b == '+') ++b;  // from_chars rejects a leading '+', which text tables do use
+    auto r = std::from_chars(b, t.data() + t.size(), v);
+    return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+bool parseInt(std::string_view t, long long& v) {
+    if (t.empty()) return false;
+    const char* b = t.data();
+    if (*b == '+') ++b;
+    auto r = std::from_chars(b, t.data() + t.size(), v);
+    return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+
+/// A cursor over a legacy VTK file: whitespace-separated keywords and ASCII numbers with line
+/// numbers, and raw big-endian blocks after a keyword line in BINARY files.
+class VtkCursor {
+public:
+    VtkCursor(std::string data, fs::path file) : m_data(std::move(data)), m_file(std::move(file)) {}
+
+    bool binary = false;
+
+    /// "file:LINE" for ASCII, "file: byte N" for binary (line numbers mean nothing after a block).
+    std::string where() const {
+        return binary && m_sawBinary ? cat(m_file.string(), ": byte ", m_pos)
+                                     : cat(m_file.string(), ":", m_line);
+    }
+
+    std::string line() {
+        size_t e = m_data.find('\n', m_pos);
+        if (e == std::string::npos) e = m_data.size();
+        std::string l = m_data.substr(m_pos, e - m_pos);
+        m_pos = std::min(m_data.size(), e + 1);
+        ++m_line;
+        if (!l.empty() && l.back() == '\r') l.pop_back();
+        return l;
+    }
+
+    bool atEnd() {
+        skipSpace();
+        return m_pos >= m_data.size();
+    }
+
+    std::string_view word(const char* what) {
+        skipSpace();
+        if (m_pos >= m_data.size())
+            fail(where(), ": unexpected end of file while reading ", what, " (truncated file?)");
+        size_t b = m_pos;
+        while (m_pos < m_data.size() && !std::isspace(static_cast<unsigned char>(m_data[m_pos])))
+            ++m_pos;
+        return std::string_view(m_data).substr(b, m_pos - b);
+    }
+
+    /// The next word without consuming it ("" at the end).
+    std::string peek() {
+        size_t pos = m_pos, line = m_line;
+        skipSpace();
+        std::string w;
+        while (m_pos < m_data.size() && w.size() < 64 &&
+               !std::isspace(static_cast<unsigned char>(m_data[m_pos])))
+            w += m_data[m_pos++];
+        m_pos = pos;
+        m_line = line;
+        return w;
+    }
+
+    /// The next word if it is on the current line ("" otherwise): optional trailing fields of a
+    /// keyword line, which must not look into a binary block that follows.
+    std::string peekSameLine() {
+        size_t p = m_pos;
+        while (p < m_data.size() && (m_data[p] == ' ' || m_data[p] == '\t')) ++p;
+        std::string w;
+        while (p < m_data.size() && w.size() < 64 &&
+               !std::isspace(static_cast<unsigned char>(m_data[p])))
+            w += m_data[p++];
+        return w;
+    }
+
+    size_t count(const char* what) {
+        std::string_view w = word(what);
+        long long v = 0;
+        if (!parseInt(w, v) || v < 0)
+            fail(where(), ": malformed count '", w, "' for ", what, " (expected an integer >= 0)");
+        return size_t(v);
+    }
+
+    /// Reads n numbers of VTK type `type` (ASCII text or big-endian binary) as doubles.
+    void numbers(size_t n, const std::string& type, std::vector<double>& out, const char* what) {
+        out.clear();
+        if (binary) {
+            size_t size = typeSize(type, what);
+            startBinary();
+            size_t left = m_data.size() - m_pos;
+            if (n > left / size)
+                fail(m_file.string(), ": truncated: ", what, " needs ", n, " x ", size,
+                     " bytes from byte ", m_pos, ", but only ", left, " are left");
+            out.resize(n);
+            const unsigned char* p = reinterpret_cast<const unsigned char*>(m_data.data()) + m_pos;
+            for (size_t i = 0; i < n; ++i, p += size) out[i] = decode(p, type);
+            m_pos += n * size;
+        } else {
+            // Every number takes at least two bytes, so an absurd count fails here, not in resize.
+            if (n > (m_data.size() - m_pos) / 2 + 1)
+                fail(where(), ": truncated: ", what, " announces ", n, " numbers, but the file is ",
+                     "too short for them");
+            out.resize(n);
+            bool integer = type != "float" && type != "double";
+            for (size_t i = 0; i < n; ++i) {
+                std::string_view w = word(what);
+                double v = 0;
+                if (!parseDouble(w, v) || (integer && std::isfinite(v) && v != std::floor(v)))
+                    fail(where(), ": malformed number '", w, "' in ", what, " (expected ", type, ")");
+                out[i] = v;
+            }
+        }
+    }
+
+    /// Skips to after the next empty line (a METADATA block ends with one).
+    void skipBlock() {
+        // The METADATA keyword's own line first, then INFORMATION lines until a blank one.
+        line();
+        while (m_pos < m_data.size()) {
+            std::string l = line();
+            if (l.find_first_not_of(" \t") == std::string::npos) return;
+        }
+    }
+
+private:
+    void skipSpace() {
+        while (m_pos < m_data.size() && std::isspace(static_cast<unsigned char>(m_data[m_pos]))) {
+            if (m_data[m_pos] == '\n') ++m_line;
+            ++m_pos;
+        }
+    }
+    /// Binary data starts right after the newline that ends the keyword line.
+    void startBinary() {
+        while (m_pos < m_data.size() && m_data[m_pos] != '\n') ++m_pos;
+        if (m_pos < m_data.size()) ++m_pos;
+        m_sawBinary = true;
+    }
+    size_t typeSize(const std::string& type, const char* what) const {
+        if (type == "char" || type == "unsigned_char" || type == "bit") return 1;
+        if (type == "short" || type == "unsigned_short") return 2;
+        if (type == "int" || type == "unsigned_int" || type == "float") return 4;
+        // "long" is written by the platform's sizeof(long); VTK's writers on LP64 systems (the
+        // ones still writing it) use 8 bytes.
+        if (type == "long" || type == "unsigned_long" || type == "double" ||
+            type == "vtktypeint64" || type == "vtktypeuint64" || type == "vtkidtype")
+            return 8;
+        fail(where(), ": unknown data type '", type, "' in ", what);
+    }
+    static double decode(const unsigned char* p, const std::string& type) {
+        auto be = [&](int bytes) {
+            uint64_t v = 0;
+            for (int i = 0; i < bytes; ++i) v = v << 8 | p[i];
+            return v;
+        };
+        if (type == "float") return double(std::bit_cast<float>(uint32_t(be(4))));
+        if (type == "double") return std::bit_cast<double>(be(8));
+        if (type == "char") return double(int8_t(p[0]));
+        if (type == "unsigned_char" || type == "bit") return double(p[0]);
+        if (type == "short") return double(int16_t(be(2)));
+        if (type == "unsigned_short") return double(uint16_t(be(2)));
+        if (type == "int") return double(int32_t(be(4)));
+        if (type == "unsigned_int") return double(uint32_t(be(4)));
+        if (type == "unsigned_long" || type == "vtktypeuint64") return double(be(8));
+        return double(int64_t(be(8)));
+    }
+
+    std::string m_data;
+    fs::path m_file;
+    size_t m_pos = 0;
+    size_t m_line = 1;
+    bool m_sawBinary = false;
+};
+
+struct VtkArray {
+    std::string name;
+    std::string kind;  // SCALARS, FIELD, VECTORS, ...
+    size_t components = 1;
+    std::vector<double> data;
+};
+
+}  // namespace
+
+TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
+    VtkCursor in(readWholeFile(file), file);
+    const std::string name = file.string();
+    std::string magic = in.line();
+    if (magic.rfind("# vtk DataFile", 0) != 0)
+        fail(name, ": not a legacy VTK file (the first line is not '# vtk DataFile Version ...')");
+    in.line();  // title
+    std::string enc = lower(in.line());
+    enc.erase(0, enc.find_first_not_of(" \t"));
+    enc.erase(enc.find_last_not_of(" \t") + 1);
+    if (enc == "binary")
+        in.binary = true;
+    else if (enc != "ascii")
+        fail(name, ":3: the encoding line must be ASCII or BINARY, not '", enc, "'");
+    if (lower(std::string(in.word("DATASET"))) != "dataset")
+        fail(in.where(), ": expected DATASET UNSTRUCTURED_GRID");
+    std::string type = lower(std::string(in.word("the dataset type")));
+    if (type != "unstructured_grid")
+        fail(in.where(), ": DATASET ", type, " is not supported; vmls reads UNSTRUCTURED_GRID");
+
+    std::vector<double> points, cells, offsets, connectivity, cellTypes;
+    bool haveCells = false, newCells = false, haveTypes = false, havePoints = false;
+    size_t nPoints = 0, nCells = 0;
+    std::vector<VtkArray> pointArrays;
+    enum { None, PointData, CellData } target = None;
+    size_t targetCount = 0;
+    std::vector<double> scratch;
+
+    auto readArray = [&](VtkArray a, size_t tuples, const std::string& dtype) {
+        std::string what = cat(a.kind, " ", a.name);
+        in.numbers(tuples * a.components, lower(dtype), a.data, what.c_str());
+        if (target == PointData) pointArrays.push_back(std::move(a));
+    };
+
+    while (!in.atEnd()) {
+        std::string key = lower(std::string(in.word("a keyword")));
+        if (key == "points") {
+            nPoints = in.count("the POINTS count");
+            std::string t = lower(std::string(in.word("the POINTS type")));
+            if (3 * nPoints / 3 != nPoints) fail(in.where(), ": POINTS count too large");
+            in.numbers(3 * nPoints, t, points, "POINTS");
+            havePoints = true;
+        } else if (key == "cells") {
+            size_t a = in.count("the CELLS count"), b = in.count("the CELLS size");
+            haveCells = true;
+            if (lower(in.peek()) == "offsets") {
+                // VTK 5.1 layout: OFFSETS (a entries) and CONNECTIVITY (b entries) arrays.
+                newCells = true;
+                in.word("OFFSETS");
+                std::string t = lower(std::string(in.word("the OFFSETS type")));
+                in.numbers(a, t, offsets, "OFFSETS");
+                if (lower(std::string(in.word("CONNECTIVITY"))) != "connectivity")
+                    fail(in.where(), ": expected CONNECTIVITY after OFFSETS");
+                t = lower(std::string(in.word("the CONNECTIVITY type")));
+                in.numbers(b, t, connectivity, "CONNECTIVITY");
+                nCells = a > 0 ? a - 1 : 0;
+            } else {
+                nCells = a;
+                in.numbers(b, "int", cells, "CELLS");
+            }
+        } else if (key == "cell_types") {
+            size_t n = in.count("the CELL_TYPES count");
+            in.numbers(n, "int", cellTypes, "CELL_TYPES");
+            haveTypes = true;
+        } else if (key == "point_data" || key == "cell_data") {
+            target = key == "point_data" ? PointData : CellData;
+            targetCount = in.count(key == "point_data" ? "the POINT_DATA count" : "the CELL_DATA count");
+            if (target == PointData && havePoints && targetCount != nPoints)
+                fail(in.where(), ": POINT_DATA ", targetCount, " does not match POINTS ", nPoints);
+        } else if (key == "scalars") {
+            if (target == None) fail(in.where(), ": SCALARS before POINT_DATA or CELL_DATA");
+            VtkArray a{std::string(in.word("the SCALARS name")), "SCALARS", 1, {}};
+            std::string t(in.word("the SCALARS type"));
+            std::string next = in.peekSameLine();
+            long long comps = 0;
+            if (parseInt(next, comps)) {
+                in.word("the SCALARS components");
+                if (comps < 1 || comps > 4)
+                    fail(in.where(), ": SCALARS ", a.name, " has ", comps, " components (1 .. 4)");
+                a.components = size_t(comps);
+            }
+            if (lower(in.peek()) == "lookup_table") {
+                in.word("LOOKUP_TABLE");
+                in.word("the lookup table name");
+            }
+            readArray(std::move(a), targetCount, t);
+        } else if (key == "vectors" || key == "normals" || key == "tensors" || key == "tensors6") {
+            if (target == None) fail(in.where(), ": ", key, " before POINT_DATA or CELL_DATA");
+            std::string upper = key;
+            std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
+            VtkArray a{std::string(in.word("the array name")), upper,
+                       key == "tensors" ? 9u : key == "tensors6" ? 6u : 3u, {}};
+            std::string t(in.word("the array type"));
+            readArray(std::move(a), targetCount, t);
+        } else if (key == "texture_coordinates") {
+            VtkArray a{std::string(in.word("the array name")), "TEXTURE_COORDINATES", 0, {}};
+            a.components = in.count("the texture dimension");
+            if (a.components < 1 || a.components > 3)
+                fail(in.where(), ": TEXTURE_COORDINATES dimension must be 1 .. 3");
+            std::string t(in.word("the array type"));
+            readArray(std::move(a), targetCount, t);
+        } else if (key == "color_scalars") {
+            VtkArray a{std::string(in.word("the array name")), "COLOR_SCALARS", 0, {}};
+            a.components = in.count("the number of colour components");
+            if (a.components < 1 || a.components > 4)
+                fail(in.where(), ": COLOR_SCALARS must have 1 .. 4 components");
+            readArray(std::move(a), targetCount, in.binary ? "unsigned_char" : "float");
+        } else if (key == "lookup_table") {
+            // A colour table of the data set: 4 components per entry, not point values.
+            in.word("the table name");
+            size_t n = in.count("the table size");
+            in.numbers(4 * n, in.binary ? "unsigned_char" : "float", scratch, "LOOKUP_TABLE");
+        } else if (key == "field") {
+            if (target == None) fail(in.where(), ": FIELD before POINT_DATA or CELL_DATA");
+            in.word("the FIELD name");
+            size_t arrays = in.count("the FIELD array count");
+            for (size_t i = 0; i < arrays; ++i) {
+                if (lower(in.peek()) == "metadata") in.skipBlock();
+                VtkArray a{std::string(in.word("the FIELD array name")), "FIELD", 0, {}};
+                a.components = in.count("the FIELD array components");
+                size_t tuples = in.count("the FIELD array tuples");
+                std::string t(in.word("the FIELD array type"));
+                if (a.components == 0 || (target == PointData && tuples != targetCount))
+                    fail(in.where(), ": FIELD array ", a.name, " has ", a.components, " x ", tuples,
+                         " values; expected ", targetCount, " tuples of >= 1 component");
+                readArray(std::move(a), tuples, t);
+            }
+        } else if (key == "metadata") {
+            in.skipBlock();
+        } else {
+            fail(in.where(), ": unknown or unsupported keyword '", key, "'");
+        }
+    }
+
+    TetMesh mesh;
+    mesh.file = file;
+    mesh.format = in.binary ? "vtk binary" : "vtk ascii";
+    if (!havePoints || nPoints == 0) fail(name, ": the mesh is empty (no POINTS)");
+    mesh.points.resize(nPoints);
+    for (size_t i = 0; i < nPoints; ++i)
+        mesh.points[i] = dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+
+    if (haveCells) {
+        if (!haveTypes) fail(name, ": has CELLS but no CELL_TYPES");
+        if (cellTypes.size() != nCells)
+            fail(name, ": CELL_TYPES has ", cellTypes.size(), " entries for ", nCells, " cells");
+        auto addCell = [&](size_t c, const double* idx, size_t k) {
+            if (cellTypes[c] != 10.0 || k != 4) {
+                ++mesh.skippedCells;
+                return;
+            }
+            Tet t;
+            for (size_t j = 0; j < 4; ++j) {
+                if (idx[j] < 0 || idx[j] >= double(nPoints))
+                    fail(name, ": cell ", c, " (a tet) corner ", j, " has point index ", idx[j],
+                         ", but there are only ", nPoints, " points (indices 0 .. ", nPoints - 1,
+                         ")");
+                t[j] = uint32_t(idx[j]);
+            }
+            mesh.tets.push_back(t);
+        };
+        if (newCells) {
+            for (size_t c = 0; c < nCells; ++c) {
+                double b = offsets[c], e = offsets[c + 1];
+                if (b < 0 || e < b || e > double(connectivity.size()))
+                    fail(name, ": OFFSETS of cell ", c, " (", b, " .. ", e, ") are out of range");
+                addCell(c, connectivity.data() + size_t(b), size_t(e - b));
+            }
+        } else {
+            size_t pos = 0;
+            for (size_t c = 0; c < nCells; ++c) {
+                if (pos >= cells.size())
+                    fail(name, ": CELLS ends after ", c, " of ", nCells, " cells");
+                double k = cells[pos];
+                if (k < 0 || k > double(cells.size() - pos - 1))
+                    fail(name, ": cell ", c, " has ", k, " points, more than CELLS holds");
+                addCell(c, cells.data() + pos + 1, size_t(k));
+                pos += 1 + size_t(k);
+            }
+            if (pos != cells.size())
+                fail(name, ": CELLS size ", cells.size(), " does not match its ", nCells, " cells");
+        }
+    }
+
+    // The value: the named array, or the first SCALARS, or the first one-component array.
+    const VtkArray* chosen = nullptr;
+    if (!options.arrayName.empty()) {
+        for (const auto& a : pointArrays)
+            if (a.name == options.arrayName) chosen = &a;
+        if (!chosen) {
+            std::string names;
+            for (const auto& a : pointArrays) names += (names.empty() ? "" : ", ") + a.name;
+            fail(name, ": no point array named '", options.arrayName, "' (it has: ",
+                 names.empty() ? std::string("none") : names, ")");
+        }
+    } else {
+        for (const auto& a : pointArrays)
+            if (!chosen && a.kind == "SCALARS") chosen = &a;
+        for (const auto& a : pointArrays)
+            if (!chosen && a.components == 1) chosen = &a;
+        if (!chosen && !pointArrays.empty()) chosen = &pointArrays[0];
+        if (!chosen) fail(name, ": has no POINT_DATA array; vmls needs one value per point");
+    }
+    mesh.values.resize(nPoints);
+    const size_t nc = chosen->components;
+    for (size_t i = 0; i < nPoints; ++i) {
+        if (nc == 1) {
+            mesh.values[i] = chosen->data[i];
+        } else {
+            // Several components (a velocity): the norm is the scalar a renderer can use.
+            double s = 0;
+            for (size_t c = 0; c < nc; ++c) s += chosen->data[i * nc + c] * chosen->data[i * nc + c];
+            mesh.values[i] = std::sqrt(s);
+        }
+    }
+    mesh.valueName = nc == 1 ? chosen->name : "|" + chosen->name + "|";
+    if (options.validate) validate(mesh, haveCells);
+    return mesh;
+}
+
+fs::path stripMeshExtension(const fs::path& file) {
+    fs::path base = file;
+    std::string ext = lower(file.extension().string());
+    if (ext == ".node" || ext == ".ele") base.replace_extension();
+    return base;
+}
+
+TetMesh readTetGen(const fs::path& base, bool withEle, const MeshReadOptions& options) {
+    fs::path node = fs::path(base).concat(".node"), ele = fs::path(base).concat(".ele");
+    if (!fs::exists(node)) fail("cannot open mesh file ", node.string());
+    if (withEle && !fs::exists(ele)) fail("cannot open mesh file ", ele.string());
+    std::string b = base.string();
+    if (b.size() >= FILENAMESIZE - 8) fail(node.string(), ": path too long for TetGen's loader");
+    std::vector<char> arg(b.begin(), b.end());
+    arg.push_back('\0');
+    tetgenio io;
+    fs::path current = node;
+    try {
+        // TetGen's loaders print their own complaint to stdout and return false (or throw an int
+        // for an index out of range); ours names the file and what vmls expected.
+        if (!io.load_node(arg.data()))
+            fail(node.string(), ": TetGen could not read the node file (see its message above)");
+        current = ele;
+        if (withEle && !io.load_tet(arg.data()))
+            fail(ele.string(), ": TetGen could not read the element file (see its message above)");
+    } catch (int code) {
+        fail(current.string(), ": TetGen's loader rejected the file (code ", code,
+             "; see its message above)");
+    }
+    if (io.mesh_dim != 3) fail(node.string(), ": the mesh dimension is ", io.mesh_dim, ", not 3");
+    TetMesh mesh;
+    mesh.file = withEle ? ele : node;
+    mesh.format = withEle ? "tetgen" : "tetgen nodes (scattered)";
+    mesh.valueName = "attribute 1";
+    if (io.numberofpoints <= 0) fail(node.string(), ": the mesh is empty (no points)");
+    if (io.numberofpointattributes < 1)
+        fail(node.string(), ": the nodes have no attribute; vmls takes the value from the first");
+    size_t n = size_t(io.numberofpoints), na = size_t(io.numberofpointattributes);
+    mesh.points.resize(n);
+    mesh.values.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        mesh.points[i] = dvec3(io.pointlist[3 * i], io.pointlist[3 * i + 1], io.pointlist[3 * i + 2]);
+        mesh.values[i] = io.pointattributelist[na * i];
+    }
+    if (withEle) {
+        size_t corners = size_t(io.numberofcorners);
+        if (corners != 4 && corners != 10)
+            fail(ele.string(), ": ", corners, " nodes per tet; vmls reads linear tets (4)");
+        if (corners == 10) mesh.skippedCells = 0;  // quadratic: the first 4 are the linear tet
+        for (int t = 0; t < io.numberoftetrahedra; ++t) {
+            Tet tet;
+            for (size_t c = 0; c < 4; ++c) {
+                long long v = io.tetrahedronlist[size_t(t) * corners + c] - io.firstnumber;
+                if (v < 0 || v >= (long long)n)
+                    fail(ele.string(), ": tet ", t, " corner ", c, " has point index ",
+                         v + io.firstnumber, ", but there are only ", n, " points (indices ",
+                         io.firstnumber, " .. ", (long long)n - 1 + io.firstnumber, ")");
+                tet[c] = uint32_t(v);
+            }
+            mesh.tets.push_back(tet);
+        }
+    }
+    if (options.validate) validate(mesh, withEle);
+    return mesh;
+}
+
+TetMesh readXyzf(const fs::path& file, const MeshReadOptions& options) {
+    std::string text = readWholeFile(file);
+    TetMesh mesh;
+    mesh.file = file;
+    mesh.format = "xyzf (scattered)";
+    mesh.valueName = "f";
+    std::istringstream lines(text);
+    std::string line;
+    size_t lineNo = 0;
+    while (std::getline(lines, line)) {
+        ++lineNo;
+        size_t hash = line.find('#');
+        if (hash != std::string::npos) line.resize(hash);
+        std::istringstream words(line);
+        std::vector<std::string> w;
+        std::string s;
+        while (words >> s) w.push_back(s);
+        if (w.empty()) continue;
+        if (w.size() != 4)
+            fail(file.string(), ":", lineNo, ": expected 4 numbers 'x y z f', found ", w.size(),
+                 " fields");
+        double v[4];
+        for (int i = 0; i < 4; ++i)
+            if (!parseDouble(w[i], v[i]))
+                fail(file.string(), ":", lineNo, ": malformed number '", w[i], "'");
+        mesh.points.emplace_back(v[0], v[1], v[2]);
+        mesh.values.push_back(v[3]);
+    }
+    if (options.validate) validate(mesh, false);
+    return mesh;
+}
+
+TetMesh readMesh(const fs::path& file, const MeshReadOptions& options) {
+    std::string ext = lower(file.extension().string());
+    if (ext == ".vtk") return readVtk(file, options);
+    if (ext == ".ele") return readTetGen(stripMeshExtension(file), true, options);
+    if (ext == ".node") {
+        fs::path base = stripMeshExtension(file);
+        return readTetGen(base, fs::exists(fs::path(base).concat(".ele")), options);
+    }
+    if (ext == ".xyzf" || ext == ".txt") return readXyzf(file, options);
+    fail(file.string(), ": unknown mesh format '", ext,
+         "' (vmls reads .vtk, .node/.ele, .xyzf and .txt)");
+}
+
+std::vector<fs::path> writeTetGen(const TetMesh& mesh, const fs::path& base) {
+    std::vector<fs::path> written;
+    fs::path node = fs::path(base).concat(".node");
+    {
+        std::ofstream out(node);
+        if (!out) fail("cannot write ", node.string());
+        out << std::setprecision(17);
+        out << "# " << mesh.points.size() << " points, value '" << mesh.valueName
+            << "' as the attribute; written by vmls\n";
+        out << mesh.points.size() << " 3 1 0\n";
+        for (size_t i = 0; i < mesh.points.size(); ++i) {
+            const dvec3& p = mesh.points[i];
+            out << i << ' ' << p.x << ' ' << p.y << ' ' << p.z << ' ' << mesh.values[i] << '\n';
+        }
+        if (!out) fail("write error on ", node.string());
+    }
+    written.push_back(node);
+    if (!mesh.tets.empty()) {
+        fs::path ele = fs::path(base).concat(".ele");
+        std::ofstream out(ele);
+        if (!out) fail("cannot write ", ele.string());
+        out << mesh.tets.size() << " 4 0\n";
+        for (size_t t = 0; t < mesh.tets.size(); ++t) {
+            const Tet& e = mesh.tets[t];
+            out << t << ' ' << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << e[3] << '\n';
+        }
+        if (!out) fail("write error on ", ele.string());
+        written.push_back(ele);
+    }
+    return written;
+}
+
+}  // namespace vmls

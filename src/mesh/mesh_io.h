@@ -1,0 +1,41 @@
+// Readers and a writer of irregular data: legacy VTK unstructured grids (ASCII and big-endian
+// BINARY), TetGen .node/.ele (through TetGen's own loaders), scattered points (.node without .ele,
+// or an "x y z f" text table), chosen by the file's extension. Every reader validates what it read
+// (mesh/tet_mesh.h validate()) and throws Error naming the file and the problem.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "mesh/tet_mesh.h"
+
+namespace vmls {
+
+struct MeshReadOptions {
+    /// VTK: the point array that gives the values, by name; empty = the first SCALARS array (else
+    /// the first one-component FIELD array). An array with several components gives its norm.
+    std::string arrayName;
+    /// Run validate() on the result (off only for tests that look at raw reader output).
+    bool validate = true;
+};
+
+/// Reads by extension: .vtk, .node (with the .ele beside it if there is one), .ele (with its
+/// .node), .xyzf / .txt (scattered points).
+TetMesh readMesh(const std::filesystem::path& file, const MeshReadOptions& options = {});
+
+TetMesh readVtk(const std::filesystem::path& file, const MeshReadOptions& options = {});
+/// base.node (+ base.ele when withEle) through tetgenio; value = the first node attribute.
+TetMesh readTetGen(const std::filesystem::path& base, bool withEle,
+                   const MeshReadOptions& options = {});
+/// Lines "x y z f"; '#' starts a comment; blank lines are skipped.
+TetMesh readXyzf(const std::filesystem::path& file, const MeshReadOptions& options = {});
+
+/// Writes base.node (x y z and the value as the one attribute) and, when the mesh has tets,
+/// base.ele, both 0-based; returns the paths written.
+std::vector<std::filesystem::path> writeTetGen(const TetMesh& mesh,
+                                               const std::filesystem::path& base);
+
+/// base path of "dir/name.node" or "dir/name.ele" (the extension removed).
+std::filesystem::path stripMeshExtension(const std::filesystem::path& file);
+
+}  // namespace vmls

@@ -1,0 +1,111 @@
+// Irregular data: a tetrahedral mesh or a cloud of scattered points, one scalar per point, and the
+// geometric helpers the renderer and `vmls mesh` need (boxes, volumes, the boundary, spacing).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+
+namespace vmls {
+
+using Tet = std::array<uint32_t, 4>;
+using Tri = std::array<uint32_t, 3>;
+
+/// Points with one value each, and tetrahedra over them (none for scattered points).
+struct TetMesh {
+    std::vector<dvec3> points;
+    std::vector<double> values;     // one per point
+    std::vector<Tet> tets;          // point indices; empty for scattered points
+    std::filesystem::path file;     // where it came from (messages name it)
+    std::string format;             // "vtk ascii", "vtk binary", "tetgen", "xyzf", "generated"
+    std::string valueName;          // the array the values came from ("|velocity|" for a norm)
+    size_t skippedCells = 0;        // non-tetrahedral cells the reader dropped
+    size_t invertedFixed = 0;       // tets validate() found inverted and reoriented
+
+    bool scattered() const { return tets.empty(); }
+};
+
+/// Axis-aligned bounding box of the points (zero box when there are none).
+Box boundingBox(const std::vector<dvec3>& points);
+
+/// Signed volume det(b - a, c - a, d - a) / 6: positive when d lies on the side of triangle
+/// (a, b, c) that its counter-clockwise normal points to.
+inline double signedVolume(const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& d) {
+    return glm::dot(glm::cross(b - a, c - a), d - a) / 6.0;
+}
+inline double tetVolume(const TetMesh& m, const Tet& t) {
+    return signedVolume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+}
+
+/// Faces used by exactly one tet, wound so that their normal cross(b - a, c - a) points away from
+/// the tet's fourth vertex (outward). Throws Error naming mesh.file when a face is shared by more
+/// than two tets. Indices must be in range (validate() checks that first).
+std::vector<Tri> boundaryFaces(const TetMesh& mesh);
+
+/// An edge of the boundary surface that is not used by an even number of boundary faces (which a
+/// closed surface needs); found = false when every edge is fine.
+struct OddEdge {
+    bool found = false;
+    uint32_t a = 0, b = 0;
+    size_t faces = 0;
+};
+OddEdge findOddBoundaryEdge(const std::vector<Tri>& faces);
+/// Largest number of boundary faces sharing one edge (2 for a closed 2-manifold surface).
+size_t maxFacesPerEdge(const std::vector<Tri>& faces);
+
+/// A static k-d tree over points for nearest-neighbour queries (O(n log n) build and all-pairs
+/// queries), kept small: the points are referenced, the tree is an index permutation.
+class KdTree {
+public:
+    explicit KdTree(const std::vector<dvec3>& points);
+    /// Squared distances to the k nearest points other than point `self` (ascending; fewer when
+    /// there are fewer points).
+    std::vector<double> nearest(const dvec3& q, size_t k, size_t self) const;
+
+private:
+    void build(size_t lo, size_t hi);
+    const std::vector<dvec3>& m_points;
+    std::vector<uint32_t> m_order;  // implicit balanced tree: node of [lo, hi) is at (lo + hi) / 2
+    std::vector<uint8_t> m_axis;    // split axis per node position
+};
+
+/// Median over all points of the distance to the nearest other point (0 for fewer than 2 points).
+double medianNearestNeighbourDistance(const std::vector<dvec3>& points);
+
+/// What validate() found and did (for `vmls mesh info`).
+struct ValidationReport {
+    size_t inverted = 0;      // reoriented by swapping two vertices
+    size_t boundaryFaces = 0;
+};
+
+/// Checks a mesh just read or generated; throws Error naming mesh.file and the problem: no
+/// points, cells expected but no tets (expectCells), NaN/Inf coordinates or values (which point),
+/// a value count that differs from the point count, tet indices out of range (which tet and
+/// corner), duplicate points (count and the first pair), zero-volume tets relative to the mean
+/// volume (count and the first), a face in more than two tets, a boundary edge in an odd number of
+/// boundary faces. Inverted tets are fixed (two vertices swapped) and counted, with one warning
+/// line on stderr.
+ValidationReport validate(TetMesh& mesh, bool expectCells);
+
+/// Summary statistics of a mesh for reports.
+struct MeshStats {
+    size_t points = 0, tets = 0, boundaryFaces = 0;
+    Box box;
+    double minValue = 0, maxValue = 0;
+    double minVolume = 0, meanVolume = 0, maxVolume = 0, totalVolume = 0;  // signed
+    size_t negativeVolume = 0, zeroVolume = 0;
+    double minRadiusEdge = 0, meanRadiusEdge = 0, maxRadiusEdge = 0;  // circumradius / min edge
+    double medianNN = 0;
+};
+MeshStats computeStats(const TetMesh& mesh);
+
+/// Radius-edge ratio of a tet (circumradius over shortest edge; sqrt(6)/4 ~ 0.61 for a regular
+/// tet, infinite for a flat one).
+double radiusEdgeRatio(const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& d);
+
+}  // namespace vmls

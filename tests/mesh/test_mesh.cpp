@@ -1,0 +1,505 @@
+// Tests of the mesh module: the readers on the shared files, the .node/.ele writer round trip,
+// scattered points, boundary faces, bad input (each error names the file and the problem), and
+// meshing with TetGen (the box of a regular volume, a torus).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include "core/error.h"
+#include "io/scene.h"
+#include "mesh/mesh_io.h"
+#include "mesh/mesher.h"
+#include "mesh/tet_mesh.h"
+#include "reference/reconstruction.h"
+#include "volume/regular_grid.h"
+
+namespace fs = std::filesystem;
+using namespace vmls;
+
+namespace {
+
+const fs::path kShared = fs::path(VMLS_SHARED_DATA);
+const fs::path kSmall = kShared / "small_tet_meshes";
+const fs::path kTorso = kShared / "utah_torso_tet" / "utahtorso_lowres_voltage_tets.vtk";
+
+fs::path scratch() {
+    fs::path d = fs::path(VMLS_TEST_OUT) / "mesh";
+    fs::create_directories(d);
+    return d;
+}
+
+fs::path writeFile(const std::string& name, const std::string& text) {
+    fs::path p = scratch() / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+/// The message of the Error that f throws ("" when it throws none).
+template <class F>
+std::string errorOf(F f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+/// A legacy VTK ASCII file with the given points, tets and point values.
+std::string vtk(const std::vector<dvec3>& p, const std::vector<Tet>& t, const std::vector<std::string>& v,
+                int cellType = 10) {
+    std::string s = "# vtk DataFile Version 3.0\ntest\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+    s += cat("POINTS ", p.size(), " double\n");
+    for (const dvec3& x : p) s += cat(x.x, " ", x.y, " ", x.z, "\n");
+    s += cat("CELLS ", t.size(), " ", 5 * t.size(), "\n");
+    for (const Tet& c : t) s += cat("4 ", c[0], " ", c[1], " ", c[2], " ", c[3], "\n");
+    s += cat("CELL_TYPES ", t.size(), "\n");
+    for (size_t i = 0; i < t.size(); ++i) s += cat(cellType, "\n");
+    s += cat("POINT_DATA ", p.size(), "\nSCALARS f float 1\nLOOKUP_TABLE default\n");
+    for (const auto& x : v) s += x + "\n";
+    return s;
+}
+
+const std::vector<dvec3> kTetPoints = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+/// Cube [0,1]^3 split into 6 tets around the diagonal 0-7 (Kuhn), all positive.
+TetMesh cube() {
+    TetMesh m;
+    for (int c = 0; c < 8; ++c) m.points.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    m.values.assign(8, 0.0);
+    const uint32_t paths[6][2] = {{1, 3}, {1, 5}, {2, 3}, {2, 6}, {4, 5}, {4, 6}};
+    for (const auto& q : paths) {
+        Tet t{0, q[0], q[1], 7};
+        if (tetVolume(m, t) < 0) std::swap(t[1], t[2]);
+        m.tets.push_back(t);
+    }
+    m.file = "cube";
+    return m;
+}
+
+/// Every boundary face points away from `inside` (a point inside a star-shaped mesh).
+void expectOutward(const TetMesh& m, const std::vector<Tri>& faces, const dvec3& inside) {
+    for (const Tri& f : faces)
+        EXPECT_LT(signedVolume(m.points[f[0]], m.points[f[1]], m.points[f[2]], inside), 0.0);
+}
+
+std::map<std::pair<uint32_t, uint32_t>, int> edgeUse(const std::vector<Tri>& faces) {
+    std::map<std::pair<uint32_t, uint32_t>, int> use;
+    for (const Tri& f : faces)
+        for (int e = 0; e < 3; ++e)
+            ++use[std::minmax(f[e], f[(e + 1) % 3])];
+    return use;
+}
+
+// ---- readers on the shared files
+
+TEST(MeshRead, TetraMeshAsciiVtk) {
+    testing::internal::CaptureStderr();
+    TetMesh m = readMesh(kSmall / "tetraMesh.vtk");
+    std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(m.points.size(), 55u);
+    EXPECT_EQ(m.tets.size(), 160u);
+    EXPECT_EQ(m.format, "vtk ascii");
+    EXPECT_EQ(m.valueName, "scalars");
+    // The README: orientation is mixed, 80 and 80; validate() reorients and says so.
+    EXPECT_EQ(m.invertedFixed, 80u);
+    EXPECT_NE(err.find("80 of 160 tets were inverted"), std::string::npos) << err;
+    for (const Tet& t : m.tets) EXPECT_GT(tetVolume(m, t), 0.0);
+    auto [lo, hi] = std::minmax_element(m.values.begin(), m.values.end());
+    EXPECT_EQ(*lo, 0.0);
+    EXPECT_EQ(*hi, 4.0);
+}
+
+TEST(MeshRead, CylinderBinaryVtk) {
+    TetMesh m = readMesh(kSmall / "CylinderLinear.vtk");
+    EXPECT_EQ(m.points.size(), 465u);
+    EXPECT_EQ(m.tets.size(), 1522u);
+    EXPECT_EQ(m.format, "vtk binary");
+    EXPECT_EQ(m.valueName, "vel_norm");  // the first one-component array (no SCALARS)
+    EXPECT_EQ(m.invertedFixed, 0u);
+    auto [lo, hi] = std::minmax_element(m.values.begin(), m.values.end());
+    EXPECT_NEAR(*lo, 0.0, 1e-12);
+    EXPECT_NEAR(*hi, 1.0044, 5e-5);
+    Box b = boundingBox(m.points);
+    EXPECT_NEAR(b.lo.x, -0.01, 1e-9);
+    EXPECT_NEAR(b.hi.z, 0.1, 1e-9);
+
+    // The vector array by name gives its norm, which is what vel_norm holds.
+    MeshReadOptions o;
+    o.arrayName = "velocity";
+    TetMesh v = readMesh(kSmall / "CylinderLinear.vtk", o);
+    EXPECT_EQ(v.valueName, "|velocity|");
+    for (size_t i = 0; i < m.values.size(); ++i) EXPECT_NEAR(v.values[i], m.values[i], 1e-6);
+
+    o.arrayName = "pressure";
+    std::string e = errorOf([&] { readMesh(kSmall / "CylinderLinear.vtk", o); });
+    EXPECT_NE(e.find("CylinderLinear.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("no point array named 'pressure'"), std::string::npos) << e;
+    EXPECT_NE(e.find("vel_norm"), std::string::npos) << e;
+}
+
+TEST(MeshRead, UtahTorso) {
+    TetMesh m = readMesh(kTorso);
+    EXPECT_EQ(m.points.size(), 8278u);  // README: 8,278 vertices, 51,419 tets
+    EXPECT_EQ(m.tets.size(), 51419u);
+    EXPECT_EQ(m.valueName, "voltage");
+    EXPECT_EQ(m.invertedFixed, 0u);  // README: all positively oriented
+    auto [lo, hi] = std::minmax_element(m.values.begin(), m.values.end());
+    EXPECT_NEAR(*lo, -5058.86, 0.01);
+    EXPECT_NEAR(*hi, 1780.35, 0.01);
+    Box b = boundingBox(m.points);
+    EXPECT_NEAR(b.lo.x, -273.95, 0.01);
+    EXPECT_NEAR(b.hi.x, 266.52, 0.01);
+    EXPECT_NEAR(b.lo.z, 15.0, 0.01);
+    EXPECT_NEAR(b.hi.z, 575.0, 0.01);
+    std::vector<Tri> faces = boundaryFaces(m);
+    EXPECT_EQ(faces.size(), 1500u);  // README: 1,500 boundary faces
+    EXPECT_FALSE(findOddBoundaryEdge(faces).found);
+    double nn = medianNearestNeighbourDistance(m.points);
+    EXPECT_GT(nn, 1.0);
+    EXPECT_LT(nn, 100.0);
+}
+
+// ---- writer and TetGen loaders, scattered points
+
+TEST(MeshIo, NodeEleRoundTrip) {
+    TetMesh m = readMesh(kTorso);
+    fs::path base = scratch() / "torso_roundtrip";
+    auto written = writeTetGen(m, base);
+    ASSERT_EQ(written.size(), 2u);
+    for (const fs::path& start : {fs::path(base).concat(".ele"), fs::path(base).concat(".node")}) {
+        TetMesh r = readMesh(start);
+        EXPECT_EQ(r.format, "tetgen");
+        ASSERT_EQ(r.points.size(), m.points.size());
+        ASSERT_EQ(r.tets.size(), m.tets.size());
+        for (size_t i = 0; i < m.points.size(); ++i) {
+            EXPECT_EQ(r.points[i], m.points[i]);  // 17 digits: exact
+            EXPECT_EQ(r.values[i], m.values[i]);
+        }
+        for (size_t t = 0; t < m.tets.size(); ++t) EXPECT_EQ(r.tets[t], m.tets[t]);
+    }
+}
+
+TEST(MeshIo, TetGenOneBasedFile) {
+    // TetGen's own convention starts at 1; the loader's firstnumber handles it.
+    writeFile("one_based.node", "# comment\n4 3 1 0\n1 0 0 0 10\n2 1 0 0 11\n3 0 1 0 12\n4 0 0 1 13\n");
+    writeFile("one_based.ele", "1 4 0\n1 1 2 3 4\n");
+    TetMesh m = readMesh(scratch() / "one_based.ele");
+    ASSERT_EQ(m.tets.size(), 1u);
+    EXPECT_EQ(m.tets[0], (Tet{0, 1, 2, 3}));
+    EXPECT_EQ(m.values[3], 13.0);
+}
+
+TEST(MeshIo, ScatteredXyzfAndNode) {
+    fs::path p = writeFile("points.xyzf", "# x y z f\n0 0 0 1.5\n\n1 0 0 2   # trailing\n0 1 0 -3e2\n"
+                                          "0 0 1 +4\n");
+    TetMesh m = readMesh(p);
+    EXPECT_TRUE(m.scattered());
+    ASSERT_EQ(m.points.size(), 4u);
+    EXPECT_EQ(m.values[2], -300.0);
+    EXPECT_EQ(m.points[3], dvec3(0, 0, 1));
+    EXPECT_NEAR(medianNearestNeighbourDistance(m.points), 1.0, 1e-12);
+
+    fs::path node = writeFile("cloud.node", "5 3 2 0\n0 0 0 0 7 1\n1 2 0 0 8 1\n2 0 2 0 9 1\n"
+                                            "3 0 0 2 10 1\n4 1 1 1 11 1\n");
+    TetMesh n = readMesh(node);
+    EXPECT_TRUE(n.scattered());
+    EXPECT_EQ(n.points.size(), 5u);
+    EXPECT_EQ(n.values[4], 11.0);  // the first attribute
+}
+
+TEST(MeshIo, MedianNearestNeighbourOfAGrid) {
+    std::vector<dvec3> p;
+    for (int k = 0; k < 60; ++k)
+        for (int j = 0; j < 60; ++j)
+            for (int i = 0; i < 60; ++i) p.emplace_back(0.5 * i, 0.5 * j, 0.5 * k);
+    EXPECT_DOUBLE_EQ(medianNearestNeighbourDistance(p), 0.5);
+    // The k-d tree against brute force on a random subset.
+    KdTree tree(p);
+    for (size_t q : {size_t(0), size_t(12345), size_t(215999)}) {
+        auto d = tree.nearest(p[q] + dvec3(0.1, 0.07, 0.03), 3, q);
+        std::vector<double> all;
+        for (size_t i = 0; i < p.size(); ++i)
+            if (i != q) {
+                dvec3 x = p[i] - (p[q] + dvec3(0.1, 0.07, 0.03));
+                all.push_back(glm::dot(x, x));
+            }
+        std::sort(all.begin(), all.end());
+        for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(d[i], all[i]);
+    }
+}
+
+// ---- boundary faces
+
+TEST(MeshBoundary, SingleTetHasFourOutwardFaces) {
+    for (bool flip : {false, true}) {
+        TetMesh m;
+        m.points = kTetPoints;
+        m.values.assign(4, 0);
+        m.tets = {flip ? Tet{0, 2, 1, 3} : Tet{0, 1, 2, 3}};
+        auto faces = boundaryFaces(m);
+        ASSERT_EQ(faces.size(), 4u);
+        expectOutward(m, faces, dvec3(0.2));
+    }
+}
+
+TEST(MeshBoundary, CubeHasTwelveOutwardTriangles) {
+    TetMesh m = cube();
+    validate(m, true);
+    auto faces = boundaryFaces(m);
+    ASSERT_EQ(faces.size(), 12u);
+    expectOutward(m, faces, dvec3(0.5));
+    for (auto [edge, n] : edgeUse(faces)) EXPECT_EQ(n, 2);
+}
+
+// ---- bad input: each error names the file and the problem
+
+TEST(MeshBad, InvertedTetIsFixedAndCounted) {
+    fs::path p = writeFile("inverted.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}},
+                                               {{0, 2, 1, 3}, {1, 2, 3, 4}}, {"0", "1", "2", "3", "4"}));
+    testing::internal::CaptureStderr();
+    TetMesh m = readMesh(p);
+    std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(m.invertedFixed, 1u);
+    EXPECT_NE(err.find("inverted.vtk"), std::string::npos) << err;
+    EXPECT_NE(err.find("1 of 2 tets were inverted"), std::string::npos) << err;
+    for (const Tet& t : m.tets) EXPECT_GT(tetVolume(m, t), 0.0);
+}
+
+TEST(MeshBad, ZeroVolumeTetIsRefused) {
+    fs::path p = writeFile("flat.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}},
+                                           {{0, 1, 2, 3}, {0, 1, 2, 4}}, {"0", "1", "2", "3", "4"}));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("flat.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("1 zero-volume tet"), std::string::npos) << e;
+    EXPECT_NE(e.find("tet 1"), std::string::npos) << e;
+}
+
+TEST(MeshBad, IndexOutOfRange) {
+    fs::path p = writeFile("bad_index.vtk", vtk(kTetPoints, {{0, 1, 2, 9}}, {"0", "1", "2", "3"}));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("bad_index.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("cell 0 (a tet) corner 3 has point index 9"), std::string::npos) << e;
+    // The same through TetGen's loader (which throws for it; we name the file).
+    writeFile("bad_index.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n2 0 1 0 1\n3 0 0 1 1\n");
+    writeFile("bad_index.ele", "1 4 0\n0 0 1 2 7\n");
+    e = errorOf([&] { readMesh(scratch() / "bad_index.ele"); });
+    EXPECT_NE(e.find("bad_index.ele"), std::string::npos) << e;
+}
+
+TEST(MeshBad, DuplicatePoints) {
+    fs::path p = writeFile("duplicate.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}},
+                                                {{0, 1, 2, 3}}, {"0", "1", "2", "3", "4"}));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("duplicate.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("1 duplicate point (the first: point 4 repeats point 1"), std::string::npos) << e;
+}
+
+TEST(MeshBad, NanValue) {
+    fs::path p = writeFile("nan_value.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "nan", "3"}));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("nan_value.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("the value of point 2 is nan"), std::string::npos) << e;
+    fs::path q = writeFile("inf_point.xyzf", "0 0 0 1\n1 0 inf 2\n");
+    e = errorOf([&] { readMesh(q); });
+    EXPECT_NE(e.find("inf_point.xyzf: point 1 has a non-finite coordinate"), std::string::npos) << e;
+}
+
+TEST(MeshBad, NonManifoldBoundary) {
+    // Three tets on one triangle (0, 1, 2): a face may be in at most two tets.
+    fs::path p = writeFile("nonmanifold.vtk",
+                           vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0.2, 0.2, 2}},
+                               {{0, 1, 2, 3}, {0, 2, 1, 4}, {0, 1, 2, 5}},
+                               {"0", "1", "2", "3", "4", "5"}));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("nonmanifold.vtk"), std::string::npos) << e;
+    EXPECT_NE(e.find("non-manifold mesh: the face (0, 1, 2) is shared by 3 tets"), std::string::npos)
+        << e;
+    // An open surface (one triangle) has edges in one face each: odd, named.
+    OddEdge odd = findOddBoundaryEdge({{0, 1, 2}});
+    EXPECT_TRUE(odd.found);
+    EXPECT_EQ(odd.faces, 1u);
+    Surface open;
+    open.points = kTetPoints;
+    open.triangles = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}};
+    open.file = "open.off";
+    e = errorOf([&] { meshSurface(open, {}); });
+    EXPECT_NE(e.find("open.off: the surface is not closed: edge"), std::string::npos) << e;
+}
+
+TEST(MeshBad, EmptyMesh) {
+    fs::path p = writeFile("empty.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                        "POINTS 0 float\n");
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("empty.vtk: the mesh is empty"), std::string::npos) << e;
+    // Cells, but none a tet (VTK_TRIANGLE = 5 with 4 indices would be wrong; use type 12 hex
+    // with 4 entries: skipped all the same).
+    fs::path q = writeFile("no_tets.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"}, 12));
+    e = errorOf([&] { readMesh(q); });
+    EXPECT_NE(e.find("no_tets.vtk: the mesh has no tetrahedra (1 non-tetrahedral cells skipped)"),
+              std::string::npos)
+        << e;
+    fs::path r = writeFile("empty.xyzf", "# nothing\n\n");
+    e = errorOf([&] { readMesh(r); });
+    EXPECT_NE(e.find("empty.xyzf: the mesh is empty"), std::string::npos) << e;
+}
+
+TEST(MeshBad, TruncatedBinaryVtk) {
+    std::ifstream in(kSmall / "CylinderLinear.vtk", std::ios::binary);
+    std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(data.size(), 60000u);
+    for (size_t cut : {size_t(5000), size_t(30000), data.size() - 100}) {
+        fs::path p = writeFile("truncated.vtk", data.substr(0, cut));
+        std::string e = errorOf([&] { readMesh(p); });
+        EXPECT_NE(e.find("truncated.vtk"), std::string::npos) << e;
+        EXPECT_TRUE(e.find(": truncated") != std::string::npos ||
+                    e.find("(truncated file?)") != std::string::npos)
+            << e;
+    }
+}
+
+TEST(MeshBad, MalformedAsciiNumber) {
+    std::ifstream in(kSmall / "tetraMesh.vtk");
+    std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    size_t at = data.find("5.52579");  // the third point, line 9
+    ASSERT_NE(at, std::string::npos);
+    data.replace(at, 7, "5.5.579");
+    fs::path p = writeFile("malformed.vtk", data);
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("malformed.vtk:9: malformed number '5.5.579' in POINTS"), std::string::npos) << e;
+    fs::path q = writeFile("malformed.xyzf", "0 0 0 1\n1 0 0 2x\n");
+    e = errorOf([&] { readMesh(q); });
+    EXPECT_NE(e.find("malformed.xyzf:2: malformed number '2x'"), std::string::npos) << e;
+    fs::path r = writeFile("short_line.xyzf", "0 0 0 1\n1 0 0\n");
+    e = errorOf([&] { readMesh(r); });
+    EXPECT_NE(e.find("short_line.xyzf:2: expected 4 numbers"), std::string::npos) << e;
+}
+
+TEST(MeshBad, NotAMeshFile) {
+    fs::path p = writeFile("garbage.vtk", std::string("\x01\x02\x03 binary junk\n", 17));
+    std::string e = errorOf([&] { readMesh(p); });
+    EXPECT_NE(e.find("garbage.vtk: not a legacy VTK file"), std::string::npos) << e;
+    e = errorOf([&] { readMesh(scratch() / "does_not_exist.vtk"); });
+    EXPECT_NE(e.find("cannot open mesh file"), std::string::npos) << e;
+    e = errorOf([&] { readMesh(scratch() / "x.obj"); });
+    EXPECT_NE(e.find("unknown mesh format '.obj'"), std::string::npos) << e;
+    // A huge announced count must fail cleanly, not allocate.
+    fs::path q = writeFile("huge.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
+                                       "POINTS 4000000000000 double\n\x01\x02");
+    e = errorOf([&] { readMesh(q); });
+    EXPECT_NE(e.find("huge.vtk"), std::string::npos) << e;
+}
+
+// ---- meshing with TetGen
+
+TEST(Mesher, BoxValuesAreTrilinearSamples) {
+    Scene scene = loadScene(fs::path(VMLS_SOURCE_DIR) / "tests/data/ml_tiny.toml");
+    RegularGrid grid = loadRegularGrid(scene.volume, scene.file);
+    MeshingOptions o;
+    o.targetTets = 5000;
+    o.seedPoints = 50;
+    TetMesh m = meshBox(grid, o, "box");
+    EXPECT_GT(m.tets.size(), 500u);
+    EXPECT_LT(m.tets.size(), 50000u);
+    MeshStats s = computeStats(m);
+    Box b = grid.box();
+    EXPECT_NEAR(s.totalVolume, (b.hi.x - b.lo.x) * (b.hi.y - b.lo.y) * (b.hi.z - b.lo.z), 1e-9);
+    EXPECT_EQ(s.negativeVolume, 0u);
+    EXPECT_LE(s.maxRadiusEdge, 1.414 * 1.2);  // TetGen meets q1.414 up to boundary effects
+    for (size_t i = 0; i < m.points.size(); ++i)
+        EXPECT_NEAR(m.values[i], trilinearGrid(grid, m.points[i]).value, 1e-12);
+    // Written and read back, it is the same mesh.
+    fs::path base = scratch() / "box";
+    writeTetGen(m, base);
+    TetMesh r = readMesh(fs::path(base).concat(".ele"));
+    ASSERT_EQ(r.tets.size(), m.tets.size());
+    for (size_t i = 0; i < m.points.size(); ++i) EXPECT_EQ(r.values[i], m.values[i]);
+}
+
+TEST(Mesher, TargetTetCountIsTheRightOrder) {
+    Scene scene = loadScene(fs::path(VMLS_SOURCE_DIR) / "tests/data/ml_tiny.toml");
+    RegularGrid grid = loadRegularGrid(scene.volume, scene.file);
+    for (size_t n : {size_t(2000), size_t(20000)}) {
+        MeshingOptions o;
+        o.targetTets = n;
+        TetMesh m = meshBox(grid, o, "box");
+        EXPECT_GT(double(m.tets.size()), 0.5 * double(n)) << n;
+        EXPECT_LT(double(m.tets.size()), 2.0 * double(n)) << n;
+    }
+}
+
+TEST(Mesher, TorusIsClosedNonconvexWithTheRightVolume) {
+    const double R = 1.0, r = 0.4;
+    Surface s = makeTorus(R, r, 64);
+    for (auto [edge, n] : edgeUse(s.triangles)) EXPECT_EQ(n, 2);
+    fs::path off = scratch() / "torus.off";
+    writeOff(s, off);
+    Surface back = readSurface(off);
+    EXPECT_EQ(back.triangles, s.triangles);
+
+    MeshingOptions o;
+    o.maxVolume = 0.002;
+    TetMesh m = meshSurface(back, o);
+    applyField(m, namedField("torus", boundingBox(m.points), R), "torus");
+    MeshStats st = computeStats(m);
+    double exact = 2.0 * std::numbers::pi * std::numbers::pi * R * r * r;
+    EXPECT_NEAR(st.totalVolume, exact, 0.03 * exact);
+    EXPECT_GT(m.tets.size(), 1000u);
+    auto faces = boundaryFaces(m);
+    for (auto [edge, n] : edgeUse(faces)) EXPECT_EQ(n, 2);
+    // Outward: the face normals point away from the core circle.
+    for (const Tri& f : faces) {
+        dvec3 a = m.points[f[0]], b = m.points[f[1]], c = m.points[f[2]];
+        dvec3 centre = (a + b + c) / 3.0;
+        dvec3 core = glm::normalize(dvec3(centre.x, centre.y, 0.0)) * R;
+        EXPECT_GT(glm::dot(glm::cross(b - a, c - a), centre - core), 0.0);
+    }
+    // Nonconvex: the centre of the hole is inside the bounding box but in no tet.
+    for (const Tet& t : m.tets) {
+        const auto& p = m.points;
+        dvec3 o0(0.0);
+        bool inside = signedVolume(o0, p[t[1]], p[t[2]], p[t[3]]) >= 0 &&
+                      signedVolume(p[t[0]], o0, p[t[2]], p[t[3]]) >= 0 &&
+                      signedVolume(p[t[0]], p[t[1]], o0, p[t[3]]) >= 0 &&
+                      signedVolume(p[t[0]], p[t[1]], p[t[2]], o0) >= 0;
+        EXPECT_FALSE(inside);
+    }
+    // Field: distance to the core, at most about r on the boundary.
+    EXPECT_GE(st.minValue, 0.0);
+    EXPECT_LE(st.maxValue, r * 1.001);
+}
+
+TEST(Mesher, StlAsciiAndBinary) {
+    Surface s = makeTorus(1.0, 0.3, 12);
+    std::string ascii = "solid t\n";
+    std::string binary(80, ' ');
+    uint32_t n = uint32_t(s.triangles.size());
+    binary.append(reinterpret_cast<const char*>(&n), 4);
+    for (const Tri& t : s.triangles) {
+        ascii += " facet normal 0 0 0\n  outer loop\n";
+        float rec[12] = {};
+        for (int k = 0; k < 3; ++k) {
+            const dvec3& p = s.points[t[k]];
+            ascii += cat("   vertex ", float(p.x), " ", float(p.y), " ", float(p.z), "\n");
+            for (int a = 0; a < 3; ++a) rec[3 + 3 * k + a] = float(p[a]);
+        }
+        ascii += "  endloop\n endfacet\n";
+        binary.append(reinterpret_cast<const char*>(rec), 48);
+        binary.append(2, '\0');
+    }
+    ascii += "endsolid t\n";
+    for (const auto& [name, text] : {std::pair{"t_ascii.stl", ascii}, std::pair{"t_bin.stl", binary}}) {
+        Surface r = readSurface(writeFile(name, text));
+        EXPECT_EQ(r.points.size(), s.points.size()) << name;  // corners merged
+        EXPECT_EQ(r.triangles.size(), s.triangles.size()) << name;
+        EXPECT_FALSE(findOddBoundaryEdge(r.triangles).found) << name;
+    }
+}
+
+}  // namespace
