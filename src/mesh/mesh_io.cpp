@@ -451,6 +451,89 @@ fs::path stripMeshExtension(const fs::path& file) {
     return base;
 }
 
+namespace {
+
+/// The non-empty lines of a TetGen text file, '#' comments removed, as (line number, words).
+std::vector<std::pair<size_t, std::vector<std::string>>> tetgenLines(const fs::path& file) {
+    std::istringstream in(readWholeFile(file));
+    std::vector<std::pair<size_t, std::vector<std::string>>> lines;
+    std::string line;
+    size_t no = 0;
+    while (std::getline(in, line)) {
+        ++no;
+        size_t hash = line.find('#');
+        if (hash != std::string::npos) line.resize(hash);
+        std::istringstream w(line);
+        std::vector<std::string> words;
+        std::string s;
+        while (w >> s) words.push_back(s);
+        if (!words.empty()) lines.emplace_back(no, std::move(words));
+    }
+    return lines;
+}
+
+/// Checks a .node (ele = false) or .ele file before TetGen's loader sees it: the loader reads
+/// past the end of a truncated file (a crash, not an error) and takes "1.2.3" for 1.2. Every
+/// announced line must be there with enough words, every word a number, and .ele corners must
+/// name existing nodes. Returns the node count and first index of a .node file.
+std::pair<size_t, long long> precheckTetGen(const fs::path& file, bool ele, size_t nodes,
+                                            long long first) {
+    auto lines = tetgenLines(file);
+    const std::string name = file.string();
+    if (lines.empty()) fail(name, ": the mesh is empty (no header line)");
+    auto number = [&](size_t l, size_t w) {
+        double v = 0;
+        const std::string& t = lines[l].second[w];
+        if (!parseDouble(t, v)) fail(name, ":", lines[l].first, ": malformed number '", t, "'");
+        return v;
+    };
+    auto integer = [&](size_t l, size_t w, const char* what) {
+        double v = number(l, w);
+        if (v != std::floor(v) || v < 0 || v > 4e9)
+            fail(name, ":", lines[l].first, ": ", what, " must be a whole number >= 0, not '",
+                 lines[l].second[w], "'");
+        return size_t(v);
+    };
+    const auto& head = lines[0].second;
+    size_t n = integer(0, 0, ele ? "the tet count" : "the point count");
+    size_t perLine = 0;
+    if (ele) {
+        size_t corners = head.size() > 1 ? integer(0, 1, "the nodes per tet") : 4;
+        size_t attrs = head.size() > 2 ? integer(0, 2, "the attribute count") : 0;
+        if (corners != 4 && corners != 10)
+            fail(name, ":", lines[0].first, ": ", corners, " nodes per tet (4 or 10)");
+        perLine = 1 + corners + attrs;
+    } else {
+        size_t dim = head.size() > 1 ? integer(0, 1, "the dimension") : 3;
+        size_t attrs = head.size() > 2 ? integer(0, 2, "the attribute count") : 0;
+        size_t markers = head.size() > 3 ? integer(0, 3, "the marker flag") : 0;
+        if (dim != 3) fail(name, ":", lines[0].first, ": dimension ", dim, "; vmls reads 3-d meshes");
+        if (markers > 1) fail(name, ":", lines[0].first, ": the marker flag must be 0 or 1");
+        perLine = 1 + 3 + attrs + markers;
+    }
+    if (n > lines.size() - 1)
+        fail(name, ": truncated: the header announces ", n, ele ? " tets" : " points",
+             ", but only ", lines.size() - 1, " lines follow");
+    for (size_t l = 1; l <= n; ++l) {
+        if (lines[l].second.size() < perLine)
+            fail(name, ":", lines[l].first, ": ", lines[l].second.size(), " words, ", perLine,
+                 " expected");
+        for (size_t w = 0; w < perLine; ++w) number(l, w);
+        if (!ele && l == 1) first = (long long)integer(1, 0, "the first point index");
+        if (ele)
+            for (size_t c = 1; c <= 4; ++c) {
+                double v = number(l, c);
+                if (v != std::floor(v) || v < double(first) || v >= double(first) + double(nodes))
+                    fail(name, ":", lines[l].first, ": tet ", l - 1, " corner ", c - 1,
+                         " has point index ", lines[l].second[c], ", but the points are numbered ",
+                         first, " .. ", (long long)nodes - 1 + first);
+            }
+    }
+    return {n, first};
+}
+
+}  // namespace
+
 TetMesh readTetGen(const fs::path& base, bool withEle, const MeshReadOptions& options) {
     fs::path node = fs::path(base).concat(".node"), ele = fs::path(base).concat(".ele");
     if (!fs::exists(node)) fail("cannot open mesh file ", node.string());
@@ -459,6 +542,9 @@ TetMesh readTetGen(const fs::path& base, bool withEle, const MeshReadOptions& op
     if (b.size() >= FILENAMESIZE - 8) fail(node.string(), ": path too long for TetGen's loader");
     std::vector<char> arg(b.begin(), b.end());
     arg.push_back('\0');
+    auto [nodes, first] = precheckTetGen(node, false, 0, 0);
+    if (nodes == 0) fail(node.string(), ": the mesh is empty (no points)");
+    if (withEle) precheckTetGen(ele, true, nodes, first);
     tetgenio io;
     fs::path current = node;
     try {

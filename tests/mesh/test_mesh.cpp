@@ -286,11 +286,14 @@ TEST(MeshBad, IndexOutOfRange) {
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("bad_index.vtk"), std::string::npos) << e;
     EXPECT_NE(e.find("cell 0 (a tet) corner 3 has point index 9"), std::string::npos) << e;
-    // The same through TetGen's loader (which throws for it; we name the file).
+    // The same in a .ele file (checked before TetGen's loader, with the line).
     writeFile("bad_index.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n2 0 1 0 1\n3 0 0 1 1\n");
     writeFile("bad_index.ele", "1 4 0\n0 0 1 2 7\n");
     e = errorOf([&] { readMesh(scratch() / "bad_index.ele"); });
-    EXPECT_NE(e.find("bad_index.ele"), std::string::npos) << e;
+    EXPECT_NE(e.find("bad_index.ele:2: tet 0 corner 3 has point index 7, but the points are "
+                     "numbered 0 .. 3"),
+              std::string::npos)
+        << e;
 }
 
 TEST(MeshBad, DuplicatePoints) {
@@ -379,6 +382,22 @@ TEST(MeshBad, MalformedAsciiNumber) {
     fs::path r = writeFile("short_line.xyzf", "0 0 0 1\n1 0 0\n");
     e = errorOf([&] { readMesh(r); });
     EXPECT_NE(e.find("short_line.xyzf:2: expected 4 numbers"), std::string::npos) << e;
+}
+
+TEST(MeshBad, TruncatedOrMalformedTetGenFiles) {
+    // TetGen's own loader reads past the end of these (a crash); the pre-check names them.
+    writeFile("short.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n");
+    std::string e = errorOf([&] { readMesh(scratch() / "short.node"); });
+    EXPECT_NE(e.find("short.node: truncated: the header announces 4 points, but only 2 lines"),
+              std::string::npos)
+        << e;
+    writeFile("short.ele", "3 4 0\n0 0 1 2 3\n");
+    writeFile("short.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n2 0 1 0 1\n3 0 0 1 1\n");
+    e = errorOf([&] { readMesh(scratch() / "short.ele"); });
+    EXPECT_NE(e.find("short.ele: truncated: the header announces 3 tets"), std::string::npos) << e;
+    writeFile("malformed.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n2 0 1.2.3 0 1\n3 0 0 1 1\n");
+    e = errorOf([&] { readMesh(scratch() / "malformed.node"); });
+    EXPECT_NE(e.find("malformed.node:4: malformed number '1.2.3'"), std::string::npos) << e;
 }
 
 TEST(MeshBad, NotAMeshFile) {
@@ -470,9 +489,11 @@ TEST(Mesher, TorusIsClosedNonconvexWithTheRightVolume) {
                       signedVolume(p[t[0]], p[t[1]], p[t[2]], o0) >= 0;
         EXPECT_FALSE(inside);
     }
-    // Field: distance to the core, at most about r on the boundary.
+    // Field: distance to the core; at most r, except that the flat facets inside the hole bulge
+    // past the circle of radius R - r by (R - r)(1 - cos(pi / segments)).
     EXPECT_GE(st.minValue, 0.0);
-    EXPECT_LE(st.maxValue, r * 1.001);
+    EXPECT_LE(st.maxValue, r + (R - r) * (1.0 - std::cos(std::numbers::pi / 64)) + 1e-12);
+    EXPECT_GT(st.maxValue, 0.99 * r);
 }
 
 TEST(Mesher, StlAsciiAndBinary) {
