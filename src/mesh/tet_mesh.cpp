@@ -143,13 +143,13 @@ size_t maxFacesPerEdge(const std::vector<Tri>& faces) {
     return best;
 }
 
-KdTree::KdTree(const std::vector<dvec3>& points)
+PointTree::PointTree(const std::vector<dvec3>& points)
     : m_points(points), m_order(points.size()), m_axis(points.size(), 0) {
     std::iota(m_order.begin(), m_order.end(), 0u);
     build(0, m_order.size());
 }
 
-void KdTree::build(size_t lo, size_t hi) {
+void PointTree::build(size_t lo, size_t hi) {
     // Iterative on the larger half would bound the stack, but the tree is balanced, so the
     // recursion depth is log2(n) anyway.
     if (hi - lo <= 1) return;
@@ -170,7 +170,7 @@ void KdTree::build(size_t lo, size_t hi) {
     build(mid + 1, hi);
 }
 
-std::vector<double> KdTree::nearest(const dvec3& q, size_t k, size_t self) const {
+std::vector<double> PointTree::nearest(const dvec3& q, size_t k, size_t self) const {
     std::vector<double> best;  // ascending, at most k
     best.reserve(k + 1);
     auto consider = [&](double d2) {
@@ -206,7 +206,7 @@ std::vector<double> KdTree::nearest(const dvec3& q, size_t k, size_t self) const
 
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points) {
     if (points.size() < 2) return 0.0;
-    KdTree tree(points);
+    PointTree tree(points);
     std::vector<double> d(points.size());
     parallelFor(points.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) d[i] = tree.nearest(points[i], 1, i)[0];

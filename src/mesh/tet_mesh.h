@@ -59,10 +59,11 @@ OddEdge findOddBoundaryEdge(const std::vector<Tri>& faces);
 size_t maxFacesPerEdge(const std::vector<Tri>& faces);
 
 /// A static k-d tree over points for nearest-neighbour queries (O(n log n) build and all-pairs
-/// queries), kept small: the points are referenced, the tree is an index permutation.
-class KdTree {
+/// queries), kept small: the points are referenced, the tree is an index permutation. (Not named
+/// KdTree: src/points on main has one of that name, and both libraries link into vmls.)
+class PointTree {
 public:
-    explicit KdTree(const std::vector<dvec3>& points);
+    explicit PointTree(const std::vector<dvec3>& points);
     /// Squared distances to the k nearest points other than point `self` (ascending; fewer when
     /// there are fewer points).
     std::vector<double> nearest(const dvec3& q, size_t k, size_t self) const;

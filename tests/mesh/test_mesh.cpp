@@ -221,7 +221,7 @@ TEST(MeshIo, MedianNearestNeighbourOfAGrid) {
             for (int i = 0; i < 60; ++i) p.emplace_back(0.5 * i, 0.5 * j, 0.5 * k);
     EXPECT_DOUBLE_EQ(medianNearestNeighbourDistance(p), 0.5);
     // The k-d tree against brute force on a random subset.
-    KdTree tree(p);
+    PointTree tree(p);
     for (size_t q : {size_t(0), size_t(12345), size_t(215999)}) {
         auto d = tree.nearest(p[q] + dvec3(0.1, 0.07, 0.03), 3, q);
         std::vector<double> all;
