@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 
 namespace vmls {
 
-const char* const kMeshUsage = R"(  vmls mesh box SCENE -o OUT [--tets N | --max-volume V] [--quality Q] [--points N] [--seed S]
+const char* const kMeshUsage = R"(  vmls mesh box SCENE -o OUT [--tets N | --max-volume V] [--quality Q]
+              [--points N] [--seed S]
       Tetrahedralizes the box of SCENE's volume with TetGen (radius-edge bound Q, default 1.414;
       --quality 0 turns refinement off; --tets derives V for about N tets), optionally seeded with
       N random interior points, samples the volume trilinearly at the vertices and writes
@@ -58,7 +59,8 @@ double positiveNumber(const std::string& option, const std::string& v, bool allo
     char* end = nullptr;
     double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0 || (!allowZero && x == 0.0))
-        fail(option, " needs a ", allowZero ? "non-negative" : "positive", " number, got '", v, "'");
+        fail(option, " needs a ", allowZero ? "non-negative" : "positive", " number, got '", v,
+             "'");
     return x;
 }
 
@@ -70,7 +72,8 @@ size_t count(const std::string& option, const std::string& v) {
 
 MeshArgs parse(int argc, char** argv) {
     MeshArgs a;
-    if (argc < 3) fail("vmls mesh needs a subcommand (box, surface, torus, info, convert)\n", kMeshUsage);
+    if (argc < 3) fail("vmls mesh needs a subcommand (box, surface, torus, info, convert)\n",
+                       kMeshUsage);
     a.sub = argv[2];
     for (int i = 3; i < argc; ++i) {
         std::string s = argv[i];
@@ -147,7 +150,8 @@ fs::path outputBase(const MeshArgs& a) {
 }
 
 void write(const TetMesh& mesh, const fs::path& base) {
-    for (const fs::path& p : writeTetGen(mesh, base)) std::cout << "wrote:         " << p.string() << "\n";
+    for (const fs::path& p : writeTetGen(mesh, base))
+        std::cout << "wrote:         " << p.string() << "\n";
 }
 
 RegularGrid sceneGrid(const fs::path& scene) {
@@ -196,7 +200,8 @@ int runMeshCommand(int argc, char** argv) {
         if (a.inputs.size() != 1) fail("vmls mesh box needs exactly one scene file");
         fs::path base = outputBase(a);
         RegularGrid grid = sceneGrid(a.inputs[0]);
-        std::cout << "volume:        " << grid.dims.x << " x " << grid.dims.y << " x " << grid.dims.z
+        std::cout << "volume:        " << grid.dims.x << " x " << grid.dims.y << " x "
+                  << grid.dims.z
                   << " from " << a.inputs[0] << "\n";
         TetMesh mesh = meshBox(grid, a.meshing, base);
         mesh.file = fs::path(base).concat(".ele");
@@ -232,7 +237,8 @@ int runMeshCommand(int argc, char** argv) {
         double ms = nowMs() - t0;
         write(mesh, base);
         printStats(mesh, ms);
-        std::cout << "torus volume:  2 pi^2 R r^2 = " << 2.0 * std::numbers::pi * std::numbers::pi * a.R * a.r * a.r << "\n";
+        const double pi = std::numbers::pi;
+        std::cout << "torus volume:  2 pi^2 R r^2 = " << 2.0 * pi * pi * a.R * a.r * a.r << "\n";
         return 0;
     }
     fail("unknown mesh subcommand '", a.sub, "'\n", kMeshUsage);

@@ -33,7 +33,8 @@ std::string readWholeFile(const fs::path& file) {
 }
 
 std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return s;
 }
 
@@ -150,7 +151,8 @@ public:
                 std::string_view w = word(what);
                 double v = 0;
                 if (!parseDouble(w, v) || (integer && std::isfinite(v) && v != std::floor(v)))
-                    fail(where(), ": malformed number '", w, "' in ", what, " (expected ", type, ")");
+                    fail(where(), ": malformed number '", w, "' in ", what, " (expected ", type,
+                         ")");
                 out[i] = v;
             }
         }
@@ -290,7 +292,8 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
             haveTypes = true;
         } else if (key == "point_data" || key == "cell_data") {
             target = key == "point_data" ? PointData : CellData;
-            targetCount = in.count(key == "point_data" ? "the POINT_DATA count" : "the CELL_DATA count");
+            targetCount =
+                in.count(key == "point_data" ? "the POINT_DATA count" : "the CELL_DATA count");
             if (target == PointData && havePoints && targetCount != nPoints)
                 fail(in.where(), ": POINT_DATA ", targetCount, " does not match POINTS ", nPoints);
         } else if (key == "scalars") {
@@ -435,7 +438,7 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
         } else {
             // Several components (a velocity): the norm is the scalar a renderer can use.
             double s = 0;
-            for (size_t c = 0; c < nc; ++c) s += chosen->data[i * nc + c] * chosen->data[i * nc + c];
+            for (size_t c = 0; c < nc; ++c) s += std::pow(chosen->data[i * nc + c], 2);
             mesh.values[i] = std::sqrt(s);
         }
     }
@@ -507,7 +510,8 @@ std::pair<size_t, long long> precheckTetGen(const fs::path& file, bool ele, size
         size_t dim = head.size() > 1 ? integer(0, 1, "the dimension") : 3;
         size_t attrs = head.size() > 2 ? integer(0, 2, "the attribute count") : 0;
         size_t markers = head.size() > 3 ? integer(0, 3, "the marker flag") : 0;
-        if (dim != 3) fail(name, ":", lines[0].first, ": dimension ", dim, "; vmls reads 3-d meshes");
+        if (dim != 3) fail(name, ":", lines[0].first, ": dimension ", dim,
+                           "; vmls reads 3-d meshes");
         if (markers > 1) fail(name, ":", lines[0].first, ": the marker flag must be 0 or 1");
         perLine = 1 + 3 + attrs + markers;
     }
@@ -571,7 +575,8 @@ TetMesh readTetGen(const fs::path& base, bool withEle, const MeshReadOptions& op
     mesh.points.resize(n);
     mesh.values.resize(n);
     for (size_t i = 0; i < n; ++i) {
-        mesh.points[i] = dvec3(io.pointlist[3 * i], io.pointlist[3 * i + 1], io.pointlist[3 * i + 2]);
+        mesh.points[i] = dvec3(io.pointlist[3 * i], io.pointlist[3 * i + 1],
+                               io.pointlist[3 * i + 2]);
         mesh.values[i] = io.pointattributelist[na * i];
     }
     if (withEle) {

@@ -50,7 +50,8 @@ TetMesh fromTetgen(const tetgenio& out, const std::string& name) {
     size_t n = size_t(out.numberofpoints);
     mesh.points.resize(n);
     for (size_t i = 0; i < n; ++i)
-        mesh.points[i] = dvec3(out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]);
+        mesh.points[i] = dvec3(out.pointlist[3 * i], out.pointlist[3 * i + 1],
+                               out.pointlist[3 * i + 2]);
     mesh.values.assign(n, 0.0);
     size_t corners = size_t(out.numberofcorners);
     mesh.tets.resize(size_t(out.numberoftetrahedra));
@@ -202,17 +203,20 @@ Surface readOff(const fs::path& file) {
     auto t = tokens(slurp(file), '#');
     size_t i = 0;
     auto next = [&](const char* what) -> const std::pair<std::string, size_t>& {
-        if (i >= t.size()) fail(file.string(), ": unexpected end of file reading ", what, " (truncated?)");
+        if (i >= t.size()) fail(file.string(), ": unexpected end of file reading ", what,
+                                " (truncated?)");
         return t[i++];
     };
     auto integer = [&](const char* what) {
         const auto& [s, line] = next(what);
         double v = number(s, file, line);
         if (v < 0 || v != std::floor(v) || v > 1e9)
-            fail(file.string(), ":", line, ": ", what, " must be a non-negative integer, not '", s, "'");
+            fail(file.string(), ":", line, ": ", what, " must be a non-negative integer, not '", s,
+                 "'");
         return size_t(v);
     };
-    if (t.empty() || t[0].first != "OFF") fail(file.string(), ": not an OFF file (no 'OFF' header)");
+    if (t.empty() || t[0].first != "OFF") fail(file.string(),
+                                               ": not an OFF file (no 'OFF' header)");
     i = 1;
     Surface s;
     s.file = file;
@@ -289,7 +293,8 @@ Surface readStl(const fs::path& file) {
             if (t[i].first != "vertex") continue;
             if (i + 3 >= t.size()) fail(file.string(), ":", t[i].second, ": truncated vertex");
             dvec3 p;
-            for (int a = 0; a < 3; ++a) p[a] = number(t[i + 1 + size_t(a)].first, file, t[i].second);
+            for (int a = 0; a < 3; ++a) p[a] = number(t[i + 1 + size_t(a)].first, file,
+                                                      t[i].second);
             corners.push_back(p);
             i += 3;
         }
@@ -323,7 +328,8 @@ void writeOff(const Surface& surface, const fs::path& file) {
     out.precision(17);
     out << "OFF\n" << surface.points.size() << ' ' << surface.triangles.size() << " 0\n";
     for (const dvec3& p : surface.points) out << p.x << ' ' << p.y << ' ' << p.z << '\n';
-    for (const Tri& t : surface.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    for (const Tri& t
+         : surface.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
     if (!out) fail("write error on ", file.string());
 }
 

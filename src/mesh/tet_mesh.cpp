@@ -80,7 +80,8 @@ std::vector<Tri> boundaryFaces(const TetMesh& mesh) {
         while (j < faces.size() && keyEqual(faces[i], faces[j])) ++j;
         if (j - i > 2) {
             const FaceRecord& r = faces[i];
-            fail(mesh.file.string(), ": non-manifold mesh: the face (", r.key[0], ", ", r.key[1], ", ",
+            fail(mesh.file.string(), ": non-manifold mesh: the face (", r.key[0], ", ", r.key[1],
+                 ", ",
                  r.key[2], ") is shared by ", j - i, " tets (tets ", faces[i].tetFace / 4, ", ",
                  faces[i + 1].tetFace / 4, ", ", faces[i + 2].tetFace / 4,
                  "); a face may belong to at most two");
@@ -263,7 +264,9 @@ Duplicates findDuplicates(const std::vector<dvec3>& p) {
     return d;
 }
 
-bool finite(const dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool finite(const dvec3& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 }  // namespace
 
@@ -298,7 +301,8 @@ ValidationReport validate(TetMesh& mesh, bool expectCells) {
     Duplicates dup = findDuplicates(mesh.points);
     if (dup.count > 0) {
         const dvec3& p = mesh.points[dup.first];
-        fail(file, ": ", dup.count, " duplicate point", dup.count > 1 ? "s" : "", " (the first: point ",
+        fail(file, ": ", dup.count, " duplicate point", dup.count > 1 ? "s" : "",
+             " (the first: point ",
              dup.second, " repeats point ", dup.first, " at (", p.x, ", ", p.y, ", ", p.z,
              ")); merge them before use");
     }

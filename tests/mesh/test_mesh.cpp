@@ -52,7 +52,8 @@ std::string errorOf(F f) {
 }
 
 /// A legacy VTK ASCII file with the given points, tets and point values.
-std::string vtk(const std::vector<dvec3>& p, const std::vector<Tet>& t, const std::vector<std::string>& v,
+std::string vtk(const std::vector<dvec3>& p, const std::vector<Tet>& t,
+                const std::vector<std::string>& v,
                 int cellType = 10) {
     std::string s = "# vtk DataFile Version 3.0\ntest\nASCII\nDATASET UNSTRUCTURED_GRID\n";
     s += cat("POINTS ", p.size(), " double\n");
@@ -188,7 +189,8 @@ TEST(MeshIo, NodeEleRoundTrip) {
 
 TEST(MeshIo, TetGenOneBasedFile) {
     // TetGen's own convention starts at 1; the loader's firstnumber handles it.
-    writeFile("one_based.node", "# comment\n4 3 1 0\n1 0 0 0 10\n2 1 0 0 11\n3 0 1 0 12\n4 0 0 1 13\n");
+    writeFile("one_based.node",
+              "# comment\n4 3 1 0\n1 0 0 0 10\n2 1 0 0 11\n3 0 1 0 12\n4 0 0 1 13\n");
     writeFile("one_based.ele", "1 4 0\n1 1 2 3 4\n");
     TetMesh m = readMesh(scratch() / "one_based.ele");
     ASSERT_EQ(m.tets.size(), 1u);
@@ -197,7 +199,8 @@ TEST(MeshIo, TetGenOneBasedFile) {
 }
 
 TEST(MeshIo, ScatteredXyzfAndNode) {
-    fs::path p = writeFile("points.xyzf", "# x y z f\n0 0 0 1.5\n\n1 0 0 2   # trailing\n0 1 0 -3e2\n"
+    fs::path p = writeFile("points.xyzf",
+                           "# x y z f\n0 0 0 1.5\n\n1 0 0 2   # trailing\n0 1 0 -3e2\n"
                                           "0 0 1 +4\n");
     TetMesh m = readMesh(p);
     EXPECT_TRUE(m.scattered());
@@ -261,7 +264,8 @@ TEST(MeshBoundary, CubeHasTwelveOutwardTriangles) {
 // ---- bad input: each error names the file and the problem
 
 TEST(MeshBad, InvertedTetIsFixedAndCounted) {
-    fs::path p = writeFile("inverted.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}},
+    fs::path p = writeFile("inverted.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1,
+                                               1}},
                                                {{0, 2, 1, 3}, {1, 2, 3, 4}}, {"0", "1", "2", "3", "4"}));
     testing::internal::CaptureStderr();
     TetMesh m = readMesh(p);
@@ -297,32 +301,38 @@ TEST(MeshBad, IndexOutOfRange) {
 }
 
 TEST(MeshBad, DuplicatePoints) {
-    fs::path p = writeFile("duplicate.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 0}},
+    fs::path p = writeFile("duplicate.vtk", vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0,
+                                                0}},
                                                 {{0, 1, 2, 3}}, {"0", "1", "2", "3", "4"}));
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("duplicate.vtk"), std::string::npos) << e;
-    EXPECT_NE(e.find("1 duplicate point (the first: point 4 repeats point 1"), std::string::npos) << e;
+    EXPECT_NE(e.find("1 duplicate point (the first: point 4 repeats point 1"),
+              std::string::npos) << e;
 }
 
 TEST(MeshBad, NanValue) {
-    fs::path p = writeFile("nan_value.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "nan", "3"}));
+    fs::path p = writeFile("nan_value.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "nan",
+                                                "3"}));
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("nan_value.vtk"), std::string::npos) << e;
     EXPECT_NE(e.find("the value of point 2 is nan"), std::string::npos) << e;
     fs::path q = writeFile("inf_point.xyzf", "0 0 0 1\n1 0 inf 2\n");
     e = errorOf([&] { readMesh(q); });
-    EXPECT_NE(e.find("inf_point.xyzf: point 1 has a non-finite coordinate"), std::string::npos) << e;
+    EXPECT_NE(e.find("inf_point.xyzf: point 1 has a non-finite coordinate"),
+              std::string::npos) << e;
 }
 
 TEST(MeshBad, NonManifoldBoundary) {
     // Three tets on one triangle (0, 1, 2): a face may be in at most two tets.
     fs::path p = writeFile("nonmanifold.vtk",
-                           vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0.2, 0.2, 2}},
+                           vtk({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0.2, 0.2,
+                               2}},
                                {{0, 1, 2, 3}, {0, 2, 1, 4}, {0, 1, 2, 5}},
                                {"0", "1", "2", "3", "4", "5"}));
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("nonmanifold.vtk"), std::string::npos) << e;
-    EXPECT_NE(e.find("non-manifold mesh: the face (0, 1, 2) is shared by 3 tets"), std::string::npos)
+    EXPECT_NE(e.find("non-manifold mesh: the face (0, 1, 2) is shared by 3 tets"),
+              std::string::npos)
         << e;
     // An open surface (one triangle) has edges in one face each: odd, named.
     OddEdge odd = findOddBoundaryEdge({{0, 1, 2}});
@@ -337,13 +347,15 @@ TEST(MeshBad, NonManifoldBoundary) {
 }
 
 TEST(MeshBad, EmptyMesh) {
-    fs::path p = writeFile("empty.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+    fs::path p = writeFile("empty.vtk",
+                           "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
                                         "POINTS 0 float\n");
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("empty.vtk: the mesh is empty"), std::string::npos) << e;
     // Cells, but none a tet (VTK_TRIANGLE = 5 with 4 indices would be wrong; use type 12 hex
     // with 4 entries: skipped all the same).
-    fs::path q = writeFile("no_tets.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"}, 12));
+    fs::path q = writeFile("no_tets.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"},
+                                              12));
     e = errorOf([&] { readMesh(q); });
     EXPECT_NE(e.find("no_tets.vtk: the mesh has no tetrahedra (1 non-tetrahedral cells skipped)"),
               std::string::npos)
@@ -375,7 +387,8 @@ TEST(MeshBad, MalformedAsciiNumber) {
     data.replace(at, 7, "5.5.579");
     fs::path p = writeFile("malformed.vtk", data);
     std::string e = errorOf([&] { readMesh(p); });
-    EXPECT_NE(e.find("malformed.vtk:9: malformed number '5.5.579' in POINTS"), std::string::npos) << e;
+    EXPECT_NE(e.find("malformed.vtk:9: malformed number '5.5.579' in POINTS"),
+              std::string::npos) << e;
     fs::path q = writeFile("malformed.xyzf", "0 0 0 1\n1 0 0 2x\n");
     e = errorOf([&] { readMesh(q); });
     EXPECT_NE(e.find("malformed.xyzf:2: malformed number '2x'"), std::string::npos) << e;
@@ -409,7 +422,8 @@ TEST(MeshBad, NotAMeshFile) {
     e = errorOf([&] { readMesh(scratch() / "x.obj"); });
     EXPECT_NE(e.find("unknown mesh format '.obj'"), std::string::npos) << e;
     // A huge announced count must fail cleanly, not allocate.
-    fs::path q = writeFile("huge.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
+    fs::path q = writeFile("huge.vtk",
+                           "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
                                        "POINTS 4000000000000 double\n\x01\x02");
     e = errorOf([&] { readMesh(q); });
     EXPECT_NE(e.find("huge.vtk"), std::string::npos) << e;
@@ -515,7 +529,8 @@ TEST(Mesher, StlAsciiAndBinary) {
         binary.append(2, '\0');
     }
     ascii += "endsolid t\n";
-    for (const auto& [name, text] : {std::pair{"t_ascii.stl", ascii}, std::pair{"t_bin.stl", binary}}) {
+    for (const auto& [name, text] : {std::pair{"t_ascii.stl", ascii}, std::pair{"t_bin.stl",
+         binary}}) {
         Surface r = readSurface(writeFile(name, text));
         EXPECT_EQ(r.points.size(), s.points.size()) << name;  // corners merged
         EXPECT_EQ(r.triangles.size(), s.triangles.size()) << name;
