@@ -276,15 +276,17 @@ private:
         for (auto&& [key, node] : table) {
             const std::string_view name = key.str();
             const std::string what = cat("[volume] ", name);
-            if (name == "file" || name == "dtype" || name == "byte_order" ||
-                name == "header_bytes") {
+            if (name == "dtype" || name == "byte_order" || name == "header_bytes") {
                 if (!rawOnly) {
                     rawOnly = &node;
                     rawOnlyName = name;
                 }
             }
             if (name == "source") {
-                volume.source = VolumeSource(choice(node, what, {"marschner_lobb", "raw"}));
+                volume.source =
+                    VolumeSource(choice(node, what, {"marschner_lobb", "raw", "mesh"}));
+            } else if (name == "array") {
+                volume.array = string(node, what);
             } else if (name == "dims") {
                 const toml::array& a = arrayOf(node, what, 3, "integers");
                 for (size_t i = 0; i < 3; ++i) {
@@ -328,13 +330,18 @@ private:
                     uint64_t(integerIn(node, what, 0, std::numeric_limits<int64_t>::max()));
             } else {
                 unknownKey(key, "volume",
-                           "source, dims, origin, spacing, range, file, dtype, byte_order, "
+                           "source, dims, origin, spacing, range, file, array, dtype, byte_order, "
                            "header_bytes");
             }
         }
         if (volume.source == VolumeSource::Raw && !haveFile)
             failAt(tableKey, "[volume] source = \"raw\" needs file = \"...\" (the raw sample file, "
                              "relative to the scene file's folder)");
+        if (volume.source == VolumeSource::Mesh && !haveFile)
+            failAt(tableKey, "[volume] source = \"mesh\" needs file = \"...\" (a .vtk, .node, .ele, "
+                             ".xyzf or .txt file, relative to the scene file's folder)");
+        if (volume.source == VolumeSource::MarschnerLobb && haveFile)
+            failAt(tableKey, "[volume] file is only used with source = \"raw\" or \"mesh\"");
         if (volume.source != VolumeSource::Raw && rawOnly)
             failAt(*rawOnly, "[volume] ", rawOnlyName, " is only used with source = \"raw\", but "
                    "source is \"", toString(volume.source), "\"");
@@ -352,14 +359,18 @@ private:
                 rec.weight = Weight(choice(node, what, {"wendland", "interpolating"}));
             } else if (name == "support") {
                 rec.support = number(node, what);
+                rec.supportGiven = true;
                 if (!(rec.support >= 1.0))
                     failAt(node, what, " = ", rec.support,
                            " must be >= 1 (grid spacings): below one spacing a point may see "
                            "too few samples and the linear basis is undetermined");
             } else if (name == "gradient") {
                 rec.gradient = Gradient(choice(node, what, {"approximate", "analytic"}));
+            } else if (name == "neighbours") {
+                rec.neighbours = uint32_t(integerIn(node, what, 1, 256));
             } else {
-                unknownKey(key, "reconstruction", "method, basis, weight, support, gradient");
+                unknownKey(key, "reconstruction",
+                           "method, basis, weight, support, neighbours, gradient");
             }
         }
     }
@@ -651,7 +662,12 @@ std::string_view toString(Scheme scheme) {
 }
 
 std::string_view toString(VolumeSource source) {
-    return source == VolumeSource::Raw ? "raw" : "marschner_lobb";
+    switch (source) {
+        case VolumeSource::MarschnerLobb: return "marschner_lobb";
+        case VolumeSource::Raw: return "raw";
+        case VolumeSource::Mesh: return "mesh";
+    }
+    return "?";
 }
 
 }  // namespace vmls

@@ -24,7 +24,7 @@ struct CameraDesc {
     uint32_t height = 512;        // pixels, > 0
 };
 
-enum class VolumeSource { MarschnerLobb, Raw };
+enum class VolumeSource { MarschnerLobb, Raw, Mesh };
 enum class DType { U8, U16, I16, F32 };
 
 /// [volume]: a regular grid. Sample (i,j,k) sits at origin + (i,j,k)*spacing, stored x fastest.
@@ -34,7 +34,8 @@ struct VolumeDesc {
     dvec3 origin{-1.0, -1.0, -1.0};   // world position of sample (0,0,0)
     dvec3 spacing{0.05, 0.05, 0.05};  // world distance between samples per axis, each > 0
     std::optional<dvec2> range;       // scalar range of the transfer function; default data min..max
-    std::filesystem::path file;       // raw: absolute path (resolved relative to the scene file)
+    std::filesystem::path file;       // raw, mesh: absolute path (resolved relative to the scene file)
+    std::string array;                // mesh (VTK): the point array of the values; empty = first
     DType dtype = DType::U8;          // raw: sample type
     bool bigEndian = false;           // raw: byte_order = "little" | "big"
     uint64_t headerBytes = 0;         // raw: bytes skipped at the start of the file
@@ -62,9 +63,15 @@ struct ReconstructionDesc {
     Method method = Method::Mls;  // "mls" | "trilinear" | "bspline" | "analytic"
     Basis basis = Basis::Linear;  // "constant" | "linear" | "quadratic"
     Weight weight = Weight::Wendland;  // "wendland" | "interpolating"
-    double support = 2.4;         // support radius in grid spacings (per axis), >= 1
+    double support = 2.4;         // grids: radius in spacings (per axis), >= 1; meshes and points:
+                                  // c of h_i = c * (distance to the k-th nearest sample)
+    bool supportGiven = false;    // the scene set support (meshes default to kMeshSupport)
+    uint32_t neighbours = 12;     // meshes and points: k
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
 };
+
+/// Support factor c of meshes and points when the scene does not give one.
+constexpr double kMeshSupport = 1.2;
 
 /// One control point of the piecewise-linear transfer function.
 struct TransferPoint {

@@ -29,6 +29,18 @@ std::vector<KernelBinding> raycastBindings() {
             {VMLS_BINDING_SPANS, T::eStorageBuffer}};
 }
 
+/// A 2^3 placeholder grid for the kernels over points.
+}  // namespace
+
+RegularGrid placeholderGrid() {
+    RegularGrid g;
+    g.dims = uvec3(2);
+    g.values.assign(8, 0.0f);
+    return g;
+}
+
+namespace {
+
 /// A texel buffer of `data` (one placeholder element when empty) and its view.
 template <class T>
 GpuBuffer texelBuffer(const GpuContext& ctx, const std::vector<T>& data) {
@@ -158,16 +170,35 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const Reconstruct
     return p;
 }
 
+Renderer::Renderer(const GpuContext& ctx, const PointSet& points, const RedundantOctree& octree,
+                   const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
+                   const IntegratorSettings& settings)
+    : Renderer(ctx, std::make_unique<RegularGrid>(placeholderGrid()), nullptr, &points, &octree,
+               domain, mls, tables, settings) {}
+
 Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const ReconstructionParams& mls,
                    const PreintTables& tables, const IntegratorSettings& settings)
+    : Renderer(ctx, nullptr, &grid, nullptr, nullptr, grid.box(), mls, tables, settings) {}
+
+Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
+                   const RegularGrid* grid, const PointSet* points, const RedundantOctree* octree,
+                   const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
+                   const IntegratorSettings& settings)
     : m_ctx(ctx),
-      m_grid(grid),
+      m_ownGrid(std::move(ownGrid)),
+      m_grid(grid ? grid : m_ownGrid.get()),
+      m_points(points),
+      m_octree(octree),
+      m_domain(domain),
       m_mls(mls),
       m_tables(tables),
       m_settings(settings),
-      m_gpuGrid(ctx, grid),
-      m_gpuPoints(ctx, nullptr, nullptr),
+      m_gpuGrid(ctx, *m_grid),
+      m_gpuPoints(ctx, points, octree),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
+    if (points && mls.method != Method::Mls)
+        fail("scattered samples and meshes are reconstructed by MLS: [reconstruction] method = \"",
+             toString(mls.method), "\" needs a regular grid");
     std::vector<double> expected = tableLengths(settings);
     if (tables.lengths.size() != expected.size() ||
         std::abs(tables.lengths[0] - expected[0]) > 1e-12 * expected[0])
@@ -185,12 +216,19 @@ Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
     const bool adaptive = m_settings.scheme == Scheme::Adaptive;
     const size_t stateBytes = adaptive ? sizeof(shared::AdaptiveRayState) : sizeof(shared::RayState);
-    shared::RenderParams params = makeRenderParams(m_grid, m_mls, &m_tables, m_settings, camera);
+    shared::RenderParams params = makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera);
+    const double unit = m_points ? m_points->unit : m_grid->unit();
+    if (m_points) {
+        describePoints(params, *m_points, *m_octree);
+        params.boxLo = vec4(vec3(m_domain.lo), 0.0f);
+        params.boxHi = vec4(vec3(m_domain.hi), 0.0f);
+    }
 
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
     // plus a clipped-length lookup. Adaptive: loop iterations, each one evaluation after judging
     // at most 2 VMLS_MAX_LEVELS + 2 intervals (each with a piece search of up to J trips).
-    uint32_t perEval = loopTripsPerEvaluation(m_mls);
+    uint32_t perEval =
+        m_octree ? loopTripsPerEvaluation(m_mls, *m_octree) : loopTripsPerEvaluation(m_mls);
     uint32_t lookups = adaptive ? (2u * VMLS_MAX_LEVELS + 2u) * (VMLS_MAX_LEVELS + 2u)
                                 : uint32_t(kClipLevels);
     uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u;
@@ -200,8 +238,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
 
     // Upper bound of the passes a ray needs: its evaluations (adaptive: every l_min sub-interval
     // split, twice the iterations) over the budget.
-    Box box = m_grid.box();
-    double diagonalUnits = glm::length(box.hi - box.lo) / m_grid.unit();
+    const Box& box = m_domain;
+    double diagonalUnits = glm::length(box.hi - box.lo) / unit;
     double iterations = adaptive ? 2.0 * (diagonalUnits / m_tables.lengths.back() + 2.0) + 2.0
                                  : diagonalUnits / m_tables.lengths[0] + 3.0;
     // (Adaptive: at most one evaluation per finest sub-interval and one per l_max end.)
@@ -229,7 +267,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_METHOD, uint32_t(m_mls.method)},
                           {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
                           {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
-                          {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u}},
+                          {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u},
+                          {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u}},
                          sizeof(shared::BandPush));
     if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
         fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
@@ -371,14 +410,6 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
         barrierToHost(cmd);
     });
     return outBuffer;
-}
-
-/// A 2^3 placeholder grid for the kernels over points.
-RegularGrid placeholderGrid() {
-    RegularGrid g;
-    g.dims = uvec3(2);
-    g.values.assign(8, 0.0f);
-    return g;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // bounded passes until every ray of the tile is finished.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "core/render_stats.h"
@@ -57,10 +58,18 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const Reconstruct
 /// Loop trips one MLS evaluation may take (index window rows and candidates), for the pass budget.
 uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls);
 
+/// The 2^3 grid of zeros bound where a kernel works on scattered samples.
+RegularGrid placeholderGrid();
+
 class Renderer {
 public:
     Renderer(const GpuContext& ctx, const RegularGrid& grid, const ReconstructionParams& mls,
              const PreintTables& tables, const IntegratorSettings& settings);
+    /// Scattered samples (mesh vertices, points) by MLS through the octree; rays integrate over
+    /// `domain` or the spans given by setSpans. The references must outlive the renderer.
+    Renderer(const GpuContext& ctx, const PointSet& points, const RedundantOctree& octree,
+             const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
+             const IntegratorSettings& settings);
 
     /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over all passes.
     Rendering render(const CameraBasis& camera);
@@ -73,8 +82,17 @@ public:
     void setSpans(std::vector<shared::RaySpans> spans) { m_spans = std::move(spans); }
 
 private:
+    Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid, const RegularGrid* grid,
+             const PointSet* points, const RedundantOctree* octree, const Box& domain,
+             const ReconstructionParams& mls, const PreintTables& tables,
+             const IntegratorSettings& settings);
+
     const GpuContext& m_ctx;
-    const RegularGrid& m_grid;
+    std::unique_ptr<RegularGrid> m_ownGrid;  // the placeholder grid of the points renderer
+    const RegularGrid* m_grid;
+    const PointSet* m_points = nullptr;
+    const RedundantOctree* m_octree = nullptr;
+    Box m_domain;
     ReconstructionParams m_mls;
     const PreintTables& m_tables;
     IntegratorSettings m_settings;
