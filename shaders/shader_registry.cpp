@@ -1,6 +1,7 @@
 // Maps ShaderId to the SPIR-V arrays glslangValidator generated (--vn).
 #include "shader_registry.h"
 
+#include "shaders/hull_intervals_spv.h"
 #include "shaders/mls_probe_spv.h"
 #include "shaders/raycast_adaptive_spv.h"
 #include "shaders/raycast_standard_spv.h"
@@ -12,6 +13,7 @@ std::span<const uint32_t> shaderSpirv(ShaderId id) {
         case ShaderId::RaycastStandard: return raycast_standard_spv;
         case ShaderId::RaycastAdaptive: return raycast_adaptive_spv;
         case ShaderId::MlsProbe: return mls_probe_spv;
+        case ShaderId::HullIntervals: return hull_intervals_spv;
     }
     return {};
 }

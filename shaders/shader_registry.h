@@ -6,7 +6,7 @@
 
 namespace vmls {
 
-enum class ShaderId { RaycastStandard, RaycastAdaptive, MlsProbe };
+enum class ShaderId { RaycastStandard, RaycastAdaptive, MlsProbe, HullIntervals };
 
 /// SPIR-V words of a shader.
 std::span<const uint32_t> shaderSpirv(ShaderId id);

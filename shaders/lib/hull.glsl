@@ -1,0 +1,196 @@
+// The hull of irregular data on the GPU (Sec. 5): BVH traversal with a small fixed stack and the
+// watertight ray-triangle test of Woop, Benthin and Wald (2013) in float, collecting the nearest
+// VMLS_HULL_MAX_HITS crossings sorted by t, then pairing them into the intervals inside the hull.
+// The same algorithm as src/hull/hull.cpp (there in double); see src/hull/README.md.
+#ifndef VMLS_HULL_GLSL
+#define VMLS_HULL_GLSL
+
+#include "shared/hull_layout.h"
+
+layout(set = 0, binding = VMLS_BINDING_HULL_NODES) uniform usamplerBuffer hullNodes;
+layout(set = 0, binding = VMLS_BINDING_HULL_TRIANGLES) uniform samplerBuffer hullTriangles;
+
+// Loop trips kept free for what follows the traversal (pairing, writing) and for the last
+// traversal step (a leaf of 4 triangles, each inserted with up to VMLS_HULL_MAX_HITS shifts).
+const uint kHullReserve = 4u * (VMLS_HULL_MAX_HITS + 1u) + 2u * VMLS_HULL_MAX_HITS + 16u;
+
+struct HullRaySpace {
+    vec3 origin;
+    ivec3 k;  // kx, ky, kz: kz the largest |dir| component
+    vec3 s;   // sx, sy, sz: the shear and scale to ray space
+};
+
+// Results of hullCollect and hullPair (private to the invocation).
+vec2 hullHitList[VMLS_HULL_MAX_HITS];  // (t, 1 = entering), sorted by t
+uint hullHitCount;    // stored hits
+uint hullHitsTotal;   // all hits found
+int hullDepth0;       // leaving minus entering over all hits: 1 when the origin is inside
+uint hullFlags;       // VMLS_HULL_FLAG_*
+uint hullTrips;       // loop trips so far
+vec2 hullIntervalList[VMLS_HULL_MAX_INTERVALS];
+uint hullIntervalCount;
+
+HullRaySpace hullRaySpace(vec3 origin, vec3 dir) {
+    HullRaySpace r;
+    vec3 a = abs(dir);
+    int kz = 0;
+    if (a.y > a[kz]) kz = 1;
+    if (a.z > a[kz]) kz = 2;
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    if (dir[kz] < 0.0) { int tmp = kx; kx = ky; ky = tmp; }  // keep the winding
+    r.origin = origin;
+    r.k = ivec3(kx, ky, kz);
+    r.s = vec3(dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]);
+    return r;
+}
+
+// A vertex in ray space; `precise` forbids fused multiply-adds, so a shared vertex gets identical
+// coordinates in every triangle.
+vec3 hullProject(HullRaySpace r, vec3 v) {
+    precise vec3 a = v - r.origin;
+    precise float x = a[r.k.x] - r.s.x * a[r.k.z];
+    precise float y = a[r.k.y] - r.s.y * a[r.k.z];
+    precise float z = r.s.z * a[r.k.z];
+    return vec3(x, y, z);
+}
+
+// Sign of E(P, Q) = Qx*Py - Qy*Px, exactly antisymmetric in P and Q. An exact zero is refined by
+// the products' rounding errors (fma; exact where fma is fused, 0 = no information otherwise)
+// and then by a symbolic perturbation of the ray to (eps, eps^2), a top-left rule.
+int hullEdgeSign(vec2 p, vec2 q, out float e) {
+    precise float a = q.x * p.y;
+    precise float b = q.y * p.x;
+    precise float e0 = a - b;
+    e = e0;
+    if (e0 != 0.0) return e0 > 0.0 ? 1 : -1;
+    precise float d = fma(q.x, p.y, -a) - fma(q.y, p.x, -b);
+    if (d != 0.0) return d > 0.0 ? 1 : -1;
+    if (q.y != p.y) return q.y > p.y ? 1 : -1;
+    if (p.x != q.x) return p.x > q.x ? 1 : -1;
+    return 0;
+}
+
+// The watertight test of triangle `tri` (leaf order); true on a hit with t >= 0.
+bool hullIntersect(HullRaySpace r, uint tri, out float t, out bool entering) {
+    int base = int(3u * tri);
+    vec3 A = hullProject(r, texelFetch(hullTriangles, base).xyz);
+    vec3 B = hullProject(r, texelFetch(hullTriangles, base + 1).xyz);
+    vec3 C = hullProject(r, texelFetch(hullTriangles, base + 2).xyz);
+    float U, V, W;
+    int su = hullEdgeSign(B.xy, C.xy, U);
+    int sv = hullEdgeSign(C.xy, A.xy, V);
+    int sw = hullEdgeSign(A.xy, B.xy, W);
+    t = 0.0;
+    entering = su > 0;
+    if (su == 0 || su != sv || su != sw) return false;
+    float det = U + V + W;
+    float T = U * A.z + V * B.z + W * C.z;
+    t = det != 0.0 ? T / det : (A.z + B.z + C.z) / 3.0;
+    return t >= 0.0;
+}
+
+// Conservative slab test (Ize 2013: tFar scaled up by 1 + 2 gamma_3); the boxes are padded too.
+bool hullBoxHit(vec3 lo, vec3 hi, vec3 origin, vec3 invDir) {
+    vec3 t0 = (lo - origin) * invDir, t1 = (hi - origin) * invDir;
+    vec3 tMin = min(t0, t1), tMax = max(t0, t1);
+    float tNear = max(max(tMin.x, tMin.y), max(tMin.z, 0.0));
+    float tFar = min(min(tMax.x, tMax.y), tMax.z) * 1.0000008;
+    return tNear <= tFar;
+}
+
+void hullInsert(float t, bool entering) {
+    hullHitsTotal++;
+    hullDepth0 += entering ? -1 : 1;
+    if (hullHitCount == VMLS_HULL_MAX_HITS) {
+        // Keep the nearest: the farthest stored hit (or this one) is lost.
+        hullFlags |= VMLS_HULL_FLAG_HIT_OVERFLOW;
+        if (t >= hullHitList[VMLS_HULL_MAX_HITS - 1].x) return;
+        hullHitCount--;
+    }
+    uint j = hullHitCount;
+    while (j > 0u && hullHitList[j - 1u].x > t) {
+        hullTrips++;
+        hullHitList[j] = hullHitList[j - 1u];
+        j--;
+    }
+    hullHitList[j] = vec2(t, entering ? 1.0 : 0.0);
+    hullHitCount++;
+}
+
+// Every crossing of the ray with the surface at t >= 0, within `budget` loop trips.
+void hullCollect(vec3 origin, vec3 dir, uint budget) {
+    hullHitCount = 0u;
+    hullHitsTotal = 0u;
+    hullDepth0 = 0;
+    hullFlags = 0u;
+    hullTrips = 0u;
+    HullRaySpace r = hullRaySpace(origin, dir);
+    // Zero components become huge finite ones of the same sign: no 0 * inf in the slab test.
+    vec3 invDir;
+    for (int k = 0; k < 3; ++k)
+        invDir[k] = dir[k] != 0.0 ? 1.0 / dir[k] : ((floatBitsToUint(dir[k]) >> 31) != 0u ? -1e30 : 1e30);
+    uint stack[VMLS_HULL_STACK];
+    uint sp = 0u;
+    uint node = 0u;
+    while (true) {
+        hullTrips++;
+        if (hullTrips + kHullReserve > budget) {
+            hullFlags |= VMLS_HULL_FLAG_TRUNCATED;
+            break;
+        }
+        uvec4 n0 = texelFetch(hullNodes, int(2u * node));
+        uvec4 n1 = texelFetch(hullNodes, int(2u * node + 1u));
+        if (hullBoxHit(uintBitsToFloat(n0.xyz), uintBitsToFloat(n1.xyz), origin, invDir)) {
+            if (n1.w == 0u) {
+                if (sp == VMLS_HULL_STACK) {
+                    hullFlags |= VMLS_HULL_FLAG_STACK_OVERFLOW;
+                    break;
+                }
+                stack[sp++] = n0.w;
+                node++;
+                continue;
+            }
+            for (uint i = 0u; i < n1.w; ++i) {
+                hullTrips++;
+                float t;
+                bool entering;
+                if (hullIntersect(r, n0.w + i, t, entering)) hullInsert(t, entering);
+            }
+        }
+        if (sp == 0u) break;
+        node = stack[--sp];
+    }
+}
+
+void hullAddInterval(float open, float close) {
+    if (!(close > open)) return;  // zero length
+    if (hullIntervalCount > 0u && hullIntervalList[hullIntervalCount - 1u].y >= open) {
+        hullIntervalList[hullIntervalCount - 1u].y = close;  // leave and re-enter at one point
+    } else if (hullIntervalCount == VMLS_HULL_MAX_INTERVALS) {
+        hullFlags |= VMLS_HULL_FLAG_INTERVAL_OVERFLOW;
+    } else {
+        hullIntervalList[hullIntervalCount++] = vec2(open, close);
+    }
+}
+
+// The stored hits as intervals inside the surface (the union: an interval opens when the depth
+// rises to 1 and closes when it falls to 0). After a hit overflow the intervals are exact up to
+// the last stored hit, where an open one is closed.
+void hullPair() {
+    hullIntervalCount = 0u;
+    int depth = hullDepth0;
+    float open = 0.0;
+    for (uint i = 0u; i < hullHitCount; ++i) {
+        hullTrips++;
+        vec2 h = hullHitList[i];
+        if (h.y > 0.5) {
+            if (++depth == 1) open = h.x;
+        } else if (depth-- == 1) {
+            hullAddInterval(open, h.x);
+        }
+    }
+    if ((hullFlags & VMLS_HULL_FLAG_HIT_OVERFLOW) != 0u && depth > 0 && hullHitCount > 0u)
+        hullAddInterval(open, hullHitList[hullHitCount - 1u].x);
+}
+
+#endif

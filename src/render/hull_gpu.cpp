@@ -1,0 +1,159 @@
+// Uploads, tiles, dispatches and read-back of the hull kernel.
+#include "render/hull_gpu.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "shader_registry.h"
+#include "shared/raycast_layout.h"
+
+namespace vmls {
+namespace {
+
+constexpr uint32_t kWorkgroup = 8;       // camera: 8 x 8 neighbouring rays
+constexpr uint32_t kRayWorkgroup = 64;  // explicit rays: 64 x 1
+
+size_t checkedTexels(const GpuContext& ctx, size_t texels, const char* what) {
+    if (texels > ctx.limits().maxTexelBufferElements)
+        fail("the hull needs ", texels, " ", what, " texels, more than the device's ",
+             ctx.limits().maxTexelBufferElements, " texel-buffer elements");
+    return texels;
+}
+
+void barrierToHost(const vk::raii::CommandBuffer& cmd) {
+    vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
+                        {}, barrier, {}, {});
+}
+
+}  // namespace
+
+HullGpu::HullGpu(const GpuContext& ctx, const Hull& hull)
+    : m_ctx(ctx),
+      m_nodes(ctx, checkedTexels(ctx, size_t(hull.stats().nodes) * 2, "node") * sizeof(glm::uvec4),
+              vk::BufferUsageFlagBits::eUniformTexelBuffer),
+      m_triangles(ctx,
+                  checkedTexels(ctx, hull.triangleOrder().size() * 3, "triangle") * sizeof(vec4),
+                  vk::BufferUsageFlagBits::eUniformTexelBuffer) {
+    HullGpuData data = hull.gpuData();
+    m_nodes.upload(std::span<const glm::uvec4>(data.nodes));
+    m_triangles.upload(std::span<const vec4>(data.triangles));
+    m_nodeView = m_nodes.makeView(ctx, vk::Format::eR32G32B32A32Uint);
+    m_triangleView = m_triangles.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
+    m_bytes = data.bytes();
+}
+
+HullGpuResult HullGpu::intervals(const CameraBasis& camera, bool echo) {
+    return run(VMLS_HULL_MODE_CAMERA, &camera, nullptr, echo);
+}
+
+HullGpuResult HullGpu::intervals(const std::vector<shared::HullRay>& rays) {
+    return run(VMLS_HULL_MODE_RAYS, nullptr, &rays, false);
+}
+
+HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
+                           const std::vector<shared::HullRay>* rays, bool echo) {
+    using T = vk::DescriptorType;
+    if (m_tripBudget > 65000 || m_tripBudget < 1)
+        fail("internal: hull trip budget ", m_tripBudget, " outside 1..65000 (lavapipe stops an "
+             "invocation after 65,535 loop trips)");
+    const bool cam = mode == VMLS_HULL_MODE_CAMERA;
+    const uint32_t width = cam ? camera->width : 0;
+    const size_t total = cam ? size_t(camera->width) * camera->height : rays->size();
+    // Camera tiles are bands of whole rows.
+    const uint32_t tileRows = cam ? std::max(1u, m_tileRays / std::max(width, 1u)) : 0;
+    const size_t tileRays = cam ? size_t(tileRows) * width : std::min<size_t>(m_tileRays, total);
+    if (tileRays * sizeof(shared::HullRayIntervals) > m_ctx.limits().maxStorageBufferRange)
+        fail("a hull tile of ", tileRays, " rays needs more than one storage buffer holds");
+
+    shared::RenderParams params{};
+    if (cam) {
+        params.eye = vec4(vec3(camera->eye), 1.0f);
+        params.forward = vec4(vec3(camera->forward), float(camera->tanHalfFov));
+        params.right = vec4(vec3(camera->right), float(camera->aspect));
+        params.up = vec4(vec3(camera->up), 0.0f);
+        params.image = glm::uvec4(camera->width, camera->height, 0u, 0u);
+    }
+    GpuBuffer paramBuffer(m_ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
+    paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
+    GpuBuffer rayBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRay),
+                        vk::BufferUsageFlagBits::eStorageBuffer);
+    GpuBuffer outBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRayIntervals),
+                        vk::BufferUsageFlagBits::eStorageBuffer);
+    const uint32_t wx = cam ? kWorkgroup : kRayWorkgroup, wy = cam ? kWorkgroup : 1u;
+    ComputeKernel kernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
+                         {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                          {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
+                          {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
+                         {{VMLS_SC_WORKGROUP_X, wx}, {VMLS_SC_WORKGROUP_Y, wy}},
+                         sizeof(shared::HullPush));
+    kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
+    kernel.bindTexelView(VMLS_BINDING_HULL_NODES, *m_nodeView);
+    kernel.bindTexelView(VMLS_BINDING_HULL_TRIANGLES, *m_triangleView);
+    kernel.bindBuffer(VMLS_BINDING_HULL_RAYS, T::eStorageBuffer, rayBuffer.buffer());
+    kernel.bindBuffer(VMLS_BINDING_HULL_OUT, T::eStorageBuffer, outBuffer.buffer());
+
+    bool timestamps = m_ctx.timestampPeriodNs() > 0.0;
+    vk::raii::QueryPool queries{nullptr};
+    if (timestamps)
+        queries = vk::raii::QueryPool(m_ctx.device(),
+                                      vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
+    HullGpuResult out;
+    out.rays.resize(total);
+    if (echo) out.echoed.resize(total);
+    double hostStart = nowMs();
+    for (size_t first = 0; first < total; first += tileRays) {
+        const size_t count = std::min(tileRays, total - first);
+        shared::HullPush push{};
+        push.mode = glm::uvec4(mode, m_tripBudget, 0u, 0u);
+        uint32_t gx, gy;
+        if (cam) {
+            uint32_t row0 = uint32_t(first / width), rows = uint32_t(count / width);
+            push.rays = glm::uvec4(row0, rows, width, echo ? 1u : 0u);
+            gx = (width + kWorkgroup - 1) / kWorkgroup;
+            gy = (rows + kWorkgroup - 1) / kWorkgroup;
+        } else {
+            rayBuffer.upload(std::span<const shared::HullRay>(rays->data() + first, count));
+            push.rays = glm::uvec4(uint32_t(first), uint32_t(count), 0u, 0u);
+            gx = uint32_t((count + kRayWorkgroup - 1) / kRayWorkgroup);
+            gy = 1;
+        }
+        m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
+            if (timestamps) {
+                cmd.resetQueryPool(*queries, 0, 2);
+                cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
+            }
+            kernel.pushConstants(cmd, &push);
+            kernel.dispatch(cmd, gx, gy, 1);
+            if (timestamps) cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
+            barrierToHost(cmd);
+        });
+        if (timestamps) {
+            auto [result, ticks] = queries.getResults<uint64_t>(
+                0, 2, 2 * sizeof(uint64_t), sizeof(uint64_t),
+                vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+            if (result == vk::Result::eSuccess)
+                out.gpuMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
+        }
+        const auto* res = static_cast<const shared::HullRayIntervals*>(outBuffer.mapped());
+        std::copy(res, res + count, out.rays.begin() + ptrdiff_t(first));
+        if (echo) {
+            const auto* r = static_cast<const shared::HullRay*>(rayBuffer.mapped());
+            std::copy(r, r + count, out.echoed.begin() + ptrdiff_t(first));
+        }
+        out.tiles++;
+    }
+    if (!timestamps) out.gpuMs = nowMs() - hostStart;
+    for (const auto& r : out.rays) {
+        if (r.info.y & (VMLS_HULL_FLAG_TRUNCATED | VMLS_HULL_FLAG_STACK_OVERFLOW)) out.truncated++;
+        if (r.info.y & (VMLS_HULL_FLAG_HIT_OVERFLOW | VMLS_HULL_FLAG_INTERVAL_OVERFLOW))
+            out.overflowed++;
+        out.maxTrips = std::max(out.maxTrips, r.info.z);
+    }
+    return out;
+}
+
+}  // namespace vmls

@@ -1,0 +1,59 @@
+// The hull on the GPU: uploads a Hull's flattened BVH and triangles as texel buffers and runs
+// shaders/hull_intervals.comp for camera rays or explicit rays, in tiles, reading the intervals
+// back. The renderer of irregular data binds the same views (VMLS_BINDING_HULL_*).
+#pragma once
+
+#include <vector>
+
+#include "gpu/compute_kernel.h"
+#include "gpu/gpu_buffer.h"
+#include "hull/hull.h"
+#include "reference/camera.h"
+#include "shared/hull_layout.h"
+
+namespace vmls {
+
+struct HullGpuResult {
+    std::vector<shared::HullRayIntervals> rays;  // one per ray (camera: row-major pixels)
+    std::vector<shared::HullRay> echoed;         // camera rays as the GPU made them (on request)
+    double gpuMs = 0.0;                          // GPU timestamps summed over the tiles
+    uint32_t tiles = 0;
+    uint32_t truncated = 0;   // rays whose traversal ran out of loop trips (flag TRUNCATED)
+    uint32_t overflowed = 0;  // rays with more hits or intervals than the limits
+    uint32_t maxTrips = 0;    // most loop trips of one invocation
+};
+
+class HullGpu {
+public:
+    HullGpu(const GpuContext& ctx, const Hull& hull);
+
+    /// Intervals of every pixel's ray (t in world units from the eye); `echo` also returns the
+    /// float rays the GPU used.
+    HullGpuResult intervals(const CameraBasis& camera, bool echo = false);
+    /// Intervals of explicit rays (t in units of |dir|).
+    HullGpuResult intervals(const std::vector<shared::HullRay>& rays);
+
+    /// Loop-trip budget of one invocation (below lavapipe's 65,535); tests may lower it.
+    void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
+    /// Rays per tile (output buffers are allocated for one tile).
+    void setTileRays(uint32_t rays) { m_tileRays = rays; }
+
+    vk::BufferView nodeView() const { return *m_nodeView; }
+    vk::BufferView triangleView() const { return *m_triangleView; }
+    size_t bytes() const { return m_bytes; }
+
+private:
+    HullGpuResult run(uint32_t mode, const CameraBasis* camera, const std::vector<shared::HullRay>* rays,
+                      bool echo);
+
+    const GpuContext& m_ctx;
+    GpuBuffer m_nodes;
+    GpuBuffer m_triangles;
+    vk::raii::BufferView m_nodeView{nullptr};
+    vk::raii::BufferView m_triangleView{nullptr};
+    size_t m_bytes = 0;
+    uint32_t m_tripBudget = 60000;
+    uint32_t m_tileRays = 1u << 17;
+};
+
+}  // namespace vmls
