@@ -273,6 +273,7 @@ private:
         const toml::node* rawOnly = nullptr;  // first raw-only key, to reject it for other sources
         std::string_view rawOnlyName;
         bool haveFile = false;
+        const toml::node* fileNode = nullptr;
         for (auto&& [key, node] : table) {
             const std::string_view name = key.str();
             const std::string what = cat("[volume] ", name);
@@ -321,6 +322,7 @@ private:
                     std::filesystem::absolute(m_file.parent_path() / std::filesystem::path(file))
                         .lexically_normal();
                 haveFile = true;
+                fileNode = &node;
             } else if (name == "dtype") {
                 volume.dtype = DType(choice(node, what, {"u8", "u16", "i16", "f32"}));
             } else if (name == "byte_order") {
@@ -340,8 +342,8 @@ private:
         if (volume.source == VolumeSource::Mesh && !haveFile)
             failAt(tableKey, "[volume] source = \"mesh\" needs file = \"...\" (a .vtk, .node, .ele, "
                              ".xyzf or .txt file, relative to the scene file's folder)");
-        if (volume.source == VolumeSource::MarschnerLobb && haveFile)
-            failAt(tableKey, "[volume] file is only used with source = \"raw\" or \"mesh\"");
+        if (volume.source == VolumeSource::MarschnerLobb && fileNode)
+            failAt(*fileNode, "[volume] file is only used with source = \"raw\" or \"mesh\"");
         if (volume.source != VolumeSource::Raw && rawOnly)
             failAt(*rawOnly, "[volume] ", rawOnlyName, " is only used with source = \"raw\", but "
                    "source is \"", toString(volume.source), "\"");
