@@ -116,7 +116,7 @@ private:
         Measured m;
         PreintTables tables = buildTables(p, m.tableMs);
         CameraBasis camera = makeCameraBasis(p.scene.camera);
-        Renderer renderer(m_ctx, p.grid, p.mls, tables, p.settings);
+        SceneRenderer renderer(m_ctx, p, tables);
         // The ground truth is rendered once: it is not timed.
         const uint32_t warmup = truth ? 0 : m_bench.warmup;
         const uint32_t repeats = truth ? 1 : m_bench.repeats;

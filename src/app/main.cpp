@@ -214,10 +214,10 @@ int cmdRender(const Args& args) {
     CameraBasis camera = makeCameraBasis(p.scene.camera);
     Rendering rendering;
     if (args.reference) {
-        rendering = renderReference(p.grid, p.mls, tables, p.settings, camera);
+        rendering = renderReference(p.field(), tables, p.settings, camera);
     } else {
         GpuContext ctx(args.gpu);
-        Renderer renderer(ctx, p.grid, p.mls, tables, p.settings);
+        SceneRenderer renderer(ctx, p, tables);
         rendering = renderer.render(camera);
         const RenderStats& stats = rendering.stats;
         if (ctx.validation().errors + ctx.validation().warnings > 0)

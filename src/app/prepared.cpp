@@ -1,23 +1,151 @@
 #include "app/prepared.h"
 
+#include <algorithm>
+#include <iostream>
+#include <unordered_map>
+
+#include "core/error.h"
 #include "core/progress.h"
+#include "mesh/mesh_io.h"
 #include "preint/transfer_function.h"
 #include "reference/lighting.h"
 
 namespace vmls {
+
+namespace {
+
+/// The hull of a tet mesh: its boundary faces over the vertices they use.
+std::unique_ptr<Hull> meshHull(const TetMesh& mesh, size_t& faces) {
+    std::vector<Tri> boundary = boundaryFaces(mesh);
+    faces = boundary.size();
+    HullSurface surface;
+    std::unordered_map<uint32_t, uint32_t> index;
+    for (const Tri& t : boundary) {
+        glm::uvec3 tri;
+        for (int c = 0; c < 3; ++c) {
+            auto [it, added] = index.try_emplace(t[size_t(c)], uint32_t(surface.vertices.size()));
+            if (added) surface.vertices.push_back(mesh.points[t[size_t(c)]]);
+            tri[c] = it->second;
+        }
+        surface.triangles.push_back(tri);
+    }
+    return std::make_unique<Hull>(std::move(surface), mesh.file.string() + " (its boundary)");
+}
+
+std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
+    auto v = std::make_shared<IrregularVolume>();
+    MeshReadOptions options;
+    options.arrayName = scene.volume.array;
+    v->mesh = readMesh(scene.volume.file, options);
+    v->points.positions = v->mesh.points;
+    v->points.values.reserve(v->mesh.values.size());
+    for (double f : v->mesh.values) v->points.values.push_back(float(f));
+    const ReconstructionDesc& rec = scene.reconstruction;
+    const double c = rec.supportGiven ? rec.support : kMeshSupport;
+    try {
+        v->supports = assignSupports(v->points, c, rec.neighbours);
+        v->octree = RedundantOctree::build(v->points);
+    } catch (const Error& e) {
+        fail(scene.volume.file.string(), ": ", e.what());
+    }
+    v->box = v->points.box();
+    if (!v->mesh.scattered()) {
+        const double start = nowMs();
+        v->hull = meshHull(v->mesh, v->boundaryFaces);
+        v->hullMs = nowMs() - start;
+    }
+    return v;
+}
+
+}  // namespace
+
+std::vector<dvec2> IrregularVolume::spans(const dvec3& eye, const dvec3& dir) const {
+    if (!hull) return boxSpans(box, eye, dir);
+    std::vector<dvec2> out;
+    for (const Interval& i : hullIntervals(*hull, eye, dir))
+        if (i.tOut > i.tIn) out.emplace_back(i.tIn, i.tOut);
+    return out;
+}
+
+Field Prepared::field() const {
+    if (!irregular) return gridField(grid, mls);
+    const IrregularVolume* v = irregular.get();
+    return pointField(v->points, v->octree, mls,
+                      [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); });
+}
 
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
                  bool truth) {
     Prepared p;
     p.scene = loadScene(scene, overrides);
     if (truth) p.scene.integration.scheme = Scheme::Truth;
-    p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
-    resolveCamera(p.scene.camera, p.grid);
+    if (p.scene.volume.source == VolumeSource::Mesh) {
+        if (p.scene.reconstruction.method != Method::Mls)
+            fail(p.scene.file.string(), ": [reconstruction] method = \"",
+                 toString(p.scene.reconstruction.method),
+                 "\" needs a regular grid; meshes and points are reconstructed by \"mls\"");
+        p.irregular = loadIrregular(p.scene);
+        p.grid = placeholderGrid();
+        p.grid.minValue = *std::min_element(p.irregular->points.values.begin(),
+                                            p.irregular->points.values.end());
+        p.grid.maxValue = *std::max_element(p.irregular->points.values.begin(),
+                                            p.irregular->points.values.end());
+        resolveCamera(p.scene.camera, p.irregular->box);
+    } else {
+        p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
+        resolveCamera(p.scene.camera, p.grid);
+    }
     p.range = transferRange(p.scene.volume, p.grid);
     p.mls = reconstructionParams(p.scene.reconstruction);
     p.settings = integratorSettings(p.scene.integration);
-    p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.grid.unit());
+    p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.unit());
     return p;
+}
+
+SceneRenderer::SceneRenderer(const GpuContext& ctx, const Prepared& p, const PreintTables& tables)
+    : m_prepared(p) {
+    if (!p.irregular) {
+        m_renderer = std::make_unique<Renderer>(ctx, p.grid, p.mls, tables, p.settings);
+        return;
+    }
+    const IrregularVolume& v = *p.irregular;
+    m_renderer = std::make_unique<Renderer>(ctx, v.points, v.octree, v.box, p.mls, tables,
+                                            p.settings);
+    if (v.hull) m_hull = std::make_unique<HullGpu>(ctx, *v.hull);
+}
+
+SceneRenderer::~SceneRenderer() = default;
+
+Rendering SceneRenderer::render(const CameraBasis& camera) {
+    m_hullMs = 0.0;
+    if (m_hull) {
+        // The spans inside the hull of every pixel's ray, from the GPU hull pass.
+        HullGpuResult hull = m_hull->intervals(camera);
+        m_hullMs = hull.gpuMs;
+        std::vector<shared::RaySpans> spans(hull.rays.size());
+        size_t clipped = 0;
+        for (size_t i = 0; i < hull.rays.size(); ++i) {
+            const shared::HullRayIntervals& h = hull.rays[i];
+            shared::RaySpans& r = spans[i];
+            r = {};
+            const uint32_t n = std::min<uint32_t>(h.info.x, VMLS_HULL_MAX_INTERVALS);
+            clipped += n > VMLS_MAX_SPANS || h.info.y != 0u;
+            r.info.x = std::min<uint32_t>(n, VMLS_MAX_SPANS);
+            for (uint32_t k = 0; k < r.info.x; ++k) {
+                vec4& pair = r.spans[k / 2];
+                if (k % 2 == 0) pair.x = h.intervals[k].x, pair.y = h.intervals[k].y;
+                else pair.z = h.intervals[k].x, pair.w = h.intervals[k].y;
+            }
+        }
+        if (clipped > 0)
+            std::cerr << "vmls: warning: " << clipped << " rays cross the hull more than "
+                      << VMLS_MAX_SPANS << " times or overflowed the hull pass; their far spans "
+                      << "are left out\n";
+        m_renderer->setSpans(std::move(spans));
+    }
+    Rendering out = m_renderer->render(camera);
+    out.stats.renderMs += m_hullMs;
+    return out;
 }
 
 PreintTables buildTables(const Prepared& p, double& ms) {

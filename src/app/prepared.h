@@ -6,7 +6,16 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "hull/hull.h"
 #include "io/scene.h"
+#include "mesh/tet_mesh.h"
+#include "points/octree.h"
+#include "points/point_set.h"
+#include "reference/field.h"
+#include "render/hull_gpu.h"
+#include "render/renderer.h"
 #include "preint/preint_table.h"
 #include "reference/integrator.h"
 #include "reference/reconstruction.h"
@@ -14,12 +23,52 @@
 
 namespace vmls {
 
+/// A tetrahedral mesh or scattered points, ready to render: the samples with their supports, the
+/// redundant octree over them and, for a mesh, the hull of its boundary faces.
+struct IrregularVolume {
+    TetMesh mesh;
+    PointSet points;
+    SupportStats supports;
+    RedundantOctree octree;
+    std::unique_ptr<Hull> hull;  // tet meshes; scattered points integrate over their box
+    Box box;
+    double hullMs = 0.0;  // boundary extraction, validation and BVH build
+    size_t boundaryFaces = 0;
+
+    /// The spans of a ray inside the domain (CPU, double precision).
+    std::vector<dvec2> spans(const dvec3& eye, const dvec3& dir) const;
+};
+
 struct Prepared {
     Scene scene;
-    RegularGrid grid;
+    RegularGrid grid;  // source = "mesh": a placeholder holding the value range
+    std::shared_ptr<IrregularVolume> irregular;
     dvec2 range;
     ReconstructionParams mls;
     IntegratorSettings settings;
+
+    /// The length unit along rays, world units.
+    double unit() const { return irregular ? irregular->points.unit : grid.unit(); }
+    /// What the CPU reference integrates.
+    Field field() const;
+};
+
+/// The GPU renderer of a prepared scene: a regular grid, or scattered samples whose rays integrate
+/// over the spans the hull kernel finds inside the mesh (or over the points' box).
+class SceneRenderer {
+public:
+    SceneRenderer(const GpuContext& ctx, const Prepared& prepared, const PreintTables& tables);
+    ~SceneRenderer();
+    /// renderMs includes the hull pass; hullMs is that part.
+    Rendering render(const CameraBasis& camera);
+    double hullMs() const { return m_hullMs; }
+    Renderer& renderer() { return *m_renderer; }
+
+private:
+    const Prepared& m_prepared;
+    std::unique_ptr<Renderer> m_renderer;
+    std::unique_ptr<HullGpu> m_hull;
+    double m_hullMs = 0.0;
 };
 
 /// Loads the scene with its overrides; `truth` switches to the truth scheme.

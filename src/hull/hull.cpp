@@ -214,7 +214,14 @@ void validateHullSurface(const HullSurface& s, const std::string& what) {
         if (uses == 1) {
             if (open++ == 0) firstOpen = cat(name, " of triangle ", edges[i].tri);
         } else if (uses > 2) {
-            if (nonManifold++ == 0) firstNonManifold = cat(name, " used by ", uses, " triangles");
+            // Two sheets of the boundary may touch along an edge (tets of a mesh that meet only
+            // there): fine when every use one way is matched by one the other way, since the
+            // in/out pairing of pairHits counts crossings. Otherwise the surface is non-manifold.
+            size_t forward = 0;
+            for (size_t k = i; k < j; ++k) forward += edges[k].forward ? 1 : 0;
+            if (uses % 2 != 0 || 2 * forward != uses)
+                if (nonManifold++ == 0)
+                    firstNonManifold = cat(name, " used by ", uses, " triangles");
         } else if (edges[i].forward == edges[i + 1].forward) {
             if (flipped++ == 0)
                 firstFlipped = cat(name, " of triangles ", edges[i].tri, " and ", edges[i + 1].tri);
@@ -226,7 +233,8 @@ void validateHullSurface(const HullSurface& s, const std::string& what) {
              firstOpen);
     if (nonManifold)
         fail(what, ": the surface is non-manifold: ", nonManifold,
-             " edge(s) are shared by more than two triangles, first ", firstNonManifold);
+             " edge(s) are shared by more than two triangles without pairing up in opposite "
+             "directions, first ", firstNonManifold);
     if (flipped)
         fail(what, ": the orientation is inconsistent: ", flipped,
              " edge(s) run the same way in both triangles, first ", firstFlipped);

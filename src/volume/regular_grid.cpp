@@ -146,8 +146,9 @@ dvec2 transferRange(const VolumeDesc& desc, const RegularGrid& grid) {
     return {grid.minValue - 0.5, grid.maxValue + 0.5};
 }
 
-void resolveCamera(CameraDesc& camera, const RegularGrid& grid) {
-    const Box box = grid.box();
+void resolveCamera(CameraDesc& camera, const RegularGrid& grid) { resolveCamera(camera, grid.box()); }
+
+void resolveCamera(CameraDesc& camera, const Box& box) {
     if (!camera.target) camera.target = 0.5 * (box.lo + box.hi);
     if (!camera.eye) {
         const double halfDiagonal = 0.5 * glm::length(box.hi - box.lo);

@@ -49,5 +49,7 @@ dvec2 transferRange(const VolumeDesc& desc, const RegularGrid& grid);
 /// target + d * normalize(1, -1.6, 0.8), d = 1.1 * (half box diagonal) / sin(fov/2);
 /// throws Error when eye == target or up is parallel to the view direction.
 void resolveCamera(CameraDesc& camera, const RegularGrid& grid);
+/// The same around any box (irregular data: the points' bounding box).
+void resolveCamera(CameraDesc& camera, const Box& box);
 
 }  // namespace vmls
