@@ -1,0 +1,243 @@
+// Irregular data end to end: the redundant octree on three real meshes (the Utah torso, a bucky
+// ball tetrahedralized by TetGen, a nonconvex torus), MLS reproducing a linear field on the torso
+// mesh, and GPU renders of meshes against the CPU reference over the same hull spans.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "app/prepared.h"
+#include "common/test_grids.h"
+#include "gpu_fixture.h"
+#include "io/image_compare.h"
+#include "mesh/mesh_io.h"
+#include "mesh/mesher.h"
+#include "reference/mls_reference.h"
+#include "reference/reference_renderer.h"
+#include "render/hull_gpu.h"
+#include "render/renderer.h"
+
+using namespace vmls;
+using vmls::testing::GpuTest;
+using vmls::testing::randomPoints;
+
+namespace {
+
+const std::filesystem::path kSource = VMLS_SOURCE_DIR;
+const std::filesystem::path kTorso =
+    kSource / "../shared/data/utah_torso_tet/utahtorso_lowres_voltage_tets.vtk";
+
+TetMesh torsoMesh() {
+    MeshReadOptions o;
+    o.arrayName = "voltage";
+    return readMesh(kTorso, o);
+}
+
+TetMesh buckyMesh(size_t tets) {
+    Scene scene = loadScene(kSource / "scenes/bucky.toml");
+    RegularGrid grid = loadRegularGrid(scene.volume, scene.file);
+    MeshingOptions o;
+    o.targetTets = tets;
+    return meshBox(grid, o, scene.file);
+}
+
+TetMesh torusMesh(size_t tets) {
+    MeshingOptions o;
+    o.targetTets = tets;
+    TetMesh m = meshSurface(makeTorus(1.0, 0.4, 40), o);
+    for (size_t i = 0; i < m.points.size(); ++i) m.values[i] = m.points[i].z + 0.5 * m.points[i].x;
+    return m;
+}
+
+PointSet samplesOf(const TetMesh& mesh) {
+    PointSet p;
+    p.positions = mesh.points;
+    for (double v : mesh.values) p.values.push_back(float(v));
+    assignSupports(p, kMeshSupport, 12);
+    return p;
+}
+
+// Random points inside random tets (uniform barycentric), so inside the mesh.
+std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
+    std::exponential_distribution<double> e(1.0);
+    std::vector<dvec3> out;
+    for (size_t i = 0; i < n; ++i) {
+        const Tet& t = mesh.tets[pick(rng)];
+        double w[4], sum = 0.0;
+        for (double& x : w) sum += (x = e(rng));
+        dvec3 p(0.0);
+        for (int k = 0; k < 4; ++k) p += (w[k] / sum) * mesh.points[t[size_t(k)]];
+        out.push_back(p);
+    }
+    return out;
+}
+
+}  // namespace
+
+class GpuIrregular : public GpuTest {};
+
+TEST_F(GpuIrregular, OctreeQueriesEqualBruteForceOnThreeMeshes) {
+    struct Case {
+        const char* name;
+        TetMesh mesh;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"Utah torso", torsoMesh()});
+    cases.push_back({"bucky ball, TetGen", buckyMesh(100000)});
+    cases.push_back({"torus, TetGen", torusMesh(30000)});
+    for (const Case& c : cases) {
+        PointSet p = samplesOf(c.mesh);
+        RedundantOctree tree = RedundantOctree::build(p);
+        std::vector<dvec3> queries = randomPoints(p.box(), 10000, 31);
+        std::vector<std::vector<uint32_t>> gpu = probeOctree(ctx(), p, tree, queries);
+        size_t cpuWrong = 0, gpuWrong = 0, ties = 0, neighbours = 0;
+        for (size_t q = 0; q < queries.size(); ++q) {
+            std::vector<uint32_t> expected, ambiguous, cpu;
+            for (uint32_t i = 0; i < p.size(); ++i) {
+                const dvec3 d = p.positions[i] - queries[q];
+                const double r2 = glm::dot(d, d), h2 = p.radii[i] * p.radii[i];
+                if (r2 < h2) expected.push_back(i);
+                if (std::abs(r2 - h2) < 1e-5 * h2) ambiguous.push_back(i);
+            }
+            for (uint32_t i : tree.leafList(queries[q])) {
+                const dvec3 d = p.positions[i] - queries[q];
+                if (glm::dot(d, d) < p.radii[i] * p.radii[i]) cpu.push_back(i);
+            }
+            std::sort(cpu.begin(), cpu.end());
+            cpuWrong += cpu != expected;
+            // GPU (float): exact except for samples within float rounding of their radius.
+            std::vector<uint32_t> g = gpu[q], gClean, eClean;
+            std::sort(g.begin(), g.end());
+            std::set_difference(g.begin(), g.end(), ambiguous.begin(), ambiguous.end(),
+                                std::back_inserter(gClean));
+            std::set_difference(expected.begin(), expected.end(), ambiguous.begin(),
+                                ambiguous.end(), std::back_inserter(eClean));
+            gpuWrong += gClean != eClean;
+            ties += !ambiguous.empty();
+            neighbours += expected.size();
+        }
+        const OctreeStats& s = tree.stats;
+        std::printf("%s: %zu samples, 10000 queries: CPU %zu and GPU %zu differ from brute force "
+                    "(%zu with a radius tie); mean %.1f neighbours; octree depth %u, %u leaves, "
+                    "leaf list mean %.1f max %u, %.1f refs/sample, %.2f MB, %.0f ms\n",
+                    c.name, p.size(), cpuWrong, gpuWrong, ties,
+                    double(neighbours) / double(queries.size()), s.depth, s.leaves,
+                    s.meanLeafList, s.maxLeafList, s.referencesPerSample, double(s.bytes) / 1e6,
+                    s.buildMs);
+        EXPECT_EQ(cpuWrong, 0u) << c.name;
+        EXPECT_EQ(gpuWrong, 0u) << c.name;
+    }
+}
+
+TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
+    TetMesh mesh = torsoMesh();
+    const dvec3 a(0.5, -0.25, 0.125);
+    const double b = 20.0;
+    for (size_t i = 0; i < mesh.points.size(); ++i) mesh.values[i] = b + glm::dot(a, mesh.points[i]);
+    PointSet p = samplesOf(mesh);
+    RedundantOctree tree = RedundantOctree::build(p);
+    std::vector<dvec3> queries = pointsInTets(mesh, 5000, 3);
+    ReconstructionParams params;
+    auto gpu = probeMlsPoints(ctx(), p, tree, params, queries);
+    double cpuWorst = 0.0, gpuWorst = 0.0, gpuGrad = 0.0;
+    size_t fallbacks = 0;
+    for (size_t i = 0; i < queries.size(); ++i) {
+        FieldSample s = mlsPoints(p, tree, params, queries[i]);
+        if (s.fallback) {
+            ++fallbacks;
+            continue;
+        }
+        const double truth = b + glm::dot(a, queries[i]);
+        const double scale = std::max(std::abs(truth), 1.0);
+        cpuWorst = std::max(cpuWorst, std::abs(s.value - truth) / scale);
+        gpuWorst = std::max(gpuWorst, std::abs(gpu[i].valueGradient.x - truth) / scale);
+        dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
+        gpuGrad = std::max(gpuGrad, glm::length(g - a) / glm::length(a));
+    }
+    std::printf("torso mesh, linear field, 5000 points in tets: CPU max rel error %.3g, GPU %.3g "
+                "(gradient %.3g), %zu fallbacks\n", cpuWorst, gpuWorst, gpuGrad, fallbacks);
+    EXPECT_LE(cpuWorst, 1e-6);  // float samples
+    EXPECT_LE(gpuWorst, 1e-5);
+    EXPECT_LE(gpuGrad, 1e-3);
+    EXPECT_LE(fallbacks, queries.size() / 20);
+}
+
+TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
+    for (const char* scheme : {"adaptive", "standard"}) {
+        Prepared p = prepare(kSource / "scenes/torso.toml",
+                             {"camera.width=64", "camera.height=64",
+                              std::string("integration.scheme=") + scheme, "integration.step=1.0"},
+                             false);
+        double ms = 0.0;
+        PreintTables tables = buildTables(p, ms);
+        CameraBasis camera = makeCameraBasis(p.scene.camera);
+        SceneRenderer renderer(ctx(), p, tables);
+        Rendering gpu = renderer.render(camera);
+        Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+        ImageDiff d = compareImages(gpu.image, cpu.image);
+        std::printf("torso 64x64, %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu vs %llu\n",
+                    scheme, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
+                    (unsigned long long)cpu.stats.mlsEvaluations);
+        EXPECT_LE(d.rmse, 1e-3);
+        EXPECT_GT(cpu.stats.mlsEvaluations, 4096u);
+        EXPECT_EQ(gpu.stats.unfinishedRays, 0u);
+    }
+}
+
+// The torus mesh's hull: GPU spans equal the CPU's for every ray of a 128 x 128 image; rays
+// through the hole get two spans; the render over those spans matches the CPU reference.
+TEST_F(GpuIrregular, NonconvexTorusMesh) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vmls_torus_test";
+    std::filesystem::create_directories(dir);
+    writeTetGen(torusMesh(20000), dir / "torus");
+    const std::filesystem::path scenePath = dir / "torus.toml";
+    {
+        std::ofstream f(scenePath);
+        f << "[camera]\neye = [0.0, -3.4, 0.9]\ntarget = [0.0, 0.0, 0.0]\nfov = 40\n"
+             "width = 128\nheight = 128\n[volume]\nsource = \"mesh\"\nfile = \"torus.node\"\n"
+             "[transfer]\npoints = [[-1.0, 0.2, 0.4, 1.0, 0.3], [1.0, 1.0, 0.5, 0.2, 0.3]]\n"
+             "[integration]\nscheme = \"standard\"\nstep = 0.5\n";
+    }
+    Prepared p = prepare(scenePath, {}, false);
+    ASSERT_TRUE(p.irregular && p.irregular->hull);
+    CameraBasis camera = makeCameraBasis(p.scene.camera);
+    HullGpu hullGpu(ctx(), *p.irregular->hull);
+    HullGpuResult hull = hullGpu.intervals(camera);
+    size_t mismatches = 0, two = 0;
+    for (uint32_t j = 0; j < camera.height; ++j)
+        for (uint32_t i = 0; i < camera.width; ++i) {
+            std::vector<dvec2> cpu = p.irregular->spans(camera.eye, camera.rayDirection(i, j));
+            const shared::HullRayIntervals& g = hull.rays[size_t(j) * camera.width + i];
+            bool same = g.info.x == cpu.size();
+            for (size_t k = 0; same && k < cpu.size(); ++k)
+                same = std::abs(g.intervals[k].x - cpu[k].x) <= 1e-4 * cpu[k].x &&
+                       std::abs(g.intervals[k].y - cpu[k].y) <= 1e-4 * cpu[k].y;
+            mismatches += !same;
+            two += cpu.size() == 2;
+        }
+    // Rays through the hole in the torus' plane cross the tube twice: two spans.
+    size_t throughHole = 0;
+    for (int k = 0; k < 16; ++k) {
+        const double phi = 2.0 * 3.14159265358979 * k / 16.0;
+        const dvec3 eye(3.0 * std::cos(phi), 3.0 * std::sin(phi), 0.1);
+        const dvec3 target(-3.0 * std::cos(phi), -3.0 * std::sin(phi), -0.1);
+        throughHole += p.irregular->spans(eye, glm::normalize(target - eye)).size() == 2;
+    }
+    std::printf("torus mesh (%zu boundary faces): %zu of %u rays differ between GPU and CPU "
+                "spans, %zu rays with two spans; %zu of 16 rays through the hole get two\n",
+                p.irregular->boundaryFaces, mismatches, camera.width * camera.height, two,
+                throughHole);
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(two, 500u);
+    EXPECT_EQ(throughHole, 16u);
+    double ms = 0.0;
+    PreintTables tables = buildTables(p, ms);
+    SceneRenderer renderer(ctx(), p, tables);
+    Rendering gpu = renderer.render(camera);
+    Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+    ImageDiff d = compareImages(gpu.image, cpu.image);
+    std::printf("torus mesh render 128x128: GPU vs CPU RMSE %.3g\n", d.rmse);
+    EXPECT_LE(d.rmse, 1e-3);
+}
