@@ -43,10 +43,21 @@ TEST(HullValidate, OpenSurface) {
     EXPECT_NE(std::string(e).find("open: 3 edge(s)"), std::string::npos) << e;
 }
 
-TEST(HullValidate, NonManifoldEdge) {
-    // Two cubes touching along one edge only: that edge has four triangles.
-    std::string e = errorOf(voxelSurface({{0, 0, 0}, {1, 1, 0}}));
-    EXPECT_NE(std::string(e).find("non-manifold: 1 edge(s)"), std::string::npos) << e;
+TEST(HullValidate, TouchingAlongAnEdgeIsAccepted) {
+    // Two cubes touching along one edge only (as tets of a mesh may): that edge has four
+    // triangles, two each way, and the in/out pairing still gives the right spans.
+    const std::vector<glm::ivec3> voxels{{0, 0, 0}, {1, 1, 0}};
+    Hull hull(voxelSurface(voxels));
+    for (const dvec3& dir : {glm::normalize(dvec3(1.0, 1.0, 0.01)), glm::normalize(dvec3(1.0, 0.9, 0.2))}) {
+        const dvec3 origin(-0.5, -0.45, 0.5);
+        std::vector<Interval> got = hullIntervals(hull, origin, dir);
+        std::vector<Interval> want = voxelIntervals(voxels, 1.0, origin, dir);
+        ASSERT_EQ(got.size(), want.size());
+        for (size_t i = 0; i < got.size(); ++i) {
+            EXPECT_NEAR(got[i].tIn, want[i].tIn, 1e-9);
+            EXPECT_NEAR(got[i].tOut, want[i].tOut, 1e-9);
+        }
+    }
 }
 
 TEST(HullValidate, InconsistentOrientation) {
