@@ -159,19 +159,55 @@ std::string describeIntegration(const Prepared& p) {
     return cat(toString(s.scheme), ", step ", s.standard.step, " units, ", tables);
 }
 
+/// The volume lines of vmls info: the grid, or the mesh / points with supports, octree and hull.
+void describeVolume(const Prepared& p) {
+    if (!p.irregular) {
+        const auto& g = p.grid;
+        Box box = g.box();
+        std::cout << "volume:       " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z
+                  << " regular grid, values " << g.minValue << " .. " << g.maxValue << "\n"
+                  << "box:          [" << box.lo.x << ", " << box.lo.y << ", " << box.lo.z
+                  << "] .. [" << box.hi.x << ", " << box.hi.y << ", " << box.hi.z << "]\n"
+                  << "length unit:  " << g.unit() << " world units (smallest spacing)\n";
+        return;
+    }
+    const IrregularVolume& v = *p.irregular;
+    const OctreeStats& o = v.octree.stats;
+    const ReconstructionDesc& rec = p.scene.reconstruction;
+    std::cout << "volume:       " << v.mesh.file.string() << " (" << v.mesh.format << "): "
+              << v.points.size() << " " << (v.mesh.scattered() ? "scattered points" : "vertices")
+              << ", " << v.mesh.tets.size() << " tets, values '" << v.mesh.valueName << "' "
+              << p.grid.minValue << " .. " << p.grid.maxValue << "\n"
+              << "box:          [" << v.box.lo.x << ", " << v.box.lo.y << ", " << v.box.lo.z
+              << "] .. [" << v.box.hi.x << ", " << v.box.hi.y << ", " << v.box.hi.z << "]\n"
+              << "length unit:  " << v.points.unit
+              << " world units (median nearest-neighbour distance)\n"
+              << "supports:     h_i = " << (rec.supportGiven ? rec.support : kMeshSupport)
+              << " x distance to the " << rec.neighbours << "th nearest sample: "
+              << v.supports.minRadius << " .. " << v.supports.maxRadius << ", mean "
+              << v.supports.meanRadius << " world units\n"
+              << "octree:       depth " << o.depth << ", " << o.nodes << " nodes, " << o.leaves
+              << " leaves, leaf list mean " << o.meanLeafList << " max " << o.maxLeafList << ", "
+              << o.referencesPerSample << " references per sample, " << o.bytes << " bytes, built in "
+              << o.buildMs << " ms\n";
+    if (v.hull)
+        std::cout << "hull:         " << v.boundaryFaces << " boundary faces, BVH of "
+                  << v.hull->nodes().size() << " nodes, " << v.hull->gpuData().bytes()
+                  << " bytes, built in " << v.hullMs << " ms\n";
+    else
+        std::cout << "hull:         none (scattered points): rays integrate over the box\n";
+}
+
 int cmdInfo(const Args& args) {
     Prepared p = prepare(args);
-    const auto& g = p.grid;
-    Box box = g.box();
-    std::cout << "scene:        " << p.scene.file.string() << "\n"
-              << "volume:       " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z
-              << " regular grid, values " << g.minValue << " .. " << g.maxValue << "\n"
-              << "box:          [" << box.lo.x << ", " << box.lo.y << ", " << box.lo.z << "] .. ["
-              << box.hi.x << ", " << box.hi.y << ", " << box.hi.z << "]\n"
-              << "length unit:  " << g.unit() << " world units (smallest spacing)\n"
-              << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
+    std::cout << "scene:        " << p.scene.file.string() << "\n";
+    describeVolume(p);
+    std::cout << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
               << "reconstruct:  " << describe(p.mls)
-              << (p.mls.method == Method::Mls ? ", neighbours by index window" : "") << "\n"
+              << (p.mls.method != Method::Mls ? ""
+                  : p.irregular               ? ", neighbours by the redundant octree"
+                                              : ", neighbours by index window")
+              << "\n"
               << "lighting:     "
               << (p.settings.lighting.enabled
                       ? cat("Blinn-Phong, ambient ", p.settings.lighting.ambient, ", diffuse ",
@@ -185,7 +221,9 @@ int cmdInfo(const Args& args) {
               << "camera:       eye (" << p.scene.camera.eye->x << ", " << p.scene.camera.eye->y
               << ", " << p.scene.camera.eye->z << "), " << p.scene.camera.width << " x "
               << p.scene.camera.height << "\n"
-              << "pass budget:  " << loopTripsPerEvaluation(p.mls)
+              << "pass budget:  "
+              << (p.irregular ? loopTripsPerEvaluation(p.mls, p.irregular->octree)
+                              : loopTripsPerEvaluation(p.mls))
               << " loop trips per evaluation\n";
     return 0;
 }
