@@ -108,3 +108,30 @@ vmls_cli_test(analytic_needs_ml fail "bucky.toml: .*analytic.*marschner_lobb" cp
               ARGS info ${PROJECT_SOURCE_DIR}/scenes/bucky.toml --set reconstruction.method=analytic)
 vmls_cli_test(bench_missing_file fail "no_such_bench.toml" cpu
               ARGS bench ${DATA}/no_such_bench.toml)
+
+# Irregular data: the meshes of the scenes made by the documented vmls mesh commands, then every
+# mesh scene resolves (reader, supports, octree, hull).
+add_test(NAME cli.make_torus_mesh
+         COMMAND $<TARGET_FILE:vmls> mesh torus -o ${PROJECT_SOURCE_DIR}/out/data/torus
+                 --segments 64 --tets 60000)
+set_tests_properties(cli.make_torus_mesh PROPERTIES LABELS cpu FIXTURES_SETUP torus_mesh)
+add_test(NAME cli.make_bucky_mesh
+         COMMAND $<TARGET_FILE:vmls> mesh box ${PROJECT_SOURCE_DIR}/scenes/bucky.toml --tets 1200000
+                 -o ${PROJECT_SOURCE_DIR}/out/data/bucky_1m)
+set_tests_properties(cli.make_bucky_mesh PROPERTIES LABELS cpu FIXTURES_SETUP bucky_mesh TIMEOUT 300)
+vmls_cli_test(scene_torso ok "8278 vertices, 51419 tets.*octree: +depth" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml)
+vmls_cli_test(scene_torus_tets ok "hull: +[0-9]+ boundary faces" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/torus_tets.toml)
+set_tests_properties(cli.scene_torus_tets PROPERTIES FIXTURES_REQUIRED torus_mesh)
+vmls_cli_test(scene_bucky_tets ok "1[01][0-9][0-9][0-9][0-9][0-9] tets" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/bucky_tets.toml)
+set_tests_properties(cli.scene_bucky_tets PROPERTIES FIXTURES_REQUIRED bucky_mesh)
+vmls_cli_test(render_torso ok "torso.exr: 48x48" gpu
+              ARGS render ${PROJECT_SOURCE_DIR}/scenes/torso.toml --validate --set camera.width=48
+                   --set camera.height=48 -o ${CLI_OUT}/torso.exr
+              FILES ${CLI_OUT}/torso.exr)
+vmls_cli_test(mesh_method_not_mls fail "torso.toml: .*needs a regular grid" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml --set reconstruction.method=bspline)
+vmls_cli_test(mesh_missing_file fail "source = \"mesh\" needs file" cpu
+              ARGS info ${DATA}/ml_small.toml --set volume.source=mesh)
