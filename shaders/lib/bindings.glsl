@@ -19,5 +19,7 @@ layout(set = 0, binding = VMLS_BINDING_POINTS) uniform samplerBuffer pointSample
 layout(set = 0, binding = VMLS_BINDING_POINT_RADII) uniform samplerBuffer pointRadii;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_NODES) uniform usamplerBuffer octreeNodes;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_REFS) uniform usamplerBuffer octreeRefs;
+layout(set = 0, binding = VMLS_BINDING_TETS) uniform usamplerBuffer tetIndices;
+layout(set = 0, binding = VMLS_BINDING_VERTEX_GRADIENTS) uniform samplerBuffer vertexGradients;
 
 #endif

@@ -23,9 +23,55 @@ MlsResult marschnerLobb(vec3 p) {
     return m;
 }
 
+// Piecewise-linear interpolation in the tet that holds x (the octree's leaf lists tets here), and
+// the barycentric blend of the vertex gradients. Mirrors src/mesh/tet_linear.cpp: of the leaf's
+// tets, the one whose smallest barycentric coordinate is largest.
+MlsResult tetLinear(vec3 x) {
+    uint offset, count;
+    octreeLeaf(x, offset, count);
+    float best = -3.0e38;
+    vec4 bestL = vec4(0.0);
+    uvec4 bestT = uvec4(0u);
+    for (uint k = 0u; k < count; ++k) {
+        uvec4 t = texelFetch(tetIndices, int(texelFetch(octreeRefs, int(offset + k)).r));
+        vec3 a = texelFetch(pointSamples, int(t.x)).xyz;
+        vec3 e1 = texelFetch(pointSamples, int(t.y)).xyz - a;
+        vec3 e2 = texelFetch(pointSamples, int(t.z)).xyz - a;
+        vec3 e3 = texelFetch(pointSamples, int(t.w)).xyz - a;
+        vec3 r = x - a;
+        float det = dot(e1, cross(e2, e3));
+        float l1 = dot(r, cross(e2, e3)) / det;
+        float l2 = dot(e1, cross(r, e3)) / det;
+        float l3 = dot(e1, cross(e2, r)) / det;
+        vec4 l = vec4(1.0 - l1 - l2 - l3, l1, l2, l3);
+        float m = min(min(l.x, l.y), min(l.z, l.w));
+        if (m > best) {
+            best = m;
+            bestL = l;
+            bestT = t;
+        }
+    }
+    MlsResult res;
+    res.value = dot(bestL, vec4(texelFetch(pointSamples, int(bestT.x)).w,
+                                texelFetch(pointSamples, int(bestT.y)).w,
+                                texelFetch(pointSamples, int(bestT.z)).w,
+                                texelFetch(pointSamples, int(bestT.w)).w));
+    res.gradient = bestL.x * texelFetch(vertexGradients, int(bestT.x)).xyz +
+                   bestL.y * texelFetch(vertexGradients, int(bestT.y)).xyz +
+                   bestL.z * texelFetch(vertexGradients, int(bestT.z)).xyz +
+                   bestL.w * texelFetch(vertexGradients, int(bestT.w)).xyz;
+    res.fallback = count == 0u || best < -1e-4;
+    if (count == 0u) {
+        res.value = 0.0;
+        res.gradient = vec3(0.0);
+    }
+    return res;
+}
+
 MlsResult reconstruct(vec3 xWorld) {
     if (kMethod == 0) return mlsGrid(xWorld);
     if (kMethod == 3) return marschnerLobb(xWorld);
+    if (kMethod == 4) return tetLinear(xWorld);
     return kernelGrid(xWorld);
 }
 

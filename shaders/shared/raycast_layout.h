@@ -20,6 +20,8 @@
 #define VMLS_BINDING_OCTREE_REFS 15   // uniform texel buffer R32UI: leaf lists of sample indices
 #define VMLS_BINDING_OCTREE_OUT 16    // storage buffer uint[]: octree probe output
 #define VMLS_BINDING_SPANS 17         // storage buffer RaySpans[width*height] (domain = spans)
+#define VMLS_BINDING_TETS 18          // uniform texel buffer RGBA32UI: tet vertex indices (tet_linear)
+#define VMLS_BINDING_VERTEX_GRADIENTS 19  // uniform texel buffer RGBA32F: vertex gradients (tet_linear)
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -33,7 +35,8 @@
 #define VMLS_SC_BASIS 2        // 0 constant, 1 linear, 2 quadratic (Sec. 3.1.1)
 #define VMLS_SC_GRADIENT 3     // 0 approximate (Eq. 10), 1 analytic (Eq. 9)
 #define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
-#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb
+#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb,
+                               // 4 tet_linear (points = vertices, octree over the tets)
 #define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
 #define VMLS_SC_NEIGHBOURS 7   // MLS neighbours: 0 grid index window, 1 points by redundant octree
 #define VMLS_SC_DOMAIN 8       // where rays integrate: 0 the box, 1 the spans of RaySpans

@@ -49,6 +49,12 @@ std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
         fail(scene.volume.file.string(), ": ", e.what());
     }
     v->box = v->points.box();
+    if (rec.method == Method::TetLinear) {
+        v->tetLinear = std::make_unique<TetLinear>(TetLinear::build(v->mesh));
+        for (const Tet& t : v->mesh.tets) v->tetTexels.tets.emplace_back(t[0], t[1], t[2], t[3]);
+        for (const dvec3& g : v->tetLinear->vertexGradients)
+            v->tetTexels.vertexGradients.emplace_back(vec3(g), 0.0f);
+    }
     if (!v->mesh.scattered()) {
         const double start = nowMs();
         v->hull = meshHull(v->mesh, v->boundaryFaces);
@@ -70,6 +76,13 @@ std::vector<dvec2> IrregularVolume::spans(const dvec3& eye, const dvec3& dir) co
 Field Prepared::field() const {
     if (!irregular) return gridField(grid, mls);
     const IrregularVolume* v = irregular.get();
+    if (v->tetLinear) {
+        Field f;
+        f.evaluate = [v](const dvec3& x) { return v->tetLinear->evaluate(x); };
+        f.unit = v->points.unit;
+        f.spans = [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); };
+        return f;
+    }
     return pointField(v->points, v->octree, mls,
                       [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); });
 }
@@ -80,10 +93,10 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
     p.scene = loadScene(scene, overrides);
     if (truth) p.scene.integration.scheme = Scheme::Truth;
     if (p.scene.volume.source == VolumeSource::Mesh) {
-        if (p.scene.reconstruction.method != Method::Mls)
-            fail(p.scene.file.string(), ": [reconstruction] method = \"",
-                 toString(p.scene.reconstruction.method),
-                 "\" needs a regular grid; meshes and points are reconstructed by \"mls\"");
+        const Method m = p.scene.reconstruction.method;
+        if (m != Method::Mls && m != Method::TetLinear)
+            fail(p.scene.file.string(), ": [reconstruction] method = \"", toString(m),
+                 "\" needs a regular grid; meshes are reconstructed by \"mls\" or \"tet_linear\"");
         p.irregular = loadIrregular(p.scene);
         p.grid = placeholderGrid();
         p.grid.minValue = *std::min_element(p.irregular->points.values.begin(),
@@ -109,8 +122,12 @@ SceneRenderer::SceneRenderer(const GpuContext& ctx, const Prepared& p, const Pre
         return;
     }
     const IrregularVolume& v = *p.irregular;
-    m_renderer = std::make_unique<Renderer>(ctx, v.points, v.octree, v.box, p.mls, tables,
-                                            p.settings);
+    if (v.tetLinear)
+        m_renderer = std::make_unique<Renderer>(ctx, v.points, v.tetLinear->octree, v.box, p.mls,
+                                                tables, p.settings, &v.tetTexels);
+    else
+        m_renderer = std::make_unique<Renderer>(ctx, v.points, v.octree, v.box, p.mls, tables,
+                                                p.settings);
     if (v.hull) m_hull = std::make_unique<HullGpu>(ctx, *v.hull);
 }
 

@@ -10,6 +10,7 @@
 
 #include "hull/hull.h"
 #include "io/scene.h"
+#include "mesh/tet_linear.h"
 #include "mesh/tet_mesh.h"
 #include "points/octree.h"
 #include "points/point_set.h"
@@ -31,6 +32,8 @@ struct IrregularVolume {
     SupportStats supports;
     RedundantOctree octree;
     std::unique_ptr<Hull> hull;  // tet meshes; scattered points integrate over their box
+    std::unique_ptr<TetLinear> tetLinear;  // method = "tet_linear": point location and normals
+    TetTexels tetTexels;                   // and their GPU form
     Box box;
     double hullMs = 0.0;  // boundary extraction, validation and BVH build
     size_t boundaryFaces = 0;

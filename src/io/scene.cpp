@@ -83,6 +83,10 @@ public:
             if (name == "integration") parseIntegration(*table, scene.integration);
             if (name == "lighting") parseLighting(*table, scene.lighting);
         }
+        if (scene.reconstruction.method == Method::TetLinear &&
+            scene.volume.source != VolumeSource::Mesh)
+            fail(m_file.string(), ": [reconstruction] method = \"tet_linear\" interpolates in the "
+                 "tets of a mesh and needs [volume] source = \"mesh\"");
         if (scene.reconstruction.method == Method::Analytic &&
             scene.volume.source != VolumeSource::MarschnerLobb)
             fail(m_file.string(), ": [reconstruction] method = \"analytic\" evaluates the "
@@ -354,7 +358,8 @@ private:
             const std::string_view name = key.str();
             const std::string what = cat("[reconstruction] ", name);
             if (name == "method") {
-                rec.method = Method(choice(node, what, {"mls", "trilinear", "bspline", "analytic"}));
+                rec.method = Method(
+                    choice(node, what, {"mls", "trilinear", "bspline", "analytic", "tet_linear"}));
             } else if (name == "basis") {
                 rec.basis = Basis(choice(node, what, {"constant", "linear", "quadratic"}));
             } else if (name == "weight") {
@@ -646,6 +651,7 @@ std::string_view toString(Method method) {
         case Method::Trilinear: return "trilinear";
         case Method::Bspline: return "bspline";
         case Method::Analytic: return "analytic";
+        case Method::TetLinear: return "tet_linear";
     }
     return "?";
 }

@@ -52,15 +52,16 @@ enum class Weight { Wendland = 0, Interpolating = 1 };
 /// Trilinear: value and central-difference gradients trilinearly interpolated; Bspline: cubic
 /// B-spline convolution with its analytic derivative. Both extend the grid linearly by one sample
 /// beyond its faces. Analytic: the Marschner-Lobb function itself (the ground truth of that
-/// volume; needs source = "marschner_lobb").
-enum class Method { Mls = 0, Trilinear = 1, Bspline = 2, Analytic = 3 };
+/// volume; needs source = "marschner_lobb"). TetLinear: barycentric interpolation in the tets of a
+/// mesh with interpolated solid-angle-weighted vertex gradients (needs source = "mesh" with tets).
+enum class Method { Mls = 0, Trilinear = 1, Bspline = 2, Analytic = 3, TetLinear = 4 };
 
 /// Approximate: gradient of the local fit (Eq. 10); Analytic: of the MLS function (Eq. 9).
 enum class Gradient { Approximate = 0, Analytic = 1 };
 
 /// [reconstruction]: the method; for MLS its basis, weight, support and gradient.
 struct ReconstructionDesc {
-    Method method = Method::Mls;  // "mls" | "trilinear" | "bspline" | "analytic"
+    Method method = Method::Mls;  // "mls" | "trilinear" | "bspline" | "analytic" | "tet_linear"
     Basis basis = Basis::Linear;  // "constant" | "linear" | "quadratic"
     Weight weight = Weight::Wendland;  // "wendland" | "interpolating"
     double support = 2.4;         // grids: radius in spacings (per axis), >= 1; meshes and points:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -69,7 +70,12 @@ RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParam
     if (points.radii.size() != points.size()) fail("internal: samples without support radii");
     const double start = nowMs();
     RedundantOctree tree;
-    const Box box = points.box();
+    // The root cube covers every support ball (queries may lie beyond the outermost samples).
+    Box box{dvec3(std::numeric_limits<double>::max()), dvec3(std::numeric_limits<double>::lowest())};
+    for (size_t i = 0; i < points.size(); ++i) {
+        box.lo = glm::min(box.lo, points.positions[i] - points.radii[i]);
+        box.hi = glm::max(box.hi, points.positions[i] + points.radii[i]);
+    }
     const dvec3 extent = box.hi - box.lo;
     tree.size = std::max(std::max(extent.x, extent.y), extent.z);
     if (!(tree.size > 0.0)) tree.size = 1.0;

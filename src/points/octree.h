@@ -35,7 +35,7 @@ constexpr uint32_t kOctreeLeaf = 0x80000000u;
 
 class RedundantOctree {
 public:
-    /// Builds over the points' support balls; the root is the cube around their bounding box.
+    /// Builds over the points' support balls; the root is the cube around the balls' box.
     static RedundantOctree build(const PointSet& points, const OctreeParams& params = {});
 
     /// The reference list of the leaf that holds x (empty outside the root cube).

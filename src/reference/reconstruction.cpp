@@ -103,6 +103,7 @@ FieldSample reconstruct(const RegularGrid& grid, const ReconstructionParams& par
         case Method::Trilinear: return trilinearGrid(grid, x);
         case Method::Bspline: return bsplineGrid(grid, x);
         case Method::Analytic: return {marschnerLobb(x), marschnerLobbGradient(x), false};
+        case Method::TetLinear: break;
     }
     fail("internal: unknown reconstruction method");
 }
@@ -115,6 +116,8 @@ std::string describe(const ReconstructionParams& p) {
         case Method::Trilinear: return "trilinear, central-difference gradients";
         case Method::Bspline: return "cubic B-spline, analytic gradient";
         case Method::Analytic: return "the analytic Marschner-Lobb function (ground truth)";
+        case Method::TetLinear:
+            return "piecewise linear in the tets, interpolated solid-angle-weighted vertex gradients";
     }
     return "?";
 }

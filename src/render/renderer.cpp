@@ -26,6 +26,8 @@ std::vector<KernelBinding> raycastBindings() {
             {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
             {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
             {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer},
+            {VMLS_BINDING_TETS, T::eUniformTexelBuffer},
+            {VMLS_BINDING_VERTEX_GRADIENTS, T::eUniformTexelBuffer},
             {VMLS_BINDING_SPANS, T::eStorageBuffer}};
 }
 
@@ -90,11 +92,16 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
     m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
 }
 
-GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree)
+GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
+                     const TetTexels* tets)
     : m_samples(texelBuffer(ctx, pointTexels(points))),
       m_radii(texelBuffer(ctx, radiusTexels(points))),
       m_nodes(texelBuffer(ctx, octree ? octree->nodes : std::vector<glm::uvec2>{})),
-      m_refs(texelBuffer(ctx, octree ? octree->refs : std::vector<uint32_t>{})) {
+      m_refs(texelBuffer(ctx, octree ? octree->refs : std::vector<uint32_t>{})),
+      m_tets(texelBuffer(ctx, tets ? tets->tets : std::vector<glm::uvec4>{})),
+      m_gradients(texelBuffer(ctx, tets ? tets->vertexGradients : std::vector<vec4>{})) {
+    m_tetsView = m_tets.makeView(ctx, vk::Format::eR32G32B32A32Uint);
+    m_gradientsView = m_gradients.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_samplesView = m_samples.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_radiiView = m_radii.makeView(ctx, vk::Format::eR32Sfloat);
     m_nodesView = m_nodes.makeView(ctx, vk::Format::eR32G32Uint);
@@ -106,6 +113,8 @@ void GpuPoints::bind(ComputeKernel& kernel) const {
     kernel.bindTexelView(VMLS_BINDING_POINT_RADII, *m_radiiView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_NODES, *m_nodesView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_REFS, *m_refsView);
+    kernel.bindTexelView(VMLS_BINDING_TETS, *m_tetsView);
+    kernel.bindTexelView(VMLS_BINDING_VERTEX_GRADIENTS, *m_gradientsView);
 }
 
 void describePoints(shared::RenderParams& params, const PointSet& points,
@@ -172,18 +181,18 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const Reconstruct
 
 Renderer::Renderer(const GpuContext& ctx, const PointSet& points, const RedundantOctree& octree,
                    const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
-                   const IntegratorSettings& settings)
+                   const IntegratorSettings& settings, const TetTexels* tets)
     : Renderer(ctx, std::make_unique<RegularGrid>(placeholderGrid()), nullptr, &points, &octree,
-               domain, mls, tables, settings) {}
+               tets, domain, mls, tables, settings) {}
 
 Renderer::Renderer(const GpuContext& ctx, const RegularGrid& grid, const ReconstructionParams& mls,
                    const PreintTables& tables, const IntegratorSettings& settings)
-    : Renderer(ctx, nullptr, &grid, nullptr, nullptr, grid.box(), mls, tables, settings) {}
+    : Renderer(ctx, nullptr, &grid, nullptr, nullptr, nullptr, grid.box(), mls, tables, settings) {}
 
 Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
                    const RegularGrid* grid, const PointSet* points, const RedundantOctree* octree,
-                   const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
-                   const IntegratorSettings& settings)
+                   const TetTexels* tets, const Box& domain, const ReconstructionParams& mls,
+                   const PreintTables& tables, const IntegratorSettings& settings)
     : m_ctx(ctx),
       m_ownGrid(std::move(ownGrid)),
       m_grid(grid ? grid : m_ownGrid.get()),
@@ -194,9 +203,11 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
       m_tables(tables),
       m_settings(settings),
       m_gpuGrid(ctx, *m_grid),
-      m_gpuPoints(ctx, points, octree),
+      m_gpuPoints(ctx, points, octree, tets),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
-    if (points && mls.method != Method::Mls)
+    if ((mls.method == Method::TetLinear) != (tets != nullptr))
+        fail("internal: method = \"tet_linear\" needs the mesh's tets, and only it uses them");
+    if (points && mls.method != Method::Mls && mls.method != Method::TetLinear)
         fail("scattered samples and meshes are reconstructed by MLS: [reconstruction] method = \"",
              toString(mls.method), "\" needs a regular grid");
     std::vector<double> expected = tableLengths(settings);
@@ -365,10 +376,10 @@ namespace {
 GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                    const PointSet* samples, const RedundantOctree* octree,
                    const ReconstructionParams& mls, const std::vector<dvec3>& points,
-                   size_t outBytes) {
+                   size_t outBytes, const TetTexels* tets = nullptr) {
     using T = vk::DescriptorType;
     GpuGrid gpuGrid(ctx, grid);
-    GpuPoints gpuPoints(ctx, samples, octree);
+    GpuPoints gpuPoints(ctx, samples, octree, tets);
     shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, CameraBasis{});
     if (samples) describePoints(params, *samples, *octree);
     params.image.z = uint32_t(points.size());
@@ -392,7 +403,9 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                           {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
                           {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
                           {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer}},
+                          {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_TETS, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_VERTEX_GRADIENTS, T::eUniformTexelBuffer}},
                          {{VMLS_SC_WORKGROUP_X, kGroup},
                           {VMLS_SC_WORKGROUP_Y, 1u},
                           {VMLS_SC_BASIS, uint32_t(mls.basis)},
@@ -425,10 +438,12 @@ std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGr
 std::vector<shared::ProbeResult> probeMlsPoints(const GpuContext& ctx, const PointSet& samples,
                                                 const RedundantOctree& octree,
                                                 const ReconstructionParams& mls,
-                                                const std::vector<dvec3>& points) {
-    if (mls.method != Method::Mls) fail("internal: scattered samples are reconstructed by MLS");
+                                                const std::vector<dvec3>& points,
+                                                const TetTexels* tets) {
+    if (mls.method != Method::Mls && mls.method != Method::TetLinear)
+        fail("internal: scattered samples are reconstructed by MLS or tet_linear");
     return runProbe(ctx, ShaderId::MlsProbe, placeholderGrid(), &samples, &octree, mls, points,
-                    sizeof(shared::ProbeResult))
+                    sizeof(shared::ProbeResult), tets)
         .download<shared::ProbeResult>(points.size());
 }
 

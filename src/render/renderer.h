@@ -34,15 +34,22 @@ private:
 /// Scattered samples and their redundant octree on the GPU as uniform texel buffers (positions
 /// and values RGBA32F, radii R32F, nodes RG32UI, references R32UI); without points, one-texel
 /// placeholders, since every kernel declares the bindings.
+/// The tets and vertex gradients of method = "tet_linear" (the octree then lists tets).
+struct TetTexels {
+    std::vector<glm::uvec4> tets;          // vertex indices
+    std::vector<vec4> vertexGradients;     // xyz world units
+};
+
 class GpuPoints {
 public:
-    GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree);
+    GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
+              const TetTexels* tets = nullptr);
     void bind(ComputeKernel& kernel) const;
 
 private:
-    GpuBuffer m_samples, m_radii, m_nodes, m_refs;
+    GpuBuffer m_samples, m_radii, m_nodes, m_refs, m_tets, m_gradients;
     vk::raii::BufferView m_samplesView{nullptr}, m_radiiView{nullptr}, m_nodesView{nullptr},
-        m_refsView{nullptr};
+        m_refsView{nullptr}, m_tetsView{nullptr}, m_gradientsView{nullptr};
 };
 
 /// The octree's part of the uniform parameters, and the length unit of the points.
@@ -67,9 +74,10 @@ public:
              const PreintTables& tables, const IntegratorSettings& settings);
     /// Scattered samples (mesh vertices, points) by MLS through the octree; rays integrate over
     /// `domain` or the spans given by setSpans. The references must outlive the renderer.
+    /// With `tets` (method = "tet_linear") the octree lists tets instead of samples.
     Renderer(const GpuContext& ctx, const PointSet& points, const RedundantOctree& octree,
              const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
-             const IntegratorSettings& settings);
+             const IntegratorSettings& settings, const TetTexels* tets = nullptr);
 
     /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over all passes.
     Rendering render(const CameraBasis& camera);
@@ -83,8 +91,8 @@ public:
 
 private:
     Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid, const RegularGrid* grid,
-             const PointSet* points, const RedundantOctree* octree, const Box& domain,
-             const ReconstructionParams& mls, const PreintTables& tables,
+             const PointSet* points, const RedundantOctree* octree, const TetTexels* tets,
+             const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
              const IntegratorSettings& settings);
 
     const GpuContext& m_ctx;
@@ -114,7 +122,8 @@ std::vector<shared::ProbeResult> probeMls(const GpuContext& ctx, const RegularGr
 std::vector<shared::ProbeResult> probeMlsPoints(const GpuContext& ctx, const PointSet& samples,
                                                 const RedundantOctree& octree,
                                                 const ReconstructionParams& mls,
-                                                const std::vector<dvec3>& points);
+                                                const std::vector<dvec3>& points,
+                                                const TetTexels* tets = nullptr);
 
 /// The octree query on the GPU: for each point the indices of the samples whose support holds
 /// it, as the shaders find them (the leaf's list filtered by distance), in list order.

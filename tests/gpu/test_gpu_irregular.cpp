@@ -12,6 +12,7 @@
 #include "io/image_compare.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesher.h"
+#include "mesh/tet_linear.h"
 #include "reference/mls_reference.h"
 #include "reference/reference_renderer.h"
 #include "render/hull_gpu.h"
@@ -165,10 +166,13 @@ TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
 }
 
 TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
-    for (const char* scheme : {"adaptive", "standard"}) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"adaptive", "mls"}, {"standard", "mls"}, {"adaptive", "tet_linear"}};
+    for (auto [scheme, method] : cases) {
         Prepared p = prepare(kSource / "scenes/torso.toml",
                              {"camera.width=64", "camera.height=64",
-                              std::string("integration.scheme=") + scheme, "integration.step=1.0"},
+                              std::string("integration.scheme=") + scheme, "integration.step=1.0",
+                              std::string("reconstruction.method=") + method},
                              false);
         double ms = 0.0;
         PreintTables tables = buildTables(p, ms);
@@ -177,8 +181,8 @@ TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
         Rendering gpu = renderer.render(camera);
         Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
         ImageDiff d = compareImages(gpu.image, cpu.image);
-        std::printf("torso 64x64, %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu vs %llu\n",
-                    scheme, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
+        std::printf("torso 64x64, %s, %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu vs "
+                    "%llu\n", scheme, method, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
                     (unsigned long long)cpu.stats.mlsEvaluations);
         EXPECT_LE(d.rmse, 1e-3);
         EXPECT_GT(cpu.stats.mlsEvaluations, 4096u);
@@ -240,4 +244,73 @@ TEST_F(GpuIrregular, NonconvexTorusMesh) {
     ImageDiff d = compareImages(gpu.image, cpu.image);
     std::printf("torus mesh render 128x128: GPU vs CPU RMSE %.3g\n", d.rmse);
     EXPECT_LE(d.rmse, 1e-3);
+}
+
+// method = "tet_linear": exact barycentric interpolation (CPU), a linear field reproduced with its
+// gradient, and the GPU equal to the CPU.
+TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
+    TetMesh mesh = torsoMesh();
+    TetLinear lin = TetLinear::build(mesh);
+    // Inside a tet the value is the barycentric blend of its vertices' values.
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
+    double worstBlend = 0.0;
+    for (int n = 0; n < 2000; ++n) {
+        const Tet& t = mesh.tets[pick(rng)];
+        const dvec4 l(0.1, 0.2, 0.3, 0.4);
+        dvec3 x(0.0);
+        double f = 0.0;
+        for (int k = 0; k < 4; ++k) {
+            x += l[k] * mesh.points[t[size_t(k)]];
+            f += l[k] * mesh.values[t[size_t(k)]];
+        }
+        worstBlend = std::max(worstBlend, std::abs(lin.evaluate(x).value - f) / 5000.0);
+    }
+    double worstVertex = 0.0;
+    for (size_t i = 0; i < mesh.points.size(); i += 7)
+        worstVertex = std::max(worstVertex, std::abs(lin.evaluate(mesh.points[i]).value -
+                                                     mesh.values[i]) / 5000.0);
+    // A linear field: value and gradient exact everywhere inside.
+    TetMesh linear = mesh;
+    const dvec3 a(0.5, -0.25, 0.125);
+    for (size_t i = 0; i < linear.points.size(); ++i)
+        linear.values[i] = 20.0 + glm::dot(a, linear.points[i]);
+    TetLinear linLinear = TetLinear::build(linear);
+    std::vector<dvec3> queries = pointsInTets(linear, 10000, 19);
+    double worstLinear = 0.0, worstGrad = 0.0;
+    for (const dvec3& x : queries) {
+        FieldSample s = linLinear.evaluate(x);
+        worstLinear = std::max(worstLinear, std::abs(s.value - (20.0 + glm::dot(a, x))));
+        worstGrad = std::max(worstGrad, glm::length(s.gradient - a));
+    }
+    std::printf("tet_linear on the torso: barycentric blend rel error %.3g, at vertices %.3g, "
+                "linear field %.3g (gradient %.3g)\n",
+                worstBlend, worstVertex, worstLinear, worstGrad);
+    EXPECT_LE(worstBlend, 1e-12);
+    EXPECT_LE(worstVertex, 1e-12);
+    EXPECT_LE(worstLinear, 1e-9);
+    EXPECT_LE(worstGrad, 1e-9);
+
+    // GPU against CPU on the real voltage.
+    PointSet p = samplesOf(mesh);
+    TetTexels texels;
+    for (const Tet& t : mesh.tets) texels.tets.emplace_back(t[0], t[1], t[2], t[3]);
+    for (const dvec3& g : lin.vertexGradients) texels.vertexGradients.emplace_back(vec3(g), 0.0f);
+    ReconstructionParams params;
+    params.method = Method::TetLinear;
+    std::vector<dvec3> inside = pointsInTets(mesh, 10000, 23);
+    auto gpu = probeMlsPoints(ctx(), p, lin.octree, params, inside, &texels);
+    double worstValue = 0.0, worstGpuGrad = 0.0;
+    for (size_t i = 0; i < inside.size(); ++i) {
+        FieldSample s = lin.evaluate(inside[i]);
+        dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
+        worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - s.value) /
+                                              std::max(std::abs(s.value), 100.0));
+        worstGpuGrad = std::max(worstGpuGrad, glm::length(g - s.gradient) /
+                                                  std::max(glm::length(s.gradient), 1.0));
+    }
+    std::printf("tet_linear, 10000 points: GPU vs CPU max rel value error %.3g, gradient %.3g\n",
+                worstValue, worstGpuGrad);
+    EXPECT_LE(worstValue, 1e-4);
+    EXPECT_LE(worstGpuGrad, 1e-3);
 }
