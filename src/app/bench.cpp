@@ -142,8 +142,14 @@ private:
               const Measured& m) {
         Row r;
         r.scene = scene.name;
-        r.grid = "regular";
-        r.dims = cat(p.grid.dims.x, "x", p.grid.dims.y, "x", p.grid.dims.z);
+        if (p.irregular) {
+            const TetMesh& m = p.irregular->mesh;
+            r.grid = m.scattered() ? "points" : "tetrahedral";
+            r.dims = m.scattered() ? cat(m.points.size(), " points") : cat(m.tets.size(), " tets");
+        } else {
+            r.grid = "regular";
+            r.dims = cat(p.grid.dims.x, "x", p.grid.dims.y, "x", p.grid.dims.z);
+        }
         r.reconstruction = reconstruction;
         r.scheme = std::string(toString(p.settings.scheme));
         if (p.settings.scheme == Scheme::Adaptive) {
