@@ -174,6 +174,20 @@ void describeVolume(const Prepared& p) {
     const IrregularVolume& v = *p.irregular;
     const OctreeStats& o = v.octree.stats;
     const ReconstructionDesc& rec = p.scene.reconstruction;
+    if (v.fromGrid) {
+        const auto& g = p.grid;
+        std::cout << "volume:       " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z
+                  << " regular grid, values " << g.minValue << " .. " << g.maxValue
+                  << "; its samples searched by the redundant octree\n"
+                  << "length unit:  " << g.unit() << " world units (smallest spacing)\n"
+                  << "supports:     balls of " << v.supports.meanRadius << " world units ("
+                  << p.scene.reconstruction.support << " x the smallest spacing)\n"
+                  << "octree:       depth " << o.depth << ", " << o.nodes << " nodes, "
+                  << o.leaves << " leaves, leaf list mean " << o.meanLeafList << " max "
+                  << o.maxLeafList << ", " << o.referencesPerSample << " references per sample, "
+                  << o.bytes << " bytes, built in " << o.buildMs << " ms\n";
+        return;
+    }
     std::cout << "volume:       " << v.mesh.file.string() << " (" << v.mesh.format << "): "
               << v.points.size() << " " << (v.mesh.scattered() ? "scattered points" : "vertices")
               << ", " << v.mesh.tets.size() << " tets, values '" << v.mesh.valueName << "' "

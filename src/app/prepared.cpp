@@ -63,6 +63,33 @@ std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
     return v;
 }
 
+/// A regular grid's samples as scattered ones with the octree over them, each with the ball of
+/// radius support x the smallest spacing (the index window's support for isotropic spacing).
+std::shared_ptr<IrregularVolume> gridSamples(const Scene& scene, const RegularGrid& grid) {
+    if (scene.reconstruction.method != Method::Mls)
+        fail(scene.file.string(), ": [reconstruction] neighbour_search = \"octree\" is for MLS, "
+             "but method is \"", toString(scene.reconstruction.method), "\"");
+    auto v = std::make_shared<IrregularVolume>();
+    v->fromGrid = true;
+    v->mesh.file = scene.file;
+    v->mesh.format = "regular grid samples";
+    v->mesh.valueName = "samples";
+    const double unit = grid.unit();
+    const double radius = scene.reconstruction.support * unit;
+    for (uint32_t k = 0; k < grid.dims.z; ++k)
+        for (uint32_t j = 0; j < grid.dims.y; ++j)
+            for (uint32_t i = 0; i < grid.dims.x; ++i) {
+                v->points.positions.push_back(grid.position(i, j, k));
+                v->points.values.push_back(grid.values[grid.index(i, j, k)]);
+            }
+    v->points.radii.assign(v->points.positions.size(), radius);
+    v->points.unit = unit;
+    v->supports = {unit, radius, radius, radius};
+    v->octree = RedundantOctree::build(v->points);
+    v->box = grid.box();
+    return v;
+}
+
 }  // namespace
 
 std::vector<dvec2> IrregularVolume::spans(const dvec3& eye, const dvec3& dir) const {
@@ -107,6 +134,8 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
     } else {
         p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
         resolveCamera(p.scene.camera, p.grid);
+        if (p.scene.reconstruction.neighbourSearch == NeighbourSearch::Octree)
+            p.irregular = gridSamples(p.scene, p.grid);
     }
     p.range = transferRange(p.scene.volume, p.grid);
     p.mls = reconstructionParams(p.scene.reconstruction);

@@ -35,6 +35,7 @@ struct IrregularVolume {
     std::unique_ptr<TetLinear> tetLinear;  // method = "tet_linear": point location and normals
     TetTexels tetTexels;                   // and their GPU form
     Box box;
+    bool fromGrid = false;  // a regular grid's samples (neighbour_search = "octree")
     double hullMs = 0.0;  // boundary extraction, validation and BVH build
     size_t boundaryFaces = 0;
 

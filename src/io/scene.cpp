@@ -373,11 +373,14 @@ private:
                            "too few samples and the linear basis is undetermined");
             } else if (name == "gradient") {
                 rec.gradient = Gradient(choice(node, what, {"approximate", "analytic"}));
+            } else if (name == "neighbour_search") {
+                rec.neighbourSearch = NeighbourSearch(choice(node, what, {"grid", "octree"}));
             } else if (name == "neighbours") {
                 rec.neighbours = uint32_t(integerIn(node, what, 1, 256));
             } else {
                 unknownKey(key, "reconstruction",
-                           "method, basis, weight, support, neighbours, gradient");
+                           "method, basis, weight, support, neighbours, neighbour_search, "
+                           "gradient");
             }
         }
     }

@@ -59,6 +59,11 @@ enum class Method { Mls = 0, Trilinear = 1, Bspline = 2, Analytic = 3, TetLinear
 /// Approximate: gradient of the local fit (Eq. 10); Analytic: of the MLS function (Eq. 9).
 enum class Gradient { Approximate = 0, Analytic = 1 };
 
+/// How MLS finds the neighbours of a point of a regular grid: the index window (default), or the
+/// redundant octree of irregular data over the grid's samples (to measure that path on the same
+/// data; balls of radius support x the smallest spacing).
+enum class NeighbourSearch { Grid = 0, Octree = 1 };
+
 /// [reconstruction]: the method; for MLS its basis, weight, support and gradient.
 struct ReconstructionDesc {
     Method method = Method::Mls;  // "mls" | "trilinear" | "bspline" | "analytic" | "tet_linear"
@@ -68,6 +73,7 @@ struct ReconstructionDesc {
                                   // c of h_i = c * (distance to the k-th nearest sample)
     bool supportGiven = false;    // the scene set support (meshes default to kMeshSupport)
     uint32_t neighbours = 12;     // meshes and points: k
+    NeighbourSearch neighbourSearch = NeighbourSearch::Grid;  // grids: "grid" | "octree"
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
 };
 

@@ -314,3 +314,66 @@ TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
     EXPECT_LE(worstValue, 1e-4);
     EXPECT_LE(worstGpuGrad, 1e-3);
 }
+
+// neighbour_search = "octree" on a regular grid: the paper's GPU path over the grid's samples gives
+// the image of the index window (isotropic spacing: the same neighbours and weights).
+TEST_F(GpuIrregular, OctreeOverGridSamplesEqualsTheIndexWindow) {
+    const std::vector<std::string> base{"camera.width=48", "camera.height=48",
+                                        "integration.scheme=standard", "integration.step=0.5"};
+    std::vector<std::string> octree = base;
+    octree.push_back("reconstruction.neighbour_search=octree");
+    Prepared grid = prepare(kSource / "scenes/marschner_lobb.toml", base, false);
+    Prepared points = prepare(kSource / "scenes/marschner_lobb.toml", octree, false);
+    ASSERT_TRUE(points.irregular && points.irregular->fromGrid);
+    double ms = 0.0;
+    PreintTables tables = buildTables(grid, ms);
+    CameraBasis camera = makeCameraBasis(grid.scene.camera);
+    SceneRenderer a(ctx(), grid, tables), b(ctx(), points, tables);
+    Rendering ga = a.render(camera), gb = b.render(camera);
+    Rendering cb = renderReference(points.field(), tables, points.settings, camera);
+    const double gpu = compareImages(ga.image, gb.image).rmse;
+    const double cpu = compareImages(gb.image, cb.image).rmse;
+    std::printf("Marschner-Lobb 48x48: index window vs octree on the GPU RMSE %.3g (%.1f vs %.1f "
+                "ms); octree GPU vs CPU %.3g; evaluations %llu vs %llu\n",
+                gpu, ga.stats.renderMs, gb.stats.renderMs, cpu,
+                (unsigned long long)ga.stats.mlsEvaluations,
+                (unsigned long long)gb.stats.mlsEvaluations);
+    EXPECT_LE(gpu, 1e-5);
+    EXPECT_LE(cpu, 1e-4);
+    EXPECT_EQ(ga.stats.mlsEvaluations, gb.stats.mlsEvaluations);
+}
+
+// Scattered points (the torso's vertices without their tets): MLS through the octree over the
+// points' box, GPU against the CPU reference.
+TEST_F(GpuIrregular, ScatteredPointsRenderMatchesCpu) {
+    TetMesh mesh = torsoMesh();
+    mesh.tets.clear();
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vmls_points_test";
+    std::filesystem::create_directories(dir);
+    writeTetGen(mesh, dir / "torso_points");
+    const std::filesystem::path scenePath = dir / "points.toml";
+    {
+        std::ofstream f(scenePath);
+        f << "[camera]\neye = [-900.0, -1300.0, 600.0]\ntarget = [-3.7, -5.0, 295.0]\n"
+             "fov = 34\nwidth = 48\nheight = 48\n[volume]\nsource = \"mesh\"\n"
+             "file = \"torso_points.node\"\nrange = [-300.0, 200.0]\n"
+             "[transfer]\npoints = [[-300.0, 0.2, 0.4, 1.0, 0.05], [200.0, 1.0, 0.5, 0.2, 0.05]]\n"
+             "[integration]\nscheme = \"adaptive\"\nl_min = 0.25\nl_max = 4.0\n";
+    }
+    Prepared p = prepare(scenePath, {}, false);
+    ASSERT_TRUE(p.irregular && !p.irregular->hull);
+    double ms = 0.0;
+    PreintTables tables = buildTables(p, ms);
+    CameraBasis camera = makeCameraBasis(p.scene.camera);
+    SceneRenderer renderer(ctx(), p, tables);
+    Rendering gpu = renderer.render(camera);
+    Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+    ImageDiff d = compareImages(gpu.image, cpu.image);
+    std::printf("torso vertices as scattered points, 48x48 adaptive: GPU vs CPU RMSE %.3g, "
+                "evaluations %llu vs %llu, fallbacks %llu\n", d.rmse,
+                (unsigned long long)gpu.stats.mlsEvaluations,
+                (unsigned long long)cpu.stats.mlsEvaluations,
+                (unsigned long long)cpu.stats.fallbacks);
+    EXPECT_LE(d.rmse, 1e-3);
+    EXPECT_GT(cpu.stats.mlsEvaluations, 2304u);
+}
