@@ -260,7 +260,7 @@ TEST_F(GpuHull, OverflowIsFlaggedAndNearIntervalsKept) {
     EXPECT_FLOAT_EQ(res.rays[1].intervals[0].y, 0.5f);
 }
 
-TEST_F(GpuHull, Timing512) {
+TEST_F(GpuHull, LargeImageNoRayCutShort) {
     for (auto [nu, nv] : {std::pair<uint32_t, uint32_t>{100, 50}, {500, 200}}) {
         Hull hull(quantized(torusSurface(kR, kr, nu, nv)));
         HullGpu gpu(ctx(), hull);
