@@ -142,7 +142,7 @@ private:
               const Measured& m) {
         Row r;
         r.scene = scene.name;
-        if (p.irregular) {
+        if (p.irregular && !p.irregular->fromGrid) {
             const TetMesh& m = p.irregular->mesh;
             r.grid = m.scattered() ? "points" : "tetrahedral";
             r.dims = m.scattered() ? cat(m.points.size(), " points") : cat(m.tets.size(), " tets");
