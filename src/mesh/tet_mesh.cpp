@@ -144,73 +144,12 @@ size_t maxFacesPerEdge(const std::vector<Tri>& faces) {
     return best;
 }
 
-PointTree::PointTree(const std::vector<dvec3>& points)
-    : m_points(points), m_order(points.size()), m_axis(points.size(), 0) {
-    std::iota(m_order.begin(), m_order.end(), 0u);
-    build(0, m_order.size());
-}
-
-void PointTree::build(size_t lo, size_t hi) {
-    // Iterative on the larger half would bound the stack, but the tree is balanced, so the
-    // recursion depth is log2(n) anyway.
-    if (hi - lo <= 1) return;
-    dvec3 mn(std::numeric_limits<double>::max()), mx(-std::numeric_limits<double>::max());
-    for (size_t i = lo; i < hi; ++i) {
-        mn = glm::min(mn, m_points[m_order[i]]);
-        mx = glm::max(mx, m_points[m_order[i]]);
-    }
-    dvec3 ext = mx - mn;
-    int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-    size_t mid = (lo + hi) / 2;
-    std::nth_element(m_order.begin() + long(lo), m_order.begin() + long(mid),
-                     m_order.begin() + long(hi), [&](uint32_t a, uint32_t b) {
-                         return m_points[a][axis] < m_points[b][axis];
-                     });
-    m_axis[mid] = uint8_t(axis);
-    build(lo, mid);
-    build(mid + 1, hi);
-}
-
-std::vector<double> PointTree::nearest(const dvec3& q, size_t k, size_t self) const {
-    std::vector<double> best;  // ascending, at most k
-    best.reserve(k + 1);
-    auto consider = [&](double d2) {
-        if (best.size() == k && d2 >= best.back()) return;
-        best.insert(std::upper_bound(best.begin(), best.end(), d2), d2);
-        if (best.size() > k) best.pop_back();
-    };
-    auto search = [&](auto&& self_, size_t lo, size_t hi) -> void {
-        if (lo >= hi) return;
-        size_t mid = (lo + hi) / 2;
-        uint32_t idx = m_order[mid];
-        const dvec3& p = m_points[idx];
-        if (idx != self) {
-            dvec3 d = q - p;
-            consider(glm::dot(d, d));
-        }
-        double diff = q[m_axis[mid]] - p[m_axis[mid]];
-        bool leftFirst = diff < 0.0;
-        if (leftFirst)
-            self_(self_, lo, mid);
-        else
-            self_(self_, mid + 1, hi);
-        if (best.size() < k || diff * diff < best.back()) {
-            if (leftFirst)
-                self_(self_, mid + 1, hi);
-            else
-                self_(self_, lo, mid);
-        }
-    };
-    if (k > 0) search(search, 0, m_order.size());
-    return best;
-}
-
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points) {
     if (points.size() < 2) return 0.0;
-    PointTree tree(points);
+    KdTree tree(points);
     std::vector<double> d(points.size());
     parallelFor(points.size(), [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) d[i] = tree.nearest(points[i], 1, i)[0];
+        for (size_t i = b; i < e; ++i) d[i] = tree.nearestSquared(points[i], 1, uint32_t(i))[0];
     });
     size_t mid = d.size() / 2;
     std::nth_element(d.begin(), d.begin() + long(mid), d.end());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "points/point_set.h"
 
 namespace vmls {
 
@@ -57,23 +58,6 @@ struct OddEdge {
 OddEdge findOddBoundaryEdge(const std::vector<Tri>& faces);
 /// Largest number of boundary faces sharing one edge (2 for a closed 2-manifold surface).
 size_t maxFacesPerEdge(const std::vector<Tri>& faces);
-
-/// A static k-d tree over points for nearest-neighbour queries (O(n log n) build and all-pairs
-/// queries), kept small: the points are referenced, the tree is an index permutation. (Not named
-/// KdTree: src/points on main has one of that name, and both libraries link into vmls.)
-class PointTree {
-public:
-    explicit PointTree(const std::vector<dvec3>& points);
-    /// Squared distances to the k nearest points other than point `self` (ascending; fewer when
-    /// there are fewer points).
-    std::vector<double> nearest(const dvec3& q, size_t k, size_t self) const;
-
-private:
-    void build(size_t lo, size_t hi);
-    const std::vector<dvec3>& m_points;
-    std::vector<uint32_t> m_order;  // implicit balanced tree: node of [lo, hi) is at (lo + hi) / 2
-    std::vector<uint8_t> m_axis;    // split axis per node position
-};
 
 /// Median over all points of the distance to the nearest other point (0 for fewer than 2 points).
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "common/test_grids.h"
+#include "common/test_scenes.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "reference/reconstruction.h"
@@ -79,19 +80,8 @@ TEST_F(GpuKernels, MatchCpuReferenceOnMarschnerLobb) {
 TEST_F(GpuKernels, RendersMatchCpuReference) {
     VolumeDesc desc;
     RegularGrid g = loadRegularGrid(desc, "marschner_lobb.toml");
-    TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
-                         {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
-                         {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
-                        {0.0, 1.0});
-    CameraDesc cam;
-    cam.eye = dvec3(2.6, -3.9, 2.2);
-    cam.target = dvec3(0.0);
-    cam.fov = 32.0;
-    cam.width = 48;
-    cam.height = 48;
-    CameraBasis camera = makeCameraBasis(cam);
+    TransferFunction tf = vmls::testing::marschnerLobbTf();
+    CameraBasis camera = vmls::testing::marschnerLobbCamera(48, 48);
     for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
         IntegrationDesc integration;
         integration.scheme = scheme;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "common/test_scenes.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "reference/reference_renderer.h"
@@ -27,20 +28,9 @@ RenderCase marschnerLobb(uint32_t size, double step) {
     VolumeDesc desc;
     s.grid = loadRegularGrid(desc, "marschner_lobb.toml");
     s.settings.standard = {step, 0.99};
-    TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
-                         {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
-                         {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
-                        {0.0, 1.0});
+    TransferFunction tf = vmls::testing::marschnerLobbTf();
     s.tables = buildPreintTables(tf, 128, standardLengths(step), standardLengths(step).back() / 4);
-    CameraDesc cam;
-    cam.eye = dvec3(2.6, -3.9, 2.2);
-    cam.target = dvec3(0.0);
-    cam.fov = 32.0;
-    cam.width = size;
-    cam.height = size;
-    s.camera = makeCameraBasis(cam);
+    s.camera = vmls::testing::marschnerLobbCamera(size, size);
     return s;
 }
 

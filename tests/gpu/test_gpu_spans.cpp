@@ -2,6 +2,7 @@
 // reference with the same spans, both schemes, shaded and unshaded.
 #include <cmath>
 
+#include "common/test_scenes.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "reference/field.h"
@@ -30,28 +31,17 @@ TEST_F(GpuSpans, SeveralSpansPerRayMatchCpu) {
     VolumeDesc desc;
     RegularGrid grid = loadRegularGrid(desc, "marschner_lobb.toml");
     ReconstructionParams mls;
-    TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0},
-                         {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
-                         {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
-                         {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
-                        {0.0, 1.0});
-    CameraDesc cam;
-    cam.eye = dvec3(2.6, -3.9, 2.2);
-    cam.target = dvec3(0.0);
-    cam.fov = 32.0;
-    cam.width = 48;
-    cam.height = 40;
-    CameraBasis camera = makeCameraBasis(cam);
+    TransferFunction tf = vmls::testing::marschnerLobbTf();
+    CameraBasis camera = vmls::testing::marschnerLobbCamera(48, 40);
     const Box box = grid.box();
     Field field = gridField(grid, mls);
     field.spans = [box](const dvec3& e, const dvec3& d) { return threeSpans(box, e, d); };
-    std::vector<shared::RaySpans> spans(size_t(cam.width) * cam.height);
+    std::vector<shared::RaySpans> spans(size_t(camera.width) * camera.height);
     size_t multi = 0;
-    for (uint32_t j = 0; j < cam.height; ++j)
-        for (uint32_t i = 0; i < cam.width; ++i) {
+    for (uint32_t j = 0; j < camera.height; ++j)
+        for (uint32_t i = 0; i < camera.width; ++i) {
             std::vector<dvec2> s = field.spans(camera.eye, camera.rayDirection(i, j));
-            shared::RaySpans& r = spans[size_t(j) * cam.width + i];
+            shared::RaySpans& r = spans[size_t(j) * camera.width + i];
             r = {};
             r.info.x = uint32_t(s.size());
             for (size_t k = 0; k < s.size(); ++k) {

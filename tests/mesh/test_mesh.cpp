@@ -224,9 +224,9 @@ TEST(MeshIo, MedianNearestNeighbourOfAGrid) {
             for (int i = 0; i < 60; ++i) p.emplace_back(0.5 * i, 0.5 * j, 0.5 * k);
     EXPECT_DOUBLE_EQ(medianNearestNeighbourDistance(p), 0.5);
     // The k-d tree against brute force on a random subset.
-    PointTree tree(p);
+    KdTree tree(p);
     for (size_t q : {size_t(0), size_t(12345), size_t(215999)}) {
-        auto d = tree.nearest(p[q] + dvec3(0.1, 0.07, 0.03), 3, q);
+        auto d = tree.nearestSquared(p[q] + dvec3(0.1, 0.07, 0.03), 3, uint32_t(q));
         std::vector<double> all;
         for (size_t i = 0; i < p.size(); ++i)
             if (i != q) {
