@@ -217,7 +217,7 @@ int cmdInfo(const Args& args) {
     std::cout << "scene:        " << p.scene.file.string() << "\n";
     describeVolume(p);
     std::cout << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
-              << "reconstruct:  " << describe(p.mls)
+              << "reconstruct:  " << describe(p.mls, p.irregular && !p.irregular->fromGrid)
               << (p.mls.method != Method::Mls ? ""
                   : p.irregular               ? ", neighbours by the redundant octree"
                                               : ", neighbours by index window")

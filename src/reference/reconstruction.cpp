@@ -108,11 +108,12 @@ FieldSample reconstruct(const RegularGrid& grid, const ReconstructionParams& par
     fail("internal: unknown reconstruction method");
 }
 
-std::string describe(const ReconstructionParams& p) {
+std::string describe(const ReconstructionParams& p, bool irregular) {
     switch (p.method) {
         case Method::Mls:
-            return cat("mls, ", toString(p.basis), " basis, ", toString(p.weight), " weight, support ",
-                       p.support, " spacings, ", toString(p.gradient), " gradient");
+            return cat("mls, ", toString(p.basis), " basis, ", toString(p.weight), " weight, ",
+                       irregular ? "supports above" : cat("support ", p.support, " spacings"), ", ",
+                       toString(p.gradient), " gradient");
         case Method::Trilinear: return "trilinear, central-difference gradients";
         case Method::Bspline: return "cubic B-spline, analytic gradient";
         case Method::Analytic: return "the analytic Marschner-Lobb function (ground truth)";

@@ -42,6 +42,7 @@ FieldSample trilinearGrid(const RegularGrid& grid, const dvec3& x);
 FieldSample bsplineGrid(const RegularGrid& grid, const dvec3& x);
 
 /// A short description for `vmls info` and reports ("mls linear, support 2.4, approximate gradient").
-std::string describe(const ReconstructionParams& params);
+/// `irregular`: support is the factor c of meshes and points, not a radius in spacings.
+std::string describe(const ReconstructionParams& params, bool irregular = false);
 
 }  // namespace vmls
