@@ -390,15 +390,23 @@ PreintTables buildPreintTables(const TransferFunction& tf, uint32_t size,
     return tables;
 }
 
+namespace {
+
+/// The table cell of scalar s on one axis: its lower index i0 in [0, size - 2] and the fraction f
+/// within it (bilinear lookups; preint.glsl's tableCell does the same).
+void tableCell(double s, dvec2 range, uint32_t size, uint32_t& i0, double& f) {
+    double u = (s - range.x) / (range.y - range.x);
+    u = u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0;  // clamp; NaN goes to 0
+    double x = u * double(size - 1);
+    i0 = std::min(uint32_t(std::floor(x)), size - 2);
+    f = x - double(i0);
+}
+
+}  // namespace
+
 dvec4 PreintTables::lookup(uint32_t level, double sFront, double sBack) const {
     assert(level < levels() && size >= 2);
-    auto axis = [&](double s, uint32_t& i0, double& f) {
-        double u = (s - range.x) / (range.y - range.x);
-        u = u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0;  // clamp; NaN goes to 0
-        double x = u * double(size - 1);
-        i0 = std::min(uint32_t(std::floor(x)), size - 2);
-        f = x - double(i0);
-    };
+    auto axis = [&](double s, uint32_t& i0, double& f) { tableCell(s, range, size, i0, f); };
     uint32_t iF, iB;
     double fF, fB;
     axis(sFront, iF, fF);
@@ -443,13 +451,7 @@ dvec4 PreintTables::lookupLength(double sFront, double sBack, double r) const {
 
 WeightedSegment PreintTables::lookupWeighted(uint32_t level, double sFront, double sBack) const {
     assert(weighted && level < levels() && size >= 2);
-    auto axis = [&](double s, uint32_t& i0, double& f) {
-        double u = (s - range.x) / (range.y - range.x);
-        u = u > 0.0 ? (u < 1.0 ? u : 1.0) : 0.0;  // clamp; NaN goes to 0
-        double x = u * double(size - 1);
-        i0 = std::min(uint32_t(std::floor(x)), size - 2);
-        f = x - double(i0);
-    };
+    auto axis = [&](double s, uint32_t& i0, double& f) { tableCell(s, range, size, i0, f); };
     uint32_t iF, iB;
     double fF, fB;
     axis(sFront, iF, fF);

@@ -1,4 +1,5 @@
-// MLS evaluation on a regular grid (Sec. 3, 5.1): neighbours by index window, weight (1-x^2)^4
+// MLS evaluation (Sec. 3, 5.1) on a regular grid (neighbours by index window) or over scattered
+// samples (neighbours by the redundant octree, per-sample supports): weight (1-x^2)^4
 // (Eq. 6) or the interpolating weight (Eq. 8), constant, linear or quadratic basis shifted to the
 // evaluation point, LDL^T without square roots (Eq. 20, 21) and the approximate gradient of the
 // local fit (Eq. 10) or the analytic one (Eq. 9). Mirrors src/reference/mls_reference.cpp.
@@ -294,7 +295,7 @@ int mlsQuadratic(MlsSums s, MlsQuadSums qs, out MlsPoly c, out MlsPoly z) {
 
 // MLS at world position xWorld over the neighbourhood kNeighbours selects: a regular grid
 // (local units: grid spacings) or scattered samples (local units: the length unit).
-MlsResult mlsGrid(vec3 xWorld) {
+MlsResult mlsEvaluate(vec3 xWorld) {
     vec3 p = kNeighbours == 0 ? (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz
                               : xWorld;
     // Local units to world: per axis for the grid.

@@ -69,7 +69,7 @@ MlsResult tetLinear(vec3 x) {
 }
 
 MlsResult reconstruct(vec3 xWorld) {
-    if (kMethod == 0) return mlsGrid(xWorld);
+    if (kMethod == 0) return mlsEvaluate(xWorld);
     if (kMethod == 3) return marschnerLobb(xWorld);
     if (kMethod == 4) return tetLinear(xWorld);
     return kernelGrid(xWorld);

@@ -329,7 +329,7 @@ int cmdRender(const Args& args) {
     j.set("device", stats.device);
     j.write(json);
     std::cout << out.string() << ": " << stats.width << "x" << stats.height << ", "
-              << stats.mlsEvaluations << " MLS evaluations, " << stats.fallbacks << " fallbacks, "
+              << stats.mlsEvaluations << " evaluations, " << stats.fallbacks << " fallbacks, "
               << "tables " << stats.tableMs << " ms, render " << stats.renderMs << " ms on "
               << stats.device << "\n";
     return 0;

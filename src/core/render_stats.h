@@ -11,7 +11,8 @@ struct RenderStats {
     uint64_t rays = 0;
     uint64_t mlsEvaluations = 0;
     uint32_t evaluationsMaxPerRay = 0;
-    uint64_t fallbacks = 0;          // evaluations that fell back to the constant basis
+    uint64_t fallbacks = 0;          // evaluations that fell back to a smaller basis (or, for
+                                     // tet_linear, found no tet holding the point)
     uint64_t unfinishedRays = 0;     // rays still live when the pass limit ran out (must be 0)
     uint32_t passes = 0;             // dispatches of the ray-casting kernel (all tiles)
     uint32_t tiles = 0;              // row bands rendered one after the other

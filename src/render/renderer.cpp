@@ -15,20 +15,24 @@ constexpr uint32_t kWorkgroup = 8;  // 8 x 8 rays: neighbouring rays share a sub
 
 vk::BufferUsageFlags texelUsage() { return vk::BufferUsageFlagBits::eUniformTexelBuffer; }
 
+/// The bindings of every kernel that reconstructs (shaders/lib/bindings.glsl): the grid, the
+/// scattered samples with their octree and the tets, plus the kernel's own.
+std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own) {
+    using T = vk::DescriptorType;
+    for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_RADII,
+                       VMLS_BINDING_OCTREE_NODES, VMLS_BINDING_OCTREE_REFS, VMLS_BINDING_TETS,
+                       VMLS_BINDING_VERTEX_GRADIENTS})
+        own.push_back({b, T::eUniformTexelBuffer});
+    own.push_back({VMLS_BINDING_PARAMS, T::eUniformBuffer});
+    return own;
+}
+
 std::vector<KernelBinding> raycastBindings() {
     using T = vk::DescriptorType;
-    return {{VMLS_BINDING_VOLUME, T::eUniformTexelBuffer},
-            {VMLS_BINDING_TABLES, T::eUniformTexelBuffer},
-            {VMLS_BINDING_PARAMS, T::eUniformBuffer},
-            {VMLS_BINDING_RAYS, T::eStorageBuffer},
-            {VMLS_BINDING_COUNTERS, T::eStorageBuffer},
-            {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
-            {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
-            {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
-            {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer},
-            {VMLS_BINDING_TETS, T::eUniformTexelBuffer},
-            {VMLS_BINDING_VERTEX_GRADIENTS, T::eUniformTexelBuffer},
-            {VMLS_BINDING_SPANS, T::eStorageBuffer}};
+    return reconstructionBindings({{VMLS_BINDING_TABLES, T::eUniformTexelBuffer},
+                                   {VMLS_BINDING_RAYS, T::eStorageBuffer},
+                                   {VMLS_BINDING_COUNTERS, T::eStorageBuffer},
+                                   {VMLS_BINDING_SPANS, T::eStorageBuffer}});
 }
 
 /// A 2^3 placeholder grid for the kernels over points.
@@ -396,16 +400,8 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
     const uint32_t outBinding =
         id == ShaderId::OctreeProbe ? VMLS_BINDING_OCTREE_OUT : VMLS_BINDING_PROBE_OUT;
     ComputeKernel kernel(ctx, shaderSpirv(id),
-                         {{VMLS_BINDING_VOLUME, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_PARAMS, T::eUniformBuffer},
-                          {VMLS_BINDING_PROBE_IN, T::eStorageBuffer},
-                          {outBinding, T::eStorageBuffer},
-                          {VMLS_BINDING_POINTS, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_POINT_RADII, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_OCTREE_NODES, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_OCTREE_REFS, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_TETS, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_VERTEX_GRADIENTS, T::eUniformTexelBuffer}},
+                         reconstructionBindings({{VMLS_BINDING_PROBE_IN, T::eStorageBuffer},
+                                                 {outBinding, T::eStorageBuffer}}),
                          {{VMLS_SC_WORKGROUP_X, kGroup},
                           {VMLS_SC_WORKGROUP_Y, 1u},
                           {VMLS_SC_BASIS, uint32_t(mls.basis)},

@@ -1,4 +1,5 @@
-// GPU renderer of a regular-grid MLS volume with the standard, truth or adaptive preintegrated
+// GPU renderer of a regular grid or of scattered samples (mesh vertices, points), reconstructed by
+// MLS or a reference method, with the standard, truth or adaptive preintegrated
 // scheme: owns the GPU resources of one scene and renders the image in tiles of rows, each in
 // bounded passes until every ray of the tile is finished.
 #pragma once

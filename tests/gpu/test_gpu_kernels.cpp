@@ -13,6 +13,7 @@
 
 using namespace vmls;
 using vmls::testing::GpuTest;
+using vmls::testing::gridOf;
 using vmls::testing::randomPoints;
 
 namespace {
@@ -28,16 +29,10 @@ ReconstructionParams method(Method m) {
 class GpuKernels : public GpuTest {};
 
 TEST_F(GpuKernels, ReproduceLinearFields) {
-    RegularGrid g;
-    g.dims = {9, 7, 6};
-    g.origin = {-1.0, 0.5, 2.0};
-    g.spacing = {0.25, 0.25, 0.5};
     const dvec3 a(0.5, -0.25, 0.125);
     const double b = 2.0;
-    for (uint32_t k = 0; k < g.dims.z; ++k)
-        for (uint32_t j = 0; j < g.dims.y; ++j)
-            for (uint32_t i = 0; i < g.dims.x; ++i)
-                g.values.push_back(float(b + glm::dot(a, g.position(i, j, k))));
+    RegularGrid g = gridOf({9, 7, 6}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
+                           [&](const dvec3& x) { return b + glm::dot(a, x); });
     auto pts = randomPoints(g.box(), 4000, 3);
     for (Method m : {Method::Trilinear, Method::Bspline}) {
         auto res = probeMls(ctx(), g, method(m), pts);

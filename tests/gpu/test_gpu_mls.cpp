@@ -10,6 +10,8 @@
 
 using namespace vmls;
 using vmls::testing::GpuTest;
+using vmls::testing::gridOf;
+using vmls::testing::Quadratic;
 using vmls::testing::randomPoints;
 
 namespace {
@@ -20,37 +22,6 @@ RegularGrid marschnerLobbGrid(uint32_t n = 41) {
     desc.origin = dvec3(-1.0);
     desc.spacing = dvec3(2.0 / (n - 1));
     return loadRegularGrid(desc, "marschner_lobb.toml");
-}
-
-// A quadratic with all 10 monomials; dyadic coefficients on a dyadic grid, so that the float
-// samples hold the exact field.
-struct Quadratic {
-    double c = 2.0;
-    dvec3 a{0.5, -0.25, 0.125};
-    dvec3 diag{0.375, -0.25, 0.125};  // xx, yy, zz
-    dvec3 off{0.5, -0.375, 0.25};     // xy, yz, zx
-    double operator()(const dvec3& x) const {
-        return c + glm::dot(a, x) + glm::dot(diag, x * x) +
-               glm::dot(off, dvec3(x.x * x.y, x.y * x.z, x.z * x.x));
-    }
-    dvec3 gradient(const dvec3& x) const {
-        return a + 2.0 * diag * x +
-               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z,
-                     off.y * x.y + off.z * x.x);
-    }
-};
-
-template <typename F>
-RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
-    RegularGrid g;
-    g.dims = dims;
-    g.origin = origin;
-    g.spacing = spacing;
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i)
-                g.values.push_back(float(field(g.position(i, j, k))));
-    return g;
 }
 
 dvec3 gradientOf(const shared::ProbeResult& r) {
@@ -94,16 +65,10 @@ Agreement agreement(const GpuContext& ctx, const RegularGrid& g, const Reconstru
 class GpuMls : public GpuTest {};
 
 TEST_F(GpuMls, LinearBasisReproducesLinearField) {
-    RegularGrid g;
-    g.dims = {14, 12, 10};
-    g.origin = {-1.0, 0.5, 2.0};
-    g.spacing = {0.25, 0.25, 0.5};
     const dvec3 a(0.5, -0.25, 0.125);
     const double b = 2.0;
-    for (uint32_t k = 0; k < g.dims.z; ++k)
-        for (uint32_t j = 0; j < g.dims.y; ++j)
-            for (uint32_t i = 0; i < g.dims.x; ++i)
-                g.values.push_back(float(b + glm::dot(a, g.position(i, j, k))));
+    RegularGrid g = gridOf({14, 12, 10}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
+                           [&](const dvec3& x) { return b + glm::dot(a, x); });
     auto pts = randomPoints(g.box(), 2000, 11);
     for (double support : {1.5, 2.0, 2.4, 3.0, 3.5, 4.0}) {
         auto res = probeMls(ctx(), g, {Basis::Linear, support}, pts);
@@ -209,7 +174,7 @@ TEST_F(GpuMls, FallbackMatchesCpuAndIsFinite) {
 
 TEST_F(GpuMls, QuadraticBasisReproducesQuadraticField) {
     const Quadratic field;
-    RegularGrid g = fieldGrid({10, 9, 8}, {-1.0, 0.5, -0.5}, {0.25, 0.25, 0.5}, field);
+    RegularGrid g = gridOf({10, 9, 8}, {-1.0, 0.5, -0.5}, {0.25, 0.25, 0.5}, field);
     auto pts = randomPoints(g.box(), 2000, 43);
     for (Weight weight : {Weight::Wendland, Weight::Interpolating})
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
@@ -266,7 +231,7 @@ TEST_F(GpuMls, QuadraticFallsBackToLinearLikeCpu) {
     // Support 1.2 around cell centres reaches only the cell's 8 corners: quadratic undetermined,
     // linear determined, so the GPU must flag a fallback and still reproduce a linear field.
     const dvec3 a(0.5, -0.25, 0.125);
-    RegularGrid g = fieldGrid({8, 8, 8}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
+    RegularGrid g = gridOf({8, 8, 8}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
                               [&](const dvec3& x) { return 2.0 + glm::dot(a, x); });
     std::mt19937 rng(53);
     std::uniform_real_distribution<double> u(-0.1, 0.1);

@@ -10,6 +10,7 @@
 #include "reference/standard_integrator.h"
 
 using namespace vmls;
+using vmls::testing::Quadratic;
 
 namespace {
 
@@ -29,23 +30,6 @@ RegularGrid fieldGrid(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
     });
 }
 
-// A quadratic with all 10 monomials (dyadic coefficients: exact samples on dyadic grids).
-struct Quadratic {
-    double c = 2.0;
-    dvec3 a{0.5, -0.25, 0.125};
-    dvec3 diag{0.375, -0.25, 0.125};  // xx, yy, zz
-    dvec3 off{0.5, -0.375, 0.25};     // xy, yz, zx
-    double operator()(const dvec3& x) const {
-        return c + glm::dot(a, x) + glm::dot(diag, x * x) +
-               glm::dot(off, dvec3(x.x * x.y, x.y * x.z, x.z * x.x));
-    }
-    dvec3 gradient(const dvec3& x) const {
-        return a + 2.0 * diag * x +
-               dvec3(off.x * x.y + off.z * x.z, off.x * x.x + off.y * x.z,
-                     off.y * x.y + off.z * x.x);
-    }
-};
-
 RegularGrid quadraticGrid(const Quadratic& q) {
     return fieldGrid({10, 9, 8}, {-1.0, 0.5, -0.5}, {0.25, 0.25, 0.5}, q);
 }
@@ -57,10 +41,8 @@ RegularGrid randomGrid(uvec3 dims, uint32_t seed) {
     return fieldGrid(dims, dvec3(0.0), dvec3(0.5), [&](const dvec3&) { return double(u(rng)); });
 }
 
-const char* name(Basis b) {
-    return b == Basis::Constant ? "constant" : b == Basis::Linear ? "linear" : "quadratic";
-}
-const char* name(Weight w) { return w == Weight::Wendland ? "wendland" : "interpolating"; }
+const char* name(Basis b) { return toString(b).data(); }
+const char* name(Weight w) { return toString(w).data(); }
 
 }  // namespace
 
