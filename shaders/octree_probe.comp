@@ -21,9 +21,8 @@ void main() {
     for (uint k = 0u; k < count; ++k) {
         uint i = texelFetch(octreeRefs, int(offset + k)).r;
         vec4 s = texelFetch(pointSamples, int(i));
-        float h = texelFetch(pointRadii, int(i)).r;
-        vec3 d = s.xyz - x;
-        if (dot(d, d) >= h * h) continue;
+        vec3 md;
+        if (supportQ(int(i), s.xyz - x, md) >= 1.0) continue;
         if (found + 1u < uint(VMLS_OCTREE_PROBE_STRIDE)) words[base + 1u + found] = i;
         found += 1u;
     }

@@ -12,11 +12,13 @@ layout(constant_id = VMLS_SC_METHOD) const int kMethod = 0;
 layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
 layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = 0;
 layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = 0;
+layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
 layout(set = 0, binding = VMLS_BINDING_POINTS) uniform samplerBuffer pointSamples;
 layout(set = 0, binding = VMLS_BINDING_POINT_RADII) uniform samplerBuffer pointRadii;
+layout(set = 0, binding = VMLS_BINDING_POINT_METRICS) uniform samplerBuffer pointMetrics;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_NODES) uniform usamplerBuffer octreeNodes;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_REFS) uniform usamplerBuffer octreeRefs;
 layout(set = 0, binding = VMLS_BINDING_TETS) uniform usamplerBuffer tetIndices;

@@ -51,13 +51,14 @@ float mlsPolyAt(MlsPoly p, vec3 d) {
     return v;
 }
 
-// One sample of a walk: d = x_i - x in local units, q = |d|^2 / h_i^2 < 1, gScale with
-// grad w_i = gScale * gw_i * d_i (8 / h_i^2 for Wendland, 1 / h_i^2 for the interpolating
-// weight, h_i in local units). Pass 0 accumulates the normal equations, pass 1 the Eq. 9
+// One sample of a walk: d = x_i - x in local units, q < 1 its support's q_i(x) (|d|^2 / h_i^2 for
+// a ball, d^T M_i d for an ellipsoid, Eq. 7) and g = -grad_x q / 2 in local units (d / h_i^2 or
+// M_i d): grad w_i = 8 (1 - q)^3 g for Wendland, the interpolating weight's own factor times g
+// for Eq. 8. Pass 0 accumulates the normal equations, pass 1 the Eq. 9
 // correction sum_i grad w_i r_i (z . b_i) from the fit c and z = A^-1 e0. Each call passes a
 // literal pass, so inlining folds the other away. A sample the point is on (interpolating
 // weight) is only noted.
-void mlsVisit(const int pass, vec3 d, float q, float gScale, float f, inout MlsSums s,
+void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
               inout MlsQuadSums qs, MlsPoly c, MlsPoly z, inout vec3 correction) {
     float w, gw;
     if (kWeight == 0) {
@@ -81,17 +82,17 @@ void mlsVisit(const int pass, vec3 d, float q, float gScale, float f, inout MlsS
         w = max((lnr - s1) * (lnr + s1), 0.0);
         gw = -2.0 * (lnr + r * s1) / q;
     }
-    gw *= gScale;
+    vec3 gradW = (kWeight == 0 ? 8.0 * gw : gw) * g;
     if (pass == 1) {
         float residual = f - mlsPolyAt(c, d);
-        correction += (gw * residual * mlsPolyAt(z, d)) * d;
+        correction += (residual * mlsPolyAt(z, d)) * gradW;
         return;
     }
     s.sw += w;
     s.swf += w * f;
     if (kBasis == 0) {
-        s.sw3d += gw * d;
-        s.sw3fd += (gw * f) * d;
+        s.sw3d += gradW;
+        s.sw3fd += f * gradW;
     } else {
         vec3 wd = w * d;
         s.swd += wd;
@@ -124,7 +125,6 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
     float h = params.gridOrigin.w;
     float h2 = h * h;
     float invH2 = 1.0 / h2;
-    float gScale = kWeight == 0 ? 8.0 * invH2 : invH2;
     ivec3 dims = ivec3(params.gridDims.xyz);
     int k0 = max(int(ceil(g.z - h)), 0);
     int k1 = min(int(floor(g.z + h)), dims.z - 1);
@@ -148,7 +148,7 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
                 float q = dot(d, d) * invH2;
                 if (q >= 1.0) continue;
                 float f = texelFetch(volumeSamples, row + i).r;
-                mlsVisit(pass, d, q, gScale, f, s, qs, c, z, correction);
+                mlsVisit(pass, d, q, d * invH2, f, s, qs, c, z, correction);
             }
         }
     }
@@ -176,25 +176,41 @@ void octreeLeaf(vec3 x, out uint offset, out uint count) {
     count = node.y;
 }
 
+// Sample i's support at dw = x_i - x (world): its q_i(x) and M_i dw (world^-1), for an
+// ellipsoid (kSupport == 1: two texels (m00, m11, m22, m01), (m12, m02, -, -)) or a ball of
+// radius h_i (M_i = I / h_i^2).
+float supportQ(int i, vec3 dw, out vec3 md) {
+    if (kSupport == 1) {
+        vec4 a = texelFetch(pointMetrics, 2 * i);
+        vec4 b = texelFetch(pointMetrics, 2 * i + 1);
+        md = vec3(a.x * dw.x + a.w * dw.y + b.y * dw.z,
+                  a.w * dw.x + a.y * dw.y + b.x * dw.z,
+                  b.y * dw.x + b.x * dw.y + a.z * dw.z);
+        return dot(dw, md);
+    }
+    float h = texelFetch(pointRadii, i).r;
+    float invH2 = 1.0 / (h * h);
+    md = dw * invH2;
+    return dot(dw, dw) * invH2;
+}
+
 // The walk over scattered samples: the list of the octree leaf that holds x (world), each
-// sample with its own support radius; local units are the length unit params.eye.w.
+// sample with its own support (ball or ellipsoid); local units are the length unit params.eye.w.
 void mlsOctree(const int pass, vec3 x, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c, MlsPoly z,
                inout vec3 correction) {
     uint offset, count;
     octreeLeaf(x, offset, count);
-    float invUnit = 1.0 / params.eye.w;
+    float unit = params.eye.w;
+    float invUnit = 1.0 / unit;
     for (uint k = 0u; k < count; ++k) {
         int i = int(texelFetch(octreeRefs, int(offset + k)).r);
         vec4 sample_ = texelFetch(pointSamples, i);
-        float h = texelFetch(pointRadii, i).r;
         vec3 dw = sample_.xyz - x;
-        float r2 = dot(dw, dw);
-        float h2 = h * h;
-        if (r2 >= h2) continue;
-        float hu = h * invUnit;
-        float invH2 = 1.0 / (hu * hu);
-        mlsVisit(pass, dw * invUnit, r2 / h2, kWeight == 0 ? 8.0 * invH2 : invH2, sample_.w, s,
-                 qs, c, z, correction);
+        vec3 md;
+        float q = supportQ(i, dw, md);
+        if (q >= 1.0) continue;
+        // Local units: d_u = d / unit, and -grad q / 2 = unit * M d.
+        mlsVisit(pass, dw * invUnit, q, unit * md, sample_.w, s, qs, c, z, correction);
     }
 }
 

@@ -22,6 +22,9 @@
 #define VMLS_BINDING_SPANS 17         // storage buffer RaySpans[width*height] (domain = spans)
 #define VMLS_BINDING_TETS 18          // uniform texel buffer RGBA32UI: tet vertex indices (tet_linear)
 #define VMLS_BINDING_VERTEX_GRADIENTS 19  // uniform texel buffer RGBA32F: vertex gradients (tet_linear)
+#define VMLS_BINDING_POINT_METRICS 20  // uniform texel buffer RGBA32F: ellipsoidal supports M_i
+                                       // (world^-2), 2 texels each: (m00, m11, m22, m01),
+                                       // (m12, m02, 0, 0)
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -40,6 +43,8 @@
 #define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
 #define VMLS_SC_NEIGHBOURS 7   // MLS neighbours: 0 grid index window, 1 points by redundant octree
 #define VMLS_SC_DOMAIN 8       // where rays integrate: 0 the box, 1 the spans of RaySpans
+#define VMLS_SC_SUPPORT 9      // supports of scattered samples: 0 balls (radii), 1 ellipsoids
+                               // (metrics, Eq. 7)
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4

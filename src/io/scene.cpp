@@ -84,9 +84,15 @@ public:
             if (name == "lighting") parseLighting(*table, scene.lighting);
         }
         if (scene.reconstruction.method == Method::TetLinear &&
-            scene.volume.source != VolumeSource::Mesh)
+            scene.volume.source != VolumeSource::Mesh && scene.volume.source != VolumeSource::Plot3d)
             fail(m_file.string(), ": [reconstruction] method = \"tet_linear\" interpolates in the "
-                 "tets of a mesh and needs [volume] source = \"mesh\"");
+                 "tets of a mesh and needs [volume] source = \"mesh\" or \"plot3d\"");
+        const bool irregular = scene.volume.source == VolumeSource::Mesh ||
+                               scene.volume.source == VolumeSource::Plot3d;
+        if (scene.reconstruction.supportShape == SupportShape::Ellipsoid && !irregular)
+            fail(m_file.string(), ": [reconstruction] support_shape = \"ellipsoid\" fits each "
+                 "sample's ellipsoid to its mesh or grid neighbours and needs [volume] source = "
+                 "\"mesh\" or \"plot3d\"; a regular grid's supports are per axis already");
         if (scene.reconstruction.method == Method::Analytic &&
             scene.volume.source != VolumeSource::MarschnerLobb)
             fail(m_file.string(), ": [reconstruction] method = \"analytic\" evaluates the "
@@ -278,6 +284,7 @@ private:
         std::string_view rawOnlyName;
         bool haveFile = false;
         const toml::node* fileNode = nullptr;
+        const toml::node* solutionNode = nullptr;
         for (auto&& [key, node] : table) {
             const std::string_view name = key.str();
             const std::string what = cat("[volume] ", name);
@@ -289,7 +296,7 @@ private:
             }
             if (name == "source") {
                 volume.source =
-                    VolumeSource(choice(node, what, {"marschner_lobb", "raw", "mesh"}));
+                    VolumeSource(choice(node, what, {"marschner_lobb", "raw", "mesh", "plot3d"}));
             } else if (name == "array") {
                 volume.array = string(node, what);
             } else if (name == "dims") {
@@ -327,6 +334,13 @@ private:
                         .lexically_normal();
                 haveFile = true;
                 fileNode = &node;
+            } else if (name == "solution") {
+                const std::string file = string(node, what);
+                if (file.empty()) failAt(node, what, " must not be empty");
+                volume.solution =
+                    std::filesystem::absolute(m_file.parent_path() / std::filesystem::path(file))
+                        .lexically_normal();
+                solutionNode = &node;
             } else if (name == "dtype") {
                 volume.dtype = DType(choice(node, what, {"u8", "u16", "i16", "f32"}));
             } else if (name == "byte_order") {
@@ -336,8 +350,8 @@ private:
                     uint64_t(integerIn(node, what, 0, std::numeric_limits<int64_t>::max()));
             } else {
                 unknownKey(key, "volume",
-                           "source, dims, origin, spacing, range, file, array, dtype, byte_order, "
-                           "header_bytes");
+                           "source, dims, origin, spacing, range, file, solution, array, dtype, "
+                           "byte_order, header_bytes");
             }
         }
         if (volume.source == VolumeSource::Raw && !haveFile)
@@ -346,8 +360,16 @@ private:
         if (volume.source == VolumeSource::Mesh && !haveFile)
             failAt(tableKey, "[volume] source = \"mesh\" needs file = \"...\" (a .vtk, .node, .ele, "
                              ".xyzf or .txt file, relative to the scene file's folder)");
+        if (volume.source == VolumeSource::Plot3d && (!haveFile || !solutionNode))
+            failAt(tableKey, "[volume] source = \"plot3d\" needs file = \"...\" (the xyz grid) "
+                             "and solution = \"...\" (the q file), relative to the scene file's "
+                             "folder");
+        if (volume.source != VolumeSource::Plot3d && solutionNode)
+            failAt(*solutionNode, "[volume] solution (a PLOT3D q file) is only used with source = "
+                                  "\"plot3d\"");
         if (volume.source == VolumeSource::MarschnerLobb && fileNode)
-            failAt(*fileNode, "[volume] file is only used with source = \"raw\" or \"mesh\"");
+            failAt(*fileNode, "[volume] file is only used with source = \"raw\", \"mesh\" or "
+                              "\"plot3d\"");
         if (volume.source != VolumeSource::Raw && rawOnly)
             failAt(*rawOnly, "[volume] ", rawOnlyName, " is only used with source = \"raw\", but "
                    "source is \"", toString(volume.source), "\"");
@@ -377,10 +399,18 @@ private:
                 rec.neighbourSearch = NeighbourSearch(choice(node, what, {"grid", "octree"}));
             } else if (name == "neighbours") {
                 rec.neighbours = uint32_t(integerIn(node, what, 1, 256));
+            } else if (name == "support_shape") {
+                rec.supportShape = SupportShape(choice(node, what, {"ball", "ellipsoid"}));
+            } else if (name == "anisotropy_limit") {
+                rec.anisotropyLimit = number(node, what);
+                if (!(rec.anisotropyLimit >= 1.0 && rec.anisotropyLimit <= 1e4))
+                    failAt(node, what, " = ", rec.anisotropyLimit,
+                           " must be in [1, 1e4]: the longest over the shortest semi-axis of an "
+                           "ellipsoid (1 gives balls in the one-ring's scale)");
             } else {
                 unknownKey(key, "reconstruction",
                            "method, basis, weight, support, neighbours, neighbour_search, "
-                           "gradient");
+                           "gradient, support_shape, anisotropy_limit");
             }
         }
     }
@@ -676,6 +706,7 @@ std::string_view toString(VolumeSource source) {
     switch (source) {
         case VolumeSource::MarschnerLobb: return "marschner_lobb";
         case VolumeSource::Raw: return "raw";
+        case VolumeSource::Plot3d: return "plot3d";
         case VolumeSource::Mesh: return "mesh";
     }
     return "?";

@@ -24,7 +24,7 @@ struct CameraDesc {
     uint32_t height = 512;        // pixels, > 0
 };
 
-enum class VolumeSource { MarschnerLobb, Raw, Mesh };
+enum class VolumeSource { MarschnerLobb, Raw, Mesh, Plot3d };
 enum class DType { U8, U16, I16, F32 };
 
 /// [volume]: a regular grid. Sample (i,j,k) sits at origin + (i,j,k)*spacing, stored x fastest.
@@ -35,7 +35,9 @@ struct VolumeDesc {
     dvec3 spacing{0.05, 0.05, 0.05};  // world distance between samples per axis, each > 0
     std::optional<dvec2> range;       // scalar range of the transfer function; default data min..max
     std::filesystem::path file;       // raw, mesh: absolute path (resolved relative to the scene file)
-    std::string array;                // mesh (VTK): the point array of the values; empty = first
+    std::string array;                // mesh (VTK): the point array of the values; empty = first;
+                                      // plot3d: the variable (default "density")
+    std::filesystem::path solution;   // plot3d: the q file (file is the xyz grid)
     DType dtype = DType::U8;          // raw: sample type
     bool bigEndian = false;           // raw: byte_order = "little" | "big"
     uint64_t headerBytes = 0;         // raw: bytes skipped at the start of the file
@@ -64,6 +66,10 @@ enum class Gradient { Approximate = 0, Analytic = 1 };
 /// data; balls of radius support x the smallest spacing).
 enum class NeighbourSearch { Grid = 0, Octree = 1 };
 
+/// Supports of MLS over irregular samples: balls of radius h_i, or ellipsoids from the covariance
+/// of each sample's one-ring (Sec. 3.1.2, Eq. 7), for stretched cells.
+enum class SupportShape { Ball = 0, Ellipsoid = 1 };
+
 /// [reconstruction]: the method; for MLS its basis, weight, support and gradient.
 struct ReconstructionDesc {
     Method method = Method::Mls;  // "mls" | "trilinear" | "bspline" | "analytic" | "tet_linear"
@@ -75,6 +81,8 @@ struct ReconstructionDesc {
     uint32_t neighbours = 12;     // meshes and points: k
     NeighbourSearch neighbourSearch = NeighbourSearch::Grid;  // grids: "grid" | "octree"
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
+    SupportShape supportShape = SupportShape::Ball;  // meshes and curvilinear grids
+    double anisotropyLimit = 100.0;  // ellipsoids: longest / shortest semi-axis at most
 };
 
 /// Support factor c of meshes and points when the scene does not give one.

@@ -6,22 +6,42 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "points/ellipsoid_supports.h"
 
 namespace vmls {
 namespace {
 
 class Builder {
 public:
-    Builder(const PointSet& points, const OctreeParams& params, RedundantOctree& tree)
-        : m_points(points), m_params(params), m_tree(tree) {}
+    Builder(const PointSet& points, const OctreeParams& params, RedundantOctree& tree,
+            const std::vector<dvec3>& extents)
+        : m_points(points), m_params(params), m_tree(tree), m_extents(extents) {
+        // Ellipsoids: the principal axes and semi-axes, for the separating-axis test, and the
+        // geometric mean of the semi-axes (the radius of the ball of equal volume) as the size
+        // below which subdividing stops. With the shortest semi-axis instead, thin ellipsoids
+        // are referenced by many small leaves: on a 20:1 grid 20x the bytes for lists 2x shorter.
+        m_reach.resize(points.size());
+        if (points.ellipsoidal()) {
+            m_axes.resize(points.size());
+            m_semi.resize(points.size());
+            for (size_t i = 0; i < points.size(); ++i) {
+                dvec3 values;
+                symmetricEigen(points.metrics[i], values, m_axes[i]);
+                m_semi[i] = 1.0 / glm::sqrt(glm::max(values, dvec3(1e-300)));
+                m_reach[i] = std::cbrt(m_semi[i].x * m_semi[i].y * m_semi[i].z);
+            }
+        } else {
+            for (size_t i = 0; i < points.size(); ++i) m_reach[i] = points.radii[i];
+        }
+    }
 
     void node(uint32_t index, const dvec3& lo, double size, std::vector<uint32_t> candidates,
               uint32_t depth) {
-        double meanRadius = 0.0;
-        for (uint32_t i : candidates) meanRadius += m_points.radii[i];
-        if (!candidates.empty()) meanRadius /= double(candidates.size());
+        double meanReach = 0.0;
+        for (uint32_t i : candidates) meanReach += m_reach[i];
+        if (!candidates.empty()) meanReach /= double(candidates.size());
         const bool leaf = candidates.size() <= m_params.leafSamples ||
-                          depth >= m_params.maxDepth || size < meanRadius;
+                          depth >= m_params.maxDepth || size < meanReach;
         if (leaf) {
             m_tree.nodes[index] = {kOctreeLeaf | uint32_t(m_tree.refs.size()),
                                    uint32_t(candidates.size())};
@@ -50,16 +70,35 @@ private:
     const PointSet& m_points;
     const OctreeParams& m_params;
     RedundantOctree& m_tree;
+    const std::vector<dvec3>& m_extents;  // supports' box half-extents
+    std::vector<double> m_reach;
+    std::vector<glm::dmat3> m_axes;  // ellipsoids: unit principal axes (columns)
+    std::vector<dvec3> m_semi;       // and the semi-axes along them
 
-    /// Does sample i's support ball overlap the cube [lo, lo + size]? Inflated by a relative
-    /// 1e-5 of the cube so that a float query that rounds across a splitting plane still finds
-    /// every sample whose support holds it.
+    /// Does sample i's support overlap the cube [lo, lo + size]? Inflated by a relative 1e-5 of
+    /// the cube so that a float query that rounds across a splitting plane still finds every
+    /// sample whose support holds it. Balls: exact. Ellipsoids: conservative, by separating
+    /// axes (the cube's 3 and the ellipsoid's 3 principal axes; an overlap is kept unless one of
+    /// them separates).
     bool overlaps(uint32_t i, const dvec3& lo, double size) const {
         const dvec3& p = m_points.positions[i];
-        const dvec3 nearest = glm::clamp(p, lo, lo + size);
-        const dvec3 d = p - nearest;
-        const double r = m_points.radii[i] + 1e-5 * size;
-        return glm::dot(d, d) <= r * r;
+        const double pad = 1e-5 * size;
+        if (!m_points.ellipsoidal()) {
+            const dvec3 nearest = glm::clamp(p, lo, lo + size);
+            const dvec3 d = p - nearest;
+            const double r = m_points.radii[i] + pad;
+            return glm::dot(d, d) <= r * r;
+        }
+        const double half = 0.5 * size;
+        const dvec3 centre = lo + half;
+        const dvec3 d = p - centre;
+        if (glm::any(glm::greaterThan(glm::abs(d), m_extents[i] + half + pad))) return false;
+        for (int e = 0; e < 3; ++e) {
+            const dvec3& n = m_axes[i][e];
+            const double cubeReach = half * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
+            if (std::abs(glm::dot(n, d)) > m_semi[i][e] + cubeReach + pad) return false;
+        }
+        return true;
     }
 };
 
@@ -68,13 +107,17 @@ private:
 RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParams& params) {
     if (points.size() == 0) fail("the octree needs at least one sample");
     if (points.radii.size() != points.size()) fail("internal: samples without support radii");
+    if (points.ellipsoidal() && points.metrics.size() != points.size())
+        fail("internal: ", points.metrics.size(), " support metrics for ", points.size(), " samples");
     const double start = nowMs();
     RedundantOctree tree;
-    // The root cube covers every support ball (queries may lie beyond the outermost samples).
+    std::vector<dvec3> extents(points.size());
+    for (size_t i = 0; i < points.size(); ++i) extents[i] = points.supportHalfExtent(i);
+    // The root cube covers every support (queries may lie beyond the outermost samples).
     Box box{dvec3(std::numeric_limits<double>::max()), dvec3(std::numeric_limits<double>::lowest())};
     for (size_t i = 0; i < points.size(); ++i) {
-        box.lo = glm::min(box.lo, points.positions[i] - points.radii[i]);
-        box.hi = glm::max(box.hi, points.positions[i] + points.radii[i]);
+        box.lo = glm::min(box.lo, points.positions[i] - extents[i]);
+        box.hi = glm::max(box.hi, points.positions[i] + extents[i]);
     }
     const dvec3 extent = box.hi - box.lo;
     tree.size = std::max(std::max(extent.x, extent.y), extent.z);
@@ -84,7 +127,7 @@ RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParam
     std::vector<uint32_t> all(points.size());
     for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
     tree.nodes.resize(1);
-    Builder(points, params, tree).node(0, tree.lo, tree.size, std::move(all), 0);
+    Builder(points, params, tree, extents).node(0, tree.lo, tree.size, std::move(all), 0);
     tree.stats.nodes = uint32_t(tree.nodes.size());
     tree.stats.meanLeafList = double(tree.refs.size()) / double(tree.stats.leaves);
     tree.stats.referencesPerSample = double(tree.refs.size()) / double(points.size());

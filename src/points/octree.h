@@ -1,6 +1,6 @@
 // The redundant octree of Guennebaud et al. 2008 (MLS paper Sec. 5.2) for neighbour search: a
-// sample is referenced by every leaf its support ball overlaps, so the samples whose support
-// holds a point x are all in the one leaf that holds x. A query descends from the root to that
+// sample is referenced by every leaf its support (ball or ellipsoid) overlaps, so the samples
+// whose support holds a point x are all in the one leaf that holds x. A query descends from the root to that
 // leaf and reads its contiguous list: no stack, no backtracking. Flat index-only encoding, the
 // same on the host and in the shaders (shaders/lib/octree.glsl).
 #pragma once
@@ -17,7 +17,8 @@ namespace vmls {
 struct OctreeParams {
     uint32_t leafSamples = 24;  // stop subdividing at this many references or fewer
     uint32_t maxDepth = 10;     // and at this depth (root = 0)
-    // and at a node smaller than the mean support radius of its samples (edge < radius)
+    // and at a node smaller than the mean support radius of its samples (edge < radius;
+    // ellipsoids: the geometric mean of the semi-axes)
 };
 
 struct OctreeStats {
@@ -35,7 +36,7 @@ constexpr uint32_t kOctreeLeaf = 0x80000000u;
 
 class RedundantOctree {
 public:
-    /// Builds over the points' support balls; the root is the cube around the balls' box.
+    /// Builds over the points' supports (balls or ellipsoids); the root is the cube around them.
     static RedundantOctree build(const PointSet& points, const OctreeParams& params = {});
 
     /// The reference list of the leaf that holds x (empty outside the root cube).

@@ -12,11 +12,25 @@ namespace vmls {
 struct PointSet {
     std::vector<dvec3> positions;  // world
     std::vector<float> values;
-    std::vector<double> radii;     // support radius h_i per sample, world units
+    std::vector<double> radii;     // support radius h_i per sample, world units (ellipsoids: the
+                                   // longest semi-axis, the bounding ball)
+    std::vector<glm::dmat3> metrics;  // ellipsoidal supports (Sec. 3.1.2, Eq. 7): M_i = H_i^T H_i
+                                      // (world^-2), the support is q_i(x) < 1 with q_i(x) =
+                                      // |H_i (x - x_i)|^2; empty: balls of radii h_i
     double unit = 1.0;             // length unit along rays: the median nearest-neighbour distance
 
     size_t size() const { return positions.size(); }
+    bool ellipsoidal() const { return !metrics.empty(); }
     Box box() const;
+    /// q_i(x): |x - x_i|^2 / h_i^2 for balls, (x - x_i)^T M_i (x - x_i) for ellipsoids; the
+    /// support holds x when q < 1.
+    double supportQ(size_t i, const dvec3& x) const {
+        const dvec3 d = x - positions[i];
+        if (metrics.empty()) return glm::dot(d, d) / (radii[i] * radii[i]);
+        return glm::dot(d, metrics[i] * d);
+    }
+    /// Half-extents of the axis-aligned box around sample i's support (world).
+    dvec3 supportHalfExtent(size_t i) const;
 };
 
 /// A static k-d tree over positions for k-nearest-neighbour queries.
@@ -44,7 +58,10 @@ private:
 /// Statistics of the supports, for vmls info.
 struct SupportStats {
     double medianNearest = 0.0;  // world
-    double minRadius = 0.0, meanRadius = 0.0, maxRadius = 0.0;
+    double minRadius = 0.0, meanRadius = 0.0, maxRadius = 0.0;  // ellipsoids: longest semi-axis
+    // Ellipsoids: the shortest semi-axis (world) and the ratio longest / shortest.
+    double meanMinorAxis = 0.0, meanAspect = 1.0, maxAspect = 1.0;
+    size_t aspectClamped = 0;  // ellipsoids whose anisotropy was limited
 };
 
 /// h_i = c * (distance to the k-th nearest other sample), and unit = the median distance to the

@@ -12,11 +12,11 @@ namespace {
 // interpolating weight (Eq. 8) is infinite. The GLSL uses a larger one (float positions).
 constexpr double kOnSample = 1e-12;
 
-// The weight w(q) of a sample at q = |d|^2 / h^2 < 1 and gw(q) with grad_x w = scale * gw * d
-// (d = x_i - x, grid units; scale from gradientScale). Wendland (Eq. 6): w = (1 - q)^4,
-// grad w = 8 (1 - q)^3 d / h^2. Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with
-// r = sqrt(q), dw/dr = 2 ln(r) / r - 2 r + 2 and grad r = -d / (r h^2) (d and h in grid units), so
-// grad w = -(dw/dr) / r * d / h^2.
+// The weight w(q) of a sample at q = |d|^2 / h^2 < 1 and gw(q) with grad_x w = scale * gw * g,
+// where g = -grad_x q / 2 = d / h^2 for a ball and M d for an ellipsoid (d = x_i - x, local units;
+// scale from gradientScale). Wendland (Eq. 6): w = (1 - q)^4, grad w = 8 (1 - q)^3 g.
+// Interpolating (Eq. 8): w = ln(r)^2 - r^2 + 2 r - 1 with r = sqrt(q), dw/dr = 2 ln(r) / r - 2 r
+// + 2 and grad r = -g / r, so grad w = -(dw/dr) / r * g.
 struct SampleWeight {
     double w, gw;
 };
@@ -33,9 +33,7 @@ SampleWeight sampleWeight(Weight weight, double q) {
     return {std::max((lnr - s) * (lnr + s), 0.0), -2.0 * (lnr + r * s) / q};
 }
 
-double gradientScale(Weight weight, double invH2) {
-    return weight == Weight::Wendland ? 8.0 * invH2 : invH2;
-}
+double gradientScale(Weight weight) { return weight == Weight::Wendland ? 8.0 : 1.0; }
 
 // The shifted basis at d: (1), (1, d) or (1, d, dx^2, dy^2, dz^2, dx dy, dy dz, dz dx).
 template <int N>
@@ -59,37 +57,38 @@ void basisAt(const dvec3& d, double b[N]) {
 }  // namespace
 
 // MLS with the N-term basis (1 constant, 4 linear, 10 quadratic) over a neighbourhood:
-// enumerate(visit) calls visit(d, q, invH2, f) for every sample with q = |d|^2 / h_i^2 < 1, where
-// d = x_i - x in the caller's local units and h_i the sample's support radius in them (invH2 =
-// 1 / h_i^2). The gradient comes out in local units; the caller converts it.
+// enumerate(visit) calls visit(d, q, g, f) for every sample whose support holds x (q < 1), where
+// d = x_i - x in the caller's local units and g = -grad_x q / 2 in them: d / h_i^2 for a ball of
+// radius h_i, M_i d for an ellipsoid (Eq. 7). The gradient comes out in local units; the caller
+// converts it.
 template <int N, class Enumerate>
 FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
     const bool interpolating = params.weight == Weight::Interpolating;
 
-    // Visits every sample with a positive weight as visit(d, w, gw, f_i) with grad_x w_i =
-    // gw * d, except a sample the point lies on (interpolating weight), which is only noted.
+    // Visits every sample with a positive weight as visit(d, w, grad_x w_i, f_i), except a
+    // sample the point lies on (interpolating weight), which is only noted.
     bool onSample = false;
     double fOnSample = 0.0;
     auto forEachNeighbour = [&](auto&& visit) {
-        enumerate([&](const dvec3& d, double q, double invH2, double f) {
+        enumerate([&](const dvec3& d, double q, const dvec3& g, double f) {
             if (interpolating && q < kOnSample) {
                 onSample = true;
                 fOnSample = f;
                 return;
             }
             SampleWeight sw = sampleWeight(params.weight, q);
-            visit(d, sw.w, gradientScale(params.weight, invH2) * sw.gw, f);
+            visit(d, sw.w, (gradientScale(params.weight) * sw.gw) * g, f);
         });
     };
 
     // Normal equations in the shifted basis: A = sum w b b^T (lower triangle), rhs = sum w f b.
     double a[N][N] = {};
     double rhs[N] = {};
-    dvec3 sgd(0.0), sgfd(0.0);  // constant basis' analytic gradient: sum gw d, sum gw f d
-    forEachNeighbour([&](const dvec3& d, double w, double gw, double f) {
+    dvec3 sgd(0.0), sgfd(0.0);  // constant basis' analytic gradient: sum grad w, sum f grad w
+    forEachNeighbour([&](const dvec3& d, double w, const dvec3& gradW, double f) {
         if constexpr (N == 1) {
-            sgd += gw * d;
-            sgfd += gw * f * d;
+            sgd += gradW;
+            sgfd += f * gradW;
         }
         double b[N];
         basisAt<N>(d, b);
@@ -164,9 +163,9 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
     out.fallback = rank < N;
     if (params.gradient == Gradient::Analytic) {
         // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i b_i,
-        // with residuals r_i = f_i - b_i^T c and grad w_i = scale * gw_i * d_i.
+        // with residuals r_i = f_i - b_i^T c.
         dvec3 correction(0.0);
-        forEachNeighbour([&](const dvec3& d, double, double gw, double f) {
+        forEachNeighbour([&](const dvec3& d, double, const dvec3& gradW, double f) {
             double b[N];
             basisAt<N>(d, b);
             double residual = f, zb = 0.0;
@@ -174,7 +173,7 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
                 residual -= c[r] * b[r];
                 zb += z[r] * b[r];
             }
-            correction += (gw * residual * zb) * d;
+            correction += (residual * zb) * gradW;
         });
         out.gradient += correction;
     }
@@ -214,7 +213,7 @@ FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params,
                     dvec3 d = dvec3(i, j, k) - g;
                     double q = glm::dot(d, d) * invH2;
                     if (q >= 1.0) continue;
-                    visit(d, q, invH2,
+                    visit(d, q, d * invH2,
                           double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
                 }
     });
@@ -230,14 +229,24 @@ template <class Candidates>
 FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& params,
                           const dvec3& x, Candidates&& candidates) {
     const double unit = points.unit;
+    const bool ellipsoids = points.ellipsoidal();
     FieldSample out = mlsFitBasis(params, [&](auto&& visit) {
         candidates([&](uint32_t i) {
             const dvec3 dw = points.positions[i] - x;
+            const double f = double(points.values[i]);
+            if (ellipsoids) {
+                // q = d^T M d (world); in local units M_u = unit^2 M, so M_u d_u = unit M d_w.
+                const dvec3 md = points.metrics[i] * dw;
+                const double q = glm::dot(dw, md);
+                if (!(q < 1.0)) return;
+                visit(dw / unit, q, unit * md, f);
+                return;
+            }
             const double r2 = glm::dot(dw, dw);
             const double h = points.radii[i];
             if (!(r2 < h * h)) return;
             const double hu = h / unit;
-            visit(dw / unit, r2 / (h * h), 1.0 / (hu * hu), double(points.values[i]));
+            visit(dw / unit, r2 / (h * h), (dw / unit) / (hu * hu), f);
         });
     });
     out.gradient /= unit;  // to world units

@@ -21,7 +21,7 @@ std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own
     using T = vk::DescriptorType;
     for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_RADII,
                        VMLS_BINDING_OCTREE_NODES, VMLS_BINDING_OCTREE_REFS, VMLS_BINDING_TETS,
-                       VMLS_BINDING_VERTEX_GRADIENTS})
+                       VMLS_BINDING_VERTEX_GRADIENTS, VMLS_BINDING_POINT_METRICS})
         own.push_back({b, T::eUniformTexelBuffer});
     own.push_back({VMLS_BINDING_PARAMS, T::eUniformBuffer});
     return own;
@@ -73,6 +73,17 @@ std::vector<float> radiusTexels(const PointSet* p) {
     return out;
 }
 
+/// Ellipsoidal supports, two texels per sample (VMLS_BINDING_POINT_METRICS); none for balls.
+std::vector<vec4> metricTexels(const PointSet* p) {
+    std::vector<vec4> out;
+    if (p && p->ellipsoidal())
+        for (const glm::dmat3& m : p->metrics) {
+            out.emplace_back(float(m[0][0]), float(m[1][1]), float(m[2][2]), float(m[1][0]));
+            out.emplace_back(float(m[2][1]), float(m[2][0]), 0.0f, 0.0f);
+        }
+    return out;
+}
+
 void barrierToHost(const vk::raii::CommandBuffer& cmd) {
     vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
     cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
@@ -100,6 +111,7 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
                      const TetTexels* tets)
     : m_samples(texelBuffer(ctx, pointTexels(points))),
       m_radii(texelBuffer(ctx, radiusTexels(points))),
+      m_metrics(texelBuffer(ctx, metricTexels(points))),
       m_nodes(texelBuffer(ctx, octree ? octree->nodes : std::vector<glm::uvec2>{})),
       m_refs(texelBuffer(ctx, octree ? octree->refs : std::vector<uint32_t>{})),
       m_tets(texelBuffer(ctx, tets ? tets->tets : std::vector<glm::uvec4>{})),
@@ -108,6 +120,7 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
     m_gradientsView = m_gradients.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_samplesView = m_samples.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_radiiView = m_radii.makeView(ctx, vk::Format::eR32Sfloat);
+    m_metricsView = m_metrics.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_nodesView = m_nodes.makeView(ctx, vk::Format::eR32G32Uint);
     m_refsView = m_refs.makeView(ctx, vk::Format::eR32Uint);
 }
@@ -115,6 +128,7 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
 void GpuPoints::bind(ComputeKernel& kernel) const {
     kernel.bindTexelView(VMLS_BINDING_POINTS, *m_samplesView);
     kernel.bindTexelView(VMLS_BINDING_POINT_RADII, *m_radiiView);
+    kernel.bindTexelView(VMLS_BINDING_POINT_METRICS, *m_metricsView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_NODES, *m_nodesView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_REFS, *m_refsView);
     kernel.bindTexelView(VMLS_BINDING_TETS, *m_tetsView);
@@ -283,7 +297,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
                           {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
                           {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u},
-                          {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u}},
+                          {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
+                          {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u}},
                          sizeof(shared::BandPush));
     if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
         fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
@@ -408,7 +423,8 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                           {VMLS_SC_GRADIENT, uint32_t(mls.gradient)},
                           {VMLS_SC_METHOD, uint32_t(mls.method)},
                           {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
-                          {VMLS_SC_NEIGHBOURS, samples ? 1u : 0u}});
+                          {VMLS_SC_NEIGHBOURS, samples ? 1u : 0u},
+                          {VMLS_SC_SUPPORT, samples && samples->ellipsoidal() ? 1u : 0u}});
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
     gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());

@@ -32,15 +32,16 @@ private:
     vk::raii::BufferView m_view{nullptr};
 };
 
-/// Scattered samples and their redundant octree on the GPU as uniform texel buffers (positions
-/// and values RGBA32F, radii R32F, nodes RG32UI, references R32UI); without points, one-texel
-/// placeholders, since every kernel declares the bindings.
 /// The tets and vertex gradients of method = "tet_linear" (the octree then lists tets).
 struct TetTexels {
     std::vector<glm::uvec4> tets;          // vertex indices
     std::vector<vec4> vertexGradients;     // xyz world units
 };
 
+/// Scattered samples and their redundant octree on the GPU as uniform texel buffers (positions
+/// and values RGBA32F, radii R32F, ellipsoids' metrics RGBA32F, nodes RG32UI, references R32UI);
+/// without points (or without ellipsoids), one-texel placeholders, since every kernel declares
+/// the bindings.
 class GpuPoints {
 public:
     GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
@@ -48,9 +49,9 @@ public:
     void bind(ComputeKernel& kernel) const;
 
 private:
-    GpuBuffer m_samples, m_radii, m_nodes, m_refs, m_tets, m_gradients;
-    vk::raii::BufferView m_samplesView{nullptr}, m_radiiView{nullptr}, m_nodesView{nullptr},
-        m_refsView{nullptr}, m_tetsView{nullptr}, m_gradientsView{nullptr};
+    GpuBuffer m_samples, m_radii, m_metrics, m_nodes, m_refs, m_tets, m_gradients;
+    vk::raii::BufferView m_samplesView{nullptr}, m_radiiView{nullptr}, m_metricsView{nullptr},
+        m_nodesView{nullptr}, m_refsView{nullptr}, m_tetsView{nullptr}, m_gradientsView{nullptr};
 };
 
 /// The octree's part of the uniform parameters, and the length unit of the points.

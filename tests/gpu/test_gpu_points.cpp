@@ -6,6 +6,7 @@
 #include "common/test_grids.h"
 #include "common/test_points.h"
 #include "gpu_fixture.h"
+#include "points/ellipsoid_supports.h"
 #include "reference/mls_reference.h"
 #include "render/renderer.h"
 
@@ -96,6 +97,89 @@ TEST_F(GpuPointSamples, MlsMatchesCpuAndReproducesLinearFields) {
             EXPECT_LE(worstGrad, quadratic ? 3e-3 : 1e-3);
             EXPECT_EQ(mismatch, 0u);
             if (basis != Basis::Constant) EXPECT_LE(worstTruth, quadratic ? 5e-5 : 1e-5);
+        }
+    }
+}
+
+namespace {
+
+double linearField(const dvec3& x) { return 1.0 + 2.0 * x.x - 3.0 * x.y + 0.5 * x.z; }
+
+}  // namespace
+
+// Ellipsoidal supports (Eq. 7) on a 20:1 curvilinear grid: the GPU's neighbour sets equal brute
+// force (up to float ties at q = 1).
+TEST_F(GpuPointSamples, EllipsoidOctreeQueriesEqualBruteForce) {
+    auto g = vmls::testing::stretchedGrid(uvec3(16, 20, 18), 20.0, linearField);
+    assignEllipsoids(g.points, g.rings, {});
+    RedundantOctree tree = RedundantOctree::build(g.points);
+    std::vector<dvec3> queries = randomPoints(g.points.box(), 10000, 31);
+    auto gpu = probeOctree(ctx(), g.points, tree, queries);
+    size_t exact = 0, ties = 0, wrong = 0;
+    for (size_t q = 0; q < queries.size(); ++q) {
+        std::vector<uint32_t> got = gpu[q];
+        std::sort(got.begin(), got.end());
+        std::vector<uint32_t> expected, ambiguous;
+        for (uint32_t i = 0; i < g.points.size(); ++i) {
+            const double s = g.points.supportQ(i, queries[q]);
+            if (std::abs(s - 1.0) < 1e-4) ambiguous.push_back(i);
+            else if (s < 1.0) expected.push_back(i);
+        }
+        std::vector<uint32_t> unambiguousGot;
+        std::set_difference(got.begin(), got.end(), ambiguous.begin(), ambiguous.end(),
+                            std::back_inserter(unambiguousGot));
+        if (unambiguousGot != expected) ++wrong;
+        else if (ambiguous.empty()) ++exact;
+        else ++ties;
+    }
+    std::printf("ellipsoids, 20:1 grid: GPU octree query = brute force at %zu of %zu points (%zu "
+                "more with q within 1e-4 of 1), %zu wrong\n", exact, queries.size(), ties, wrong);
+    EXPECT_EQ(wrong, 0u);
+}
+
+// GPU MLS with ellipsoids matches the CPU reference for every basis and gradient, and linear MLS
+// reproduces a linear field on 20:1 and 50:1 curvilinear grids in float.
+TEST_F(GpuPointSamples, EllipsoidMlsMatchesCpuAndReproducesLinearFields) {
+    for (double aspect : {20.0, 50.0}) {
+        auto g = vmls::testing::stretchedGrid(uvec3(16), aspect, linearField);
+        assignEllipsoids(g.points, g.rings, {});
+        RedundantOctree tree = RedundantOctree::build(g.points);
+        std::vector<dvec3> queries = g.interiorPoints(5000, 2.0, 32);
+        for (Basis basis : {Basis::Linear, Basis::Constant, Basis::Quadratic}) {
+            for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+                ReconstructionParams params;
+                params.basis = basis;
+                params.gradient = gradient;
+                auto gpu = probeMlsPoints(ctx(), g.points, tree, params, queries);
+                double worstValue = 0.0, worstGrad = 0.0, worstTruth = 0.0;
+                size_t mismatch = 0;
+                for (size_t i = 0; i < queries.size(); ++i) {
+                    FieldSample ref = mlsPoints(g.points, tree, params, queries[i]);
+                    dvec3 gr(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
+                    worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value));
+                    worstGrad = std::max(worstGrad, glm::length(gr - ref.gradient) /
+                                                        std::max(glm::length(ref.gradient), 0.1));
+                    mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
+                    if (basis != Basis::Constant)
+                        worstTruth = std::max(worstTruth, std::abs(gpu[i].valueGradient.x -
+                                                                   linearField(queries[i])));
+                }
+                std::printf("ellipsoids %.0f:1, %s basis, %s gradient: GPU vs CPU max |df| %.3g, "
+                            "gradient rel %.3g, fallback mismatches %zu; GPU vs linear truth "
+                            "%.3g\n", aspect, std::string(toString(basis)).c_str(),
+                            std::string(toString(gradient)).c_str(), worstValue, worstGrad,
+                            mismatch, worstTruth);
+                // Values span about 35. The quadratic basis sees only ~3 samples along the long
+                // axis of an ellipsoid, so its 10 x 10 system is poorly conditioned and float
+                // keeps about 4 digits (1e-4 of the range); its analytic gradient (through
+                // z = A^-1 e0) is not checked here.
+                const bool quadratic = basis == Basis::Quadratic;
+                EXPECT_LE(worstValue, quadratic ? 5e-3 : 5e-5);
+                if (!quadratic || gradient == Gradient::Approximate)
+                    EXPECT_LE(worstGrad, quadratic ? 1e-2 : 3e-4);
+                EXPECT_EQ(mismatch, 0u);
+                if (basis != Basis::Constant) EXPECT_LE(worstTruth, quadratic ? 5e-3 : 5e-5);
+            }
         }
     }
 }
