@@ -191,16 +191,33 @@ void describeVolume(const Prepared& p) {
     std::cout << "volume:       " << v.mesh.file.string() << " (" << v.mesh.format << "): "
               << v.points.size() << " " << (v.mesh.scattered() ? "scattered points" : "vertices")
               << ", " << v.mesh.tets.size() << " tets, values '" << v.mesh.valueName << "' "
-              << p.grid.minValue << " .. " << p.grid.maxValue << "\n"
-              << "box:          [" << v.box.lo.x << ", " << v.box.lo.y << ", " << v.box.lo.z
+              << p.grid.minValue << " .. " << p.grid.maxValue << "\n";
+    if (v.curvilinear) {
+        const auto& c = *v.curvilinear;
+        std::cout << "curvilinear:  " << c.dims.x << " x " << c.dims.y << " x " << c.dims.z
+                  << " grid, solution " << p.scene.volume.solution.string() << " (Mach " << c.mach
+                  << ", Re " << c.reynolds << "); " << c.cells << " cells as 5 tets each, "
+                  << c.weldedPoints << " coincident points welded, " << c.droppedTets
+                  << " degenerate tets dropped, " << c.blankedPoints << " points blanked\n";
+    }
+    const double c = rec.supportGiven ? rec.support : kMeshSupport;
+    std::cout << "box:          [" << v.box.lo.x << ", " << v.box.lo.y << ", " << v.box.lo.z
               << "] .. [" << v.box.hi.x << ", " << v.box.hi.y << ", " << v.box.hi.z << "]\n"
               << "length unit:  " << v.points.unit
-              << " world units (median nearest-neighbour distance)\n"
-              << "supports:     h_i = " << (rec.supportGiven ? rec.support : kMeshSupport)
-              << " x distance to the " << rec.neighbours << "th nearest sample: "
-              << v.supports.minRadius << " .. " << v.supports.maxRadius << ", mean "
-              << v.supports.meanRadius << " world units\n"
-              << "octree:       depth " << o.depth << ", " << o.nodes << " nodes, " << o.leaves
+              << " world units (median nearest-neighbour distance)\n";
+    if (v.points.ellipsoidal())
+        std::cout << "supports:     ellipsoids from the one-ring covariance, scaled to " << c
+                  << " x the " << rec.neighbours << "th nearest sample in their metric: "
+                  << "semi-axes mean " << v.supports.meanRadius << " (longest) / "
+                  << v.supports.meanMinorAxis << " (shortest) world units, aspect mean "
+                  << v.supports.meanAspect << " max " << v.supports.maxAspect << " ("
+                  << v.supports.aspectClamped << " limited to " << rec.anisotropyLimit << ")\n";
+    else
+        std::cout << "supports:     balls, h_i = " << c << " x distance to the " << rec.neighbours
+                  << "th nearest sample: " << v.supports.minRadius << " .. "
+                  << v.supports.maxRadius << ", mean " << v.supports.meanRadius
+                  << " world units\n";
+    std::cout << "octree:       depth " << o.depth << ", " << o.nodes << " nodes, " << o.leaves
               << " leaves, leaf list mean " << o.meanLeafList << " max " << o.maxLeafList << ", "
               << o.referencesPerSample << " references per sample, " << o.bytes << " bytes, built in "
               << o.buildMs << " ms\n";

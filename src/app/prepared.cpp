@@ -6,7 +6,10 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "mesh/curvilinear.h"
 #include "mesh/mesh_io.h"
+#include "mesh/plot3d.h"
+#include "points/ellipsoid_supports.h"
 #include "preint/transfer_function.h"
 #include "reference/lighting.h"
 
@@ -32,23 +35,54 @@ std::unique_ptr<Hull> meshHull(const TetMesh& mesh, size_t& faces) {
     return std::make_unique<Hull>(std::move(surface), mesh.file.string() + " (its boundary)");
 }
 
-std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
-    auto v = std::make_shared<IrregularVolume>();
-    MeshReadOptions options;
-    options.arrayName = scene.volume.array;
-    v->mesh = readMesh(scene.volume.file, options);
-    v->points.positions = v->mesh.points;
-    v->points.values.reserve(v->mesh.values.size());
-    for (double f : v->mesh.values) v->points.values.push_back(float(f));
+/// The samples of v->mesh with their supports (balls, or ellipsoids from `rings`: the grid's
+/// one-rings of a curvilinear grid, else the mesh's edges) and the octree over them.
+void assignMeshSupports(IrregularVolume& v, const Scene& scene,
+                        const std::vector<std::vector<uint32_t>>* rings) {
+    v.points.positions = v.mesh.points;
+    v.points.values.reserve(v.mesh.values.size());
+    for (double f : v.mesh.values) v.points.values.push_back(float(f));
     const ReconstructionDesc& rec = scene.reconstruction;
     const double c = rec.supportGiven ? rec.support : kMeshSupport;
     try {
-        v->supports = assignSupports(v->points, c, rec.neighbours);
-        v->octree = RedundantOctree::build(v->points);
+        if (rec.supportShape == SupportShape::Ellipsoid) {
+            if (v.mesh.scattered())
+                fail("support_shape = \"ellipsoid\" fits each sample's ellipsoid to its mesh "
+                     "neighbours, but scattered points have none; use \"ball\"");
+            EllipsoidParams params{c, rec.neighbours, rec.anisotropyLimit};
+            v.supports = rings ? assignEllipsoids(v.points, *rings, params)
+                               : assignEllipsoids(v.points, vertexRings(v.mesh), params);
+        } else {
+            v.supports = assignSupports(v.points, c, rec.neighbours);
+        }
+        v.octree = RedundantOctree::build(v.points);
     } catch (const Error& e) {
         fail(scene.volume.file.string(), ": ", e.what());
     }
-    v->box = v->points.box();
+    v.box = v.points.box();
+}
+
+std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
+    auto v = std::make_shared<IrregularVolume>();
+    std::vector<std::vector<uint32_t>> gridRings;
+    if (scene.volume.source == VolumeSource::Plot3d) {
+        const CurvilinearGrid grid = readPlot3d(scene.volume.file, scene.volume.solution,
+                                                scene.volume.array.empty() ? "density"
+                                                                           : scene.volume.array);
+        CurvilinearMesh cm = tetrahedralize(grid);
+        v->mesh = std::move(cm.mesh);
+        gridRings = std::move(cm.rings);
+        v->curvilinear = IrregularVolume::Curvilinear{grid.dims,           cm.cells,
+                                                      cm.weldedPoints,     cm.blankedPoints,
+                                                      cm.droppedTets,      grid.mach,
+                                                      grid.reynolds};
+    } else {
+        MeshReadOptions options;
+        options.arrayName = scene.volume.array;
+        v->mesh = readMesh(scene.volume.file, options);
+    }
+    assignMeshSupports(*v, scene, v->curvilinear ? &gridRings : nullptr);
+    const ReconstructionDesc& rec = scene.reconstruction;
     if (rec.method == Method::TetLinear) {
         v->tetLinear = std::make_unique<TetLinear>(TetLinear::build(v->mesh));
         for (const Tet& t : v->mesh.tets) v->tetTexels.tets.emplace_back(t[0], t[1], t[2], t[3]);
@@ -119,7 +153,8 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
     Prepared p;
     p.scene = loadScene(scene, overrides);
     if (truth) p.scene.integration.scheme = Scheme::Truth;
-    if (p.scene.volume.source == VolumeSource::Mesh) {
+    if (p.scene.volume.source == VolumeSource::Mesh ||
+        p.scene.volume.source == VolumeSource::Plot3d) {
         const Method m = p.scene.reconstruction.method;
         if (m != Method::Mls && m != Method::TetLinear)
             fail(p.scene.file.string(), ": [reconstruction] method = \"", toString(m),

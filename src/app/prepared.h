@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <memory>
+#include <optional>
 
 #include "hull/hull.h"
 #include "io/scene.h"
@@ -36,6 +37,13 @@ struct IrregularVolume {
     TetTexels tetTexels;                   // and their GPU form
     Box box;
     bool fromGrid = false;  // a regular grid's samples (neighbour_search = "octree")
+    // source = "plot3d": the curvilinear grid's size and what its tetrahedralization did.
+    struct Curvilinear {
+        uvec3 dims{0};
+        size_t cells = 0, weldedPoints = 0, blankedPoints = 0, droppedTets = 0;
+        double mach = 0.0, reynolds = 0.0;
+    };
+    std::optional<Curvilinear> curvilinear;
     double hullMs = 0.0;  // boundary extraction, validation and BVH build
     size_t boundaryFaces = 0;
 

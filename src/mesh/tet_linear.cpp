@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "points/ellipsoid_supports.h"
 
 namespace vmls {
 namespace {
@@ -57,11 +58,28 @@ TetLinear TetLinear::build(const TetMesh& mesh) {
             sum[tet[size_t(k)]] += w * g;
             weight[tet[size_t(k)]] += w;
         }
+        // The tet's Steiner circumellipsoid, (x - c)^T C^-1 (x - c) <= 3 with C the covariance of
+        // its vertices: the smallest ellipsoid through them, so a sliver or needle of a stretched
+        // mesh is referenced by the leaves it nears, not by all those its bounding ball reaches
+        // (10x shorter leaf lists on the 100:1 cells of the blunt fin).
         const dvec3 centre = 0.25 * (a + b + c + d);
+        glm::dmat3 cov(0.0);
         double radius = 0.0;
-        for (const dvec3& p : v) radius = std::max(radius, glm::length(p - centre));
+        for (const dvec3& p : v) {
+            cov += 0.25 * glm::outerProduct(p - centre, p - centre);
+            radius = std::max(radius, glm::length(p - centre));
+        }
+        dvec3 lambda;
+        glm::dmat3 axes;
+        symmetricEigen(cov, lambda, axes);
+        glm::dmat3 metric(0.0);
+        for (int e = 0; e < 3; ++e) {
+            const double l = std::max(lambda[e], 1e-12 * lambda.z);  // near-flat tets
+            metric += glm::outerProduct(axes[e], axes[e]) / (3.0 * l * (1.0 + 2e-6));
+        }
         t.balls.positions.push_back(centre);
         t.balls.radii.push_back(radius * (1.0 + 1e-6));
+        t.balls.metrics.push_back(metric);
         t.balls.values.push_back(0.0f);
     }
     t.vertexGradients.resize(n);

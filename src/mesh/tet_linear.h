@@ -3,7 +3,7 @@
 // interpolation of the tet that holds the point; the gradient (shading normal, and the adaptive
 // scheme's directional derivative) is the barycentric interpolation of vertex gradients, each the
 // solid-angle-weighted mean of the constant gradients of the tets around the vertex. The tet that
-// holds a point is found through a redundant octree over the tets' bounding balls.
+// holds a point is found through a redundant octree over the tets' circumellipsoids.
 #pragma once
 
 #include <vector>
@@ -18,8 +18,9 @@ namespace vmls {
 struct TetLinear {
     const TetMesh* mesh = nullptr;
     std::vector<dvec3> vertexGradients;  // world units
-    PointSet balls;         // per tet: centroid and the radius of the ball around its vertices
-    RedundantOctree octree;  // over the balls: a leaf lists every tet that may hold its points
+    PointSet balls;         // per tet: centroid, the ball around its vertices and the Steiner
+                            // circumellipsoid (metrics) the octree uses
+    RedundantOctree octree;  // over the ellipsoids: a leaf lists every tet that may hold its points
 
     /// Builds for `mesh` (which must outlive it). Throws Error for a mesh without tets.
     static TetLinear build(const TetMesh& mesh);

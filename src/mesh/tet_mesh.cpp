@@ -209,6 +209,19 @@ bool finite(const dvec3& p) {
 
 }  // namespace
 
+std::vector<std::vector<uint32_t>> vertexRings(const TetMesh& mesh) {
+    std::vector<std::vector<uint32_t>> rings(mesh.points.size());
+    for (const Tet& t : mesh.tets)
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b)
+                if (a != b) rings[t[a]].push_back(t[b]);
+    for (auto& r : rings) {
+        std::sort(r.begin(), r.end());
+        r.erase(std::unique(r.begin(), r.end()), r.end());
+    }
+    return rings;
+}
+
 ValidationReport validate(TetMesh& mesh, bool expectCells) {
     const std::string file = mesh.file.string();
     ValidationReport report;

@@ -59,6 +59,9 @@ OddEdge findOddBoundaryEdge(const std::vector<Tri>& faces);
 /// Largest number of boundary faces sharing one edge (2 for a closed 2-manifold surface).
 size_t maxFacesPerEdge(const std::vector<Tri>& faces);
 
+/// Per vertex, the vertices it shares a tet edge with (its one-ring), sorted and unique.
+std::vector<std::vector<uint32_t>> vertexRings(const TetMesh& mesh);
+
 /// Median over all points of the distance to the nearest other point (0 for fewer than 2 points).
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points);
 

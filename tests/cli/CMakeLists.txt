@@ -135,3 +135,32 @@ vmls_cli_test(mesh_method_not_mls fail "torso.toml: .*needs a regular grid" cpu
               ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml --set reconstruction.method=bspline)
 vmls_cli_test(mesh_missing_file fail "source = \"mesh\" needs file" cpu
               ARGS info ${DATA}/ml_small.toml --set volume.source=mesh)
+
+# The blunt fin: a curvilinear PLOT3D grid with ellipsoidal or ball supports.
+set(BLUNTFIN ${PROJECT_SOURCE_DIR}/scenes/bluntfin.toml)
+vmls_cli_test(scene_bluntfin ok
+              "40 x 32 x 32 grid.*39 coincident points welded.*supports: +ellipsoids.*hull: +13438 boundary faces"
+              cpu ARGS info ${BLUNTFIN})
+vmls_cli_test(scene_bluntfin_balls ok "supports: +balls" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/bluntfin_balls.toml)
+vmls_cli_test(render_bluntfin ok "bluntfin.exr: 48x48" gpu
+              ARGS render ${BLUNTFIN} --validate --set camera.width=48 --set camera.height=48
+                   -o ${CLI_OUT}/bluntfin.exr
+              FILES ${CLI_OUT}/bluntfin.exr)
+vmls_cli_test(bluntfin_pressure ok "values 'pressure' 0.2595" cpu
+              ARGS info ${BLUNTFIN} --set volume.array=pressure)
+vmls_cli_test(bluntfin_tet_linear ok "reconstruct: +piecewise linear in the tets" cpu
+              ARGS info ${BLUNTFIN} --set reconstruction.method=tet_linear)
+vmls_cli_test(plot3d_unknown_variable fail "bluntfinq.bin.*'vorticity'.*density" cpu
+              ARGS info ${BLUNTFIN} --set volume.array=vorticity)
+vmls_cli_test(plot3d_missing_solution fail "no_such.q" cpu
+              ARGS info ${BLUNTFIN} --set volume.solution=no_such.q)
+vmls_cli_test(plot3d_grid_as_solution fail "bluntfinxyz.bin" cpu
+              ARGS info ${BLUNTFIN} --set volume.solution=../../shared/data/bluntfin_plot3d/bluntfinxyz.bin)
+vmls_cli_test(plot3d_needs_solution fail "source = \"plot3d\" needs file.*solution" cpu
+              ARGS info ${DATA}/ml_small.toml --set volume.source=plot3d)
+vmls_cli_test(torso_ellipsoids ok "supports: +ellipsoids from the one-ring" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml
+                   --set reconstruction.support_shape=ellipsoid)
+vmls_cli_test(ellipsoids_need_irregular fail "support_shape = \"ellipsoid\".*needs \\[volume\\] source" cpu
+              ARGS info ${DATA}/ml_small.toml --set reconstruction.support_shape=ellipsoid)

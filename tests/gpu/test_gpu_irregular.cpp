@@ -377,3 +377,79 @@ TEST_F(GpuIrregular, ScatteredPointsRenderMatchesCpu) {
     EXPECT_LE(d.rmse, 1e-3);
     EXPECT_GT(cpu.stats.mlsEvaluations, 2304u);
 }
+
+// --- The blunt fin: a curvilinear PLOT3D grid with ellipsoidal supports (Eq. 7) ---
+
+// GPU MLS with ellipsoids matches the CPU reference at random points of the blunt fin's cells
+// (value relative to the density range, gradient relative to its magnitude).
+TEST_F(GpuIrregular, BluntFinEllipsoidMlsMatchesCpu) {
+    for (const char* shape : {"ellipsoid", "ball"}) {
+        Prepared p = prepare(kSource / "scenes/bluntfin.toml",
+                             {std::string("reconstruction.support_shape=") + shape}, false);
+        const IrregularVolume& v = *p.irregular;
+        ASSERT_EQ(v.points.ellipsoidal(), std::string(shape) == "ellipsoid");
+        std::vector<dvec3> queries = pointsInTets(v.mesh, 10000, 41);
+        for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            ReconstructionParams params = p.mls;
+            params.gradient = gradient;
+            auto gpu = probeMlsPoints(ctx(), v.points, v.octree, params, queries);
+            const double range = p.grid.maxValue - p.grid.minValue;
+            double worstValue = 0.0, worstGrad = 0.0;
+            size_t mismatch = 0, fallbacks = 0;
+            for (size_t i = 0; i < queries.size(); ++i) {
+                FieldSample ref = mlsPoints(v.points, v.octree, params, queries[i]);
+                fallbacks += ref.fallback;
+                mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
+                if (ref.fallback) continue;  // near-singular fits amplify float rounding
+                dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
+                worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value) / range);
+                worstGrad = std::max(worstGrad, glm::length(g - ref.gradient) /
+                                                    std::max(glm::length(ref.gradient), 1.0));
+            }
+            std::printf("blunt fin, %s supports, %s gradient, 10000 points in cells: GPU vs CPU max "
+                        "|df| / range %.3g, gradient rel %.3g, %zu fallbacks (CPU), %zu "
+                        "fallback mismatches\n", shape, std::string(toString(gradient)).c_str(),
+                        worstValue, worstGrad, fallbacks, mismatch);
+            EXPECT_LE(mismatch, queries.size() / 1000);  // pivots within float of the threshold
+            if (std::string(shape) == "ellipsoid") {
+                EXPECT_LE(worstValue, 1e-5);
+                EXPECT_LE(worstGrad, 5e-3);
+                EXPECT_LE(fallbacks, queries.size() / 200);
+            } else {
+                // Balls miss the long axis of the cells: most fits fall back, and those that pass
+                // the pivot test are nearly singular, so float loses digits (the analytic
+                // gradient, through z = A^-1 e0, most of them).
+                EXPECT_GE(fallbacks, queries.size() / 10);
+                EXPECT_LE(worstValue, 1e-3);
+                if (gradient == Gradient::Approximate) EXPECT_LE(worstGrad, 5e-2);
+            }
+        }
+    }
+}
+
+// The blunt fin renders on the GPU as the CPU reference does, with ellipsoids and with balls, and
+// no ray is cut short.
+TEST_F(GpuIrregular, BluntFinRenderMatchesCpuReference) {
+    for (const char* shape : {"ellipsoid", "ball"}) {
+        Prepared p = prepare(kSource / "scenes/bluntfin.toml",
+                             {"camera.width=64", "camera.height=64",
+                              std::string("reconstruction.support_shape=") + shape},
+                             false);
+        double ms = 0.0;
+        PreintTables tables = buildTables(p, ms);
+        CameraBasis camera = makeCameraBasis(p.scene.camera);
+        SceneRenderer renderer(ctx(), p, tables);
+        Rendering gpu = renderer.render(camera);
+        Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+        ImageDiff d = compareImages(gpu.image, cpu.image);
+        std::printf("blunt fin 64x64, %s supports: GPU vs CPU RMSE %.3g (max %.3g), evaluations "
+                    "%llu vs %llu, fallbacks %llu vs %llu\n", shape, d.rmse, d.maxAbs,
+                    (unsigned long long)gpu.stats.mlsEvaluations,
+                    (unsigned long long)cpu.stats.mlsEvaluations,
+                    (unsigned long long)gpu.stats.fallbacks, (unsigned long long)cpu.stats.fallbacks);
+        EXPECT_LE(d.rmse, 2e-3);
+        EXPECT_GT(cpu.stats.mlsEvaluations, 4096u);
+        EXPECT_EQ(gpu.stats.unfinishedRays, 0u);
+        EXPECT_TRUE(std::isfinite(d.rmse));
+    }
+}

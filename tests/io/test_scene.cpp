@@ -306,6 +306,31 @@ TEST(SceneErrors, RawKeys) {
                  "[volume] file must not be empty");
 }
 
+TEST(Scene, Plot3dAndSupportShape) {
+    const Scene s = parseScene("[volume]\nsource = \"plot3d\"\nfile = \"g.xyz\"\nsolution = "
+                               "\"g.q\"\narray = \"pressure\"\n[reconstruction]\nsupport_shape = "
+                               "\"ellipsoid\"\nanisotropy_limit = 40\n",
+                               kPath);
+    EXPECT_EQ(s.volume.source, VolumeSource::Plot3d);
+    EXPECT_EQ(s.volume.solution.filename(), "g.q");
+    EXPECT_EQ(s.volume.array, "pressure");
+    EXPECT_EQ(s.reconstruction.supportShape, SupportShape::Ellipsoid);
+    EXPECT_EQ(s.reconstruction.anisotropyLimit, 40.0);
+    EXPECT_EQ(parseScene("", kPath).reconstruction.supportShape, SupportShape::Ball);
+}
+
+TEST(SceneErrors, Plot3dAndSupportShape) {
+    EXPECT_ERROR("[volume]\nsource = \"plot3d\"\nfile = \"g.xyz\"\n", "x.toml:1:",
+                 "needs file", "solution");
+    EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\nsolution = \"q\"\n", "x.toml:4:",
+                 "solution (a PLOT3D q file) is only used with source = \"plot3d\"");
+    EXPECT_ERROR("[reconstruction]\nsupport_shape = \"ellipsoid\"\n", "x.toml",
+                 "support_shape = \"ellipsoid\"", "needs [volume] source = \"mesh\" or \"plot3d\"");
+    EXPECT_ERROR("[reconstruction]\nsupport_shape = \"box\"\n", "x.toml:2:", "ball", "ellipsoid");
+    EXPECT_ERROR("[reconstruction]\nanisotropy_limit = 0.5\n", "x.toml:2:",
+                 "anisotropy_limit = 0.5 must be in [1, 1e4]");
+}
+
 TEST(SceneFile, MissingFile) {
     try {
         loadScene("/nonexistent/scene.toml");

@@ -11,12 +11,16 @@
 #include <initializer_list>
 #include <iostream>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "core/error.h"
 #include "mesh/curvilinear.h"
 #include "mesh/plot3d.h"
 #include "mesh/tet_mesh.h"
+#include "points/ellipsoid_supports.h"
+#include "points/octree.h"
+#include "reference/mls_reference.h"
 
 namespace fs = std::filesystem;
 using namespace vmls;
@@ -446,3 +450,51 @@ TEST(Plot3dBad, MultiBlock) {
 }
 
 }  // namespace
+
+// On the blunt fin's own cells (up to 100:1 near the walls) with a smooth analytic field that has
+// a thin layer at the plate and the fin, as a flow does: ellipsoids fitted to the grid's
+// one-rings reconstruct it better than balls of the same neighbour count.
+TEST(Plot3dMesh, EllipsoidsBeatBallsOnTheBluntFinGrid) {
+    const CurvilinearGrid g = readPlot3d(kFinXyz, kFinQ, "density");
+    CurvilinearMesh c = tetrahedralize(g);
+    auto field = [](const dvec3& x) {
+        return std::tanh(x.z / 0.05) + 0.5 * std::tanh((x.y - 0.5) / 0.1) + 0.2 * std::sin(0.4 * x.x);
+    };
+    PointSet balls;
+    balls.positions = c.mesh.points;
+    for (const dvec3& x : balls.positions) balls.values.push_back(float(field(x)));
+    PointSet ellipsoids = balls;
+    assignSupports(balls, 1.2, 12);
+    const SupportStats s = assignEllipsoids(ellipsoids, c.rings, {});
+    const RedundantOctree ballTree = RedundantOctree::build(balls);
+    const RedundantOctree ellipsoidTree = RedundantOctree::build(ellipsoids);
+    // Random points in random tets.
+    std::mt19937 rng(51);
+    std::uniform_int_distribution<size_t> pick(0, c.mesh.tets.size() - 1);
+    std::exponential_distribution<double> e(1.0);
+    ReconstructionParams params;
+    double ballSq = 0.0, ellipsoidSq = 0.0;
+    size_t ballFallbacks = 0, ellipsoidFallbacks = 0;
+    const size_t n = 20000;
+    for (size_t q = 0; q < n; ++q) {
+        const Tet& t = c.mesh.tets[pick(rng)];
+        double w[4], sum = 0.0;
+        for (double& x : w) sum += (x = e(rng));
+        dvec3 x(0.0);
+        for (int k = 0; k < 4; ++k) x += (w[k] / sum) * c.mesh.points[t[size_t(k)]];
+        const FieldSample b = mlsPoints(balls, ballTree, params, x);
+        const FieldSample el = mlsPoints(ellipsoids, ellipsoidTree, params, x);
+        ballSq += (b.value - field(x)) * (b.value - field(x));
+        ellipsoidSq += (el.value - field(x)) * (el.value - field(x));
+        ballFallbacks += b.fallback;
+        ellipsoidFallbacks += el.fallback;
+    }
+    const double ballRms = std::sqrt(ballSq / double(n)), ellipsoidRms = std::sqrt(ellipsoidSq / double(n));
+    std::printf("blunt fin grid, analytic layered field, 20000 points in cells: RMS error balls "
+                "%.4g (%zu fallbacks), ellipsoids %.4g (%zu fallbacks), ratio %.3f; ellipsoid "
+                "aspect mean %.1f; octree bytes balls %zu, ellipsoids %zu\n",
+                ballRms, ballFallbacks, ellipsoidRms, ellipsoidFallbacks, ellipsoidRms / ballRms,
+                s.meanAspect, ballTree.stats.bytes, ellipsoidTree.stats.bytes);
+    EXPECT_LT(ellipsoidRms, 0.2 * ballRms);
+    EXPECT_LT(ellipsoidFallbacks, ballFallbacks / 20);
+}
