@@ -135,16 +135,7 @@ SupportStats assignEllipsoids(PointSet& points, const std::vector<std::vector<ui
     stats.meanRadius = sumRadius / double(n);
     stats.meanMinorAxis = sumMinor / double(n);
     stats.meanAspect = sumAspect / double(n);
-    // The length unit, as for balls: the median nearest-neighbour distance.
-    KdTree tree(points.positions);
-    std::vector<double> nearest(n);
-    for (size_t i = 0; i < n; ++i) nearest[i] = std::sqrt(tree.nearestSquared(points.positions[i], 1, uint32_t(i)).front());
-    std::nth_element(nearest.begin(), nearest.begin() + n / 2, nearest.end());
-    stats.medianNearest = nearest[n / 2];
-    if (!(stats.medianNearest > 0.0))
-        fail("the median nearest-neighbour distance is 0: more than half the samples are "
-             "duplicates");
-    points.unit = stats.medianNearest;
+    stats.medianNearest = setMedianNearestUnit(points);  // the length unit, as for balls
     return stats;
 }
 

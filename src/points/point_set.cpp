@@ -132,14 +132,24 @@ SupportStats assignSupports(PointSet& points, double c, uint32_t k) {
         stats.maxRadius = std::max(stats.maxRadius, points.radii[i]);
     }
     stats.meanRadius = sum / double(n);
-    std::vector<double> sorted = nearest;
-    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-    stats.medianNearest = sorted[n / 2];
-    if (!(stats.medianNearest > 0.0))
+    stats.medianNearest = setMedianNearestUnit(points, std::move(nearest));
+    return stats;
+}
+
+double setMedianNearestUnit(PointSet& points, std::vector<double> nearest) {
+    if (nearest.empty()) {
+        KdTree tree(points.positions);
+        nearest.resize(points.size());
+        for (size_t i = 0; i < points.size(); ++i)
+            nearest[i] = std::sqrt(tree.nearestSquared(points.positions[i], 1, uint32_t(i)).front());
+    }
+    const size_t n = nearest.size();
+    std::nth_element(nearest.begin(), nearest.begin() + n / 2, nearest.end());
+    if (!(nearest[n / 2] > 0.0))
         fail("the median nearest-neighbour distance is 0: more than half the samples are "
              "duplicates");
-    points.unit = stats.medianNearest;
-    return stats;
+    points.unit = nearest[n / 2];
+    return points.unit;
 }
 
 }  // namespace vmls

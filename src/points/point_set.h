@@ -69,4 +69,8 @@ struct SupportStats {
 /// with its k-th neighbour (duplicates).
 SupportStats assignSupports(PointSet& points, double c, uint32_t k);
 
+/// Sets points.unit to the median of `nearest` (each sample's distance to its nearest other
+/// sample; found by k-d tree when empty) and returns it. Throws Error when it is 0.
+double setMedianNearestUnit(PointSet& points, std::vector<double> nearest = {});
+
 }  // namespace vmls

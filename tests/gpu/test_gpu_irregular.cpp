@@ -75,6 +75,21 @@ std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed) {
     return out;
 }
 
+/// A prepared scene rendered on the GPU and by the CPU reference with the same tables.
+struct RenderPair {
+    Rendering gpu, cpu;
+    ImageDiff diff;
+};
+RenderPair renderBoth(const GpuContext& ctx, const Prepared& p) {
+    double ms = 0.0;
+    PreintTables tables = buildTables(p, ms);
+    CameraBasis camera = makeCameraBasis(p.scene.camera);
+    SceneRenderer renderer(ctx, p, tables);
+    RenderPair r{renderer.render(camera), renderReference(p.field(), tables, p.settings, camera), {}};
+    r.diff = compareImages(r.gpu.image, r.cpu.image);
+    return r;
+}
+
 }  // namespace
 
 class GpuIrregular : public GpuTest {};
@@ -174,13 +189,7 @@ TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
                               std::string("integration.scheme=") + scheme, "integration.step=1.0",
                               std::string("reconstruction.method=") + method},
                              false);
-        double ms = 0.0;
-        PreintTables tables = buildTables(p, ms);
-        CameraBasis camera = makeCameraBasis(p.scene.camera);
-        SceneRenderer renderer(ctx(), p, tables);
-        Rendering gpu = renderer.render(camera);
-        Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
-        ImageDiff d = compareImages(gpu.image, cpu.image);
+        const auto [gpu, cpu, d] = renderBoth(ctx(), p);
         std::printf("torso 64x64, %s, %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu vs "
                     "%llu\n", scheme, method, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
                     (unsigned long long)cpu.stats.mlsEvaluations);
@@ -435,13 +444,7 @@ TEST_F(GpuIrregular, BluntFinRenderMatchesCpuReference) {
                              {"camera.width=64", "camera.height=64",
                               std::string("reconstruction.support_shape=") + shape},
                              false);
-        double ms = 0.0;
-        PreintTables tables = buildTables(p, ms);
-        CameraBasis camera = makeCameraBasis(p.scene.camera);
-        SceneRenderer renderer(ctx(), p, tables);
-        Rendering gpu = renderer.render(camera);
-        Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
-        ImageDiff d = compareImages(gpu.image, cpu.image);
+        const auto [gpu, cpu, d] = renderBoth(ctx(), p);
         std::printf("blunt fin 64x64, %s supports: GPU vs CPU RMSE %.3g (max %.3g), evaluations "
                     "%llu vs %llu, fallbacks %llu vs %llu\n", shape, d.rmse, d.maxAbs,
                     (unsigned long long)gpu.stats.mlsEvaluations,

@@ -18,6 +18,38 @@ using vmls::testing::randomPoints;
 
 class GpuPointSamples : public GpuTest {};
 
+namespace {
+
+struct QueryCheck {
+    size_t exact = 0, ties = 0, wrong = 0;
+};
+
+// Compares the GPU's neighbour sets with brute force over p.supportQ: a set is wrong unless it
+// equals brute force after removing the samples with |q - 1| < tie (float vs double membership).
+QueryCheck checkQueries(const PointSet& p, const std::vector<dvec3>& queries,
+                        const std::vector<std::vector<uint32_t>>& gpu, double tie) {
+    QueryCheck c;
+    for (size_t q = 0; q < queries.size(); ++q) {
+        std::vector<uint32_t> got = gpu[q];
+        std::sort(got.begin(), got.end());
+        std::vector<uint32_t> expected, ambiguous;
+        for (uint32_t i = 0; i < p.size(); ++i) {
+            const double s = p.supportQ(i, queries[q]);
+            if (std::abs(s - 1.0) < tie) ambiguous.push_back(i);
+            else if (s < 1.0) expected.push_back(i);
+        }
+        std::vector<uint32_t> unambiguousGot;
+        std::set_difference(got.begin(), got.end(), ambiguous.begin(), ambiguous.end(),
+                            std::back_inserter(unambiguousGot));
+        if (unambiguousGot != expected) ++c.wrong;
+        else if (ambiguous.empty()) ++c.exact;
+        else ++c.ties;
+    }
+    return c;
+}
+
+}  // namespace
+
 // Every neighbour set the GPU finds equals brute force, except where a sample's distance is
 // within float rounding of its radius (counted separately: float vs double membership).
 TEST_F(GpuPointSamples, OctreeQueriesEqualBruteForce) {
@@ -33,29 +65,11 @@ TEST_F(GpuPointSamples, OctreeQueriesEqualBruteForce) {
         assignSupports(c.points, 1.2, 12);
         RedundantOctree tree = RedundantOctree::build(c.points);
         std::vector<dvec3> queries = randomPoints(c.points.box(), 10000, 8);
-        auto gpu = probeOctree(ctx(), c.points, tree, queries);
-        size_t exact = 0, ties = 0, wrong = 0;
-        for (size_t q = 0; q < queries.size(); ++q) {
-            std::vector<uint32_t> got = gpu[q];
-            std::sort(got.begin(), got.end());
-            std::vector<uint32_t> expected, ambiguous;
-            for (uint32_t i = 0; i < c.points.size(); ++i) {
-                double r2 = glm::dot(c.points.positions[i] - queries[q], c.points.positions[i] - queries[q]);
-                double h2 = c.points.radii[i] * c.points.radii[i];
-                if (std::abs(r2 - h2) < 1e-5 * h2) ambiguous.push_back(i);
-                else if (r2 < h2) expected.push_back(i);
-            }
-            std::vector<uint32_t> unambiguousGot;
-            std::set_difference(got.begin(), got.end(), ambiguous.begin(), ambiguous.end(),
-                                std::back_inserter(unambiguousGot));
-            if (unambiguousGot != expected) ++wrong;
-            else if (ambiguous.empty()) ++exact;
-            else ++ties;
-        }
+        const QueryCheck r = checkQueries(c.points, queries, probeOctree(ctx(), c.points, tree, queries), 1e-5);
         std::printf("%s: GPU octree query = brute force at %zu of %zu points (%zu more with a "
                     "sample within 1e-5 of its radius), %zu wrong\n",
-                    c.name, exact, queries.size(), ties, wrong);
-        EXPECT_EQ(wrong, 0u) << c.name;
+                    c.name, r.exact, queries.size(), r.ties, r.wrong);
+        EXPECT_EQ(r.wrong, 0u) << c.name;
     }
 }
 
@@ -114,27 +128,10 @@ TEST_F(GpuPointSamples, EllipsoidOctreeQueriesEqualBruteForce) {
     assignEllipsoids(g.points, g.rings, {});
     RedundantOctree tree = RedundantOctree::build(g.points);
     std::vector<dvec3> queries = randomPoints(g.points.box(), 10000, 31);
-    auto gpu = probeOctree(ctx(), g.points, tree, queries);
-    size_t exact = 0, ties = 0, wrong = 0;
-    for (size_t q = 0; q < queries.size(); ++q) {
-        std::vector<uint32_t> got = gpu[q];
-        std::sort(got.begin(), got.end());
-        std::vector<uint32_t> expected, ambiguous;
-        for (uint32_t i = 0; i < g.points.size(); ++i) {
-            const double s = g.points.supportQ(i, queries[q]);
-            if (std::abs(s - 1.0) < 1e-4) ambiguous.push_back(i);
-            else if (s < 1.0) expected.push_back(i);
-        }
-        std::vector<uint32_t> unambiguousGot;
-        std::set_difference(got.begin(), got.end(), ambiguous.begin(), ambiguous.end(),
-                            std::back_inserter(unambiguousGot));
-        if (unambiguousGot != expected) ++wrong;
-        else if (ambiguous.empty()) ++exact;
-        else ++ties;
-    }
+    const QueryCheck r = checkQueries(g.points, queries, probeOctree(ctx(), g.points, tree, queries), 1e-4);
     std::printf("ellipsoids, 20:1 grid: GPU octree query = brute force at %zu of %zu points (%zu "
-                "more with q within 1e-4 of 1), %zu wrong\n", exact, queries.size(), ties, wrong);
-    EXPECT_EQ(wrong, 0u);
+                "more with q within 1e-4 of 1), %zu wrong\n", r.exact, queries.size(), r.ties, r.wrong);
+    EXPECT_EQ(r.wrong, 0u);
 }
 
 // GPU MLS with ellipsoids matches the CPU reference for every basis and gradient, and linear MLS
