@@ -41,6 +41,7 @@ add_subdirectory(shaders)
 add_subdirectory(src/gpu)
 add_subdirectory(src/render)
 add_subdirectory(src/app)
+add_subdirectory(src/stability)
 
 if(VMLS_BUILD_TESTS)
   enable_testing()

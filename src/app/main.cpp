@@ -20,6 +20,7 @@
 #include "io/image_io.h"
 #include "io/scene.h"
 #include "io/stats_json.h"
+#include "io/study_file.h"
 #include "preint/preint_table.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
@@ -48,7 +49,9 @@ constexpr const char* kUsage = R"(usage:
       Renders every configuration of BENCH.toml (default bench/table1.toml) on the GPU: median
       GPU time, evaluations, RMSE against each reconstruction's ground truth and the analytic
       truth; writes DIR/bench.csv, table1.md, quality.csv/.md and charts (default DIR out/bench).
-      --quick runs the file's [quick] sweep.
+      --quick runs the file's [quick] sweep. A stability sweep file (bench/stability/*.toml, with
+      a [study] table) runs that study instead: DIR/STUDY.csv, STUDY.md (its findings) and
+      charts (default DIR out/stability).
   vmls mesh box|surface|torus|info|convert ...
       Tetrahedral meshes with TetGen, and mesh file statistics ('vmls mesh' lists the options).
 Options: --device N picks a device from 'vmls devices'; --validate enables the Vulkan validation
@@ -370,6 +373,10 @@ int main(int argc, char** argv) {
             options.quick = args.quick;
             options.charts = args.charts;
             options.gpu = args.gpu;
+            if (isStudyFile(options.file)) {
+                if (!args.output) options.out = fs::path("out/stability");
+                return runStudy(options);
+            }
             return runBench(options);
         }
         if (args.command == "-h" || args.command == "--help" || args.command == "help") {
