@@ -81,6 +81,7 @@ std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
         options.arrayName = scene.volume.array;
         v->mesh = readMesh(scene.volume.file, options);
     }
+    for (dvec3& x : v->mesh.points) x += scene.volume.translate;
     assignMeshSupports(*v, scene, v->curvilinear ? &gridRings : nullptr);
     const ReconstructionDesc& rec = scene.reconstruction;
     if (rec.method == Method::TetLinear) {
@@ -168,6 +169,7 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
         resolveCamera(p.scene.camera, p.irregular->box);
     } else {
         p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
+        p.grid.origin += p.scene.volume.translate;
         resolveCamera(p.scene.camera, p.grid);
         if (p.scene.reconstruction.neighbourSearch == NeighbourSearch::Octree)
             p.irregular = gridSamples(p.scene, p.grid);
@@ -192,7 +194,7 @@ SceneRenderer::SceneRenderer(const GpuContext& ctx, const Prepared& p, const Pre
     else
         m_renderer = std::make_unique<Renderer>(ctx, v.points, v.octree, v.box, p.mls, tables,
                                                 p.settings);
-    if (v.hull) m_hull = std::make_unique<HullGpu>(ctx, *v.hull);
+    if (v.hull) m_hull = std::make_unique<HullGpu>(ctx, *v.hull, renderOrigin(v.box, p.mls));
 }
 
 SceneRenderer::~SceneRenderer() = default;

@@ -290,14 +290,14 @@ Hull::Hull(HullSurface surface, const std::string& what) : m_surface(std::move(s
     if (m_stats.depth > kMaxDepth) fail("internal: BVH depth ", m_stats.depth, " over the stack");
 }
 
-HullGpuData Hull::gpuData() const {
+HullGpuData Hull::gpuData(const dvec3& origin) const {
     HullGpuData d;
     d.nodes.reserve(m_nodes.size() * 2);
     for (const BvhNode& node : m_nodes) {
         glm::uvec4 lo, hi;
         for (int k = 0; k < 3; ++k) {
-            lo[k] = std::bit_cast<uint32_t>(floatDown(node.box.lo[k]));
-            hi[k] = std::bit_cast<uint32_t>(floatUp(node.box.hi[k]));
+            lo[k] = std::bit_cast<uint32_t>(floatDown(node.box.lo[k] - origin[k]));
+            hi[k] = std::bit_cast<uint32_t>(floatUp(node.box.hi[k] - origin[k]));
         }
         lo.w = node.index;
         hi.w = node.count;
@@ -307,7 +307,7 @@ HullGpuData Hull::gpuData() const {
     d.triangles.reserve(m_order.size() * 3);
     for (uint32_t t : m_order)
         for (int k = 0; k < 3; ++k)
-            d.triangles.emplace_back(vec3(m_surface.vertices[m_surface.triangles[t][k]]), 0.0f);
+            d.triangles.emplace_back(vec3(m_surface.vertices[m_surface.triangles[t][k]] - origin), 0.0f);
     return d;
 }
 

@@ -57,8 +57,9 @@ public:
     const HullBuildStats& stats() const { return m_stats; }
     Box bounds() const { return m_nodes.front().box; }
 
-    /// The BVH and triangles in the GPU layout of shaders/shared/hull_layout.h.
-    HullGpuData gpuData() const;
+    /// The BVH and triangles in the GPU layout of shaders/shared/hull_layout.h, in coordinates
+    /// relative to `origin` (subtracted in double, so float keeps its digits far from 0).
+    HullGpuData gpuData(const dvec3& origin = dvec3(0.0)) const;
 
 private:
     HullSurface m_surface;

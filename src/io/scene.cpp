@@ -93,6 +93,10 @@ public:
             fail(m_file.string(), ": [reconstruction] support_shape = \"ellipsoid\" fits each "
                  "sample's ellipsoid to its mesh or grid neighbours and needs [volume] source = "
                  "\"mesh\" or \"plot3d\"; a regular grid's supports are per axis already");
+        if (scene.reconstruction.method == Method::Analytic && scene.volume.translate != dvec3(0.0))
+            fail(m_file.string(), ": [volume] translate moves the samples, but method = "
+                 "\"analytic\" evaluates the Marschner-Lobb function at world positions; "
+                 "translate the camera instead");
         if (scene.reconstruction.method == Method::Analytic &&
             scene.volume.source != VolumeSource::MarschnerLobb)
             fail(m_file.string(), ": [reconstruction] method = \"analytic\" evaluates the "
@@ -341,6 +345,8 @@ private:
                     std::filesystem::absolute(m_file.parent_path() / std::filesystem::path(file))
                         .lexically_normal();
                 solutionNode = &node;
+            } else if (name == "translate") {
+                volume.translate = vector3(node, what);
             } else if (name == "dtype") {
                 volume.dtype = DType(choice(node, what, {"u8", "u16", "i16", "f32"}));
             } else if (name == "byte_order") {
@@ -350,8 +356,8 @@ private:
                     uint64_t(integerIn(node, what, 0, std::numeric_limits<int64_t>::max()));
             } else {
                 unknownKey(key, "volume",
-                           "source, dims, origin, spacing, range, file, solution, array, dtype, "
-                           "byte_order, header_bytes");
+                           "source, dims, origin, spacing, range, file, solution, array, "
+                           "translate, dtype, byte_order, header_bytes");
             }
         }
         if (volume.source == VolumeSource::Raw && !haveFile)
@@ -399,6 +405,8 @@ private:
                 rec.neighbourSearch = NeighbourSearch(choice(node, what, {"grid", "octree"}));
             } else if (name == "neighbours") {
                 rec.neighbours = uint32_t(integerIn(node, what, 1, 256));
+            } else if (name == "gpu_frame") {
+                rec.gpuWorldFrame = choice(node, what, {"centred", "world"}) == 1;
             } else if (name == "support_shape") {
                 rec.supportShape = SupportShape(choice(node, what, {"ball", "ellipsoid"}));
             } else if (name == "anisotropy_limit") {
@@ -410,7 +418,7 @@ private:
             } else {
                 unknownKey(key, "reconstruction",
                            "method, basis, weight, support, neighbours, neighbour_search, "
-                           "gradient, support_shape, anisotropy_limit");
+                           "gradient, support_shape, anisotropy_limit, gpu_frame");
             }
         }
     }

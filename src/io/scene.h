@@ -38,6 +38,7 @@ struct VolumeDesc {
     std::string array;                // mesh (VTK): the point array of the values; empty = first;
                                       // plot3d: the variable (default "density")
     std::filesystem::path solution;   // plot3d: the q file (file is the xyz grid)
+    dvec3 translate{0.0};             // added to every position of the data (world)
     DType dtype = DType::U8;          // raw: sample type
     bool bigEndian = false;           // raw: byte_order = "little" | "big"
     uint64_t headerBytes = 0;         // raw: bytes skipped at the start of the file
@@ -83,6 +84,8 @@ struct ReconstructionDesc {
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
     SupportShape supportShape = SupportShape::Ball;  // meshes and curvilinear grids
     double anisotropyLimit = 100.0;  // ellipsoids: longest / shortest semi-axis at most
+    bool gpuWorldFrame = false;   // gpu_frame = "world": GPU positions in world coordinates
+                                  // instead of relative to the domain's centre (for studies)
 };
 
 /// Support factor c of meshes and points when the scene does not give one.

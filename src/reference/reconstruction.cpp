@@ -42,6 +42,7 @@ ReconstructionParams reconstructionParams(const ReconstructionDesc& desc) {
     p.weight = desc.weight;
     p.support = desc.support;
     p.gradient = desc.gradient;
+    p.gpuWorldFrame = desc.gpuWorldFrame;
     return p;
 }
 

@@ -25,6 +25,7 @@ struct ReconstructionParams {
     Gradient gradient = Gradient::Approximate;
     Method method = Method::Mls;
     Weight weight = Weight::Wendland;
+    bool gpuWorldFrame = false;  // GPU positions in world coordinates (see renderOrigin)
 };
 
 /// The parameters of a scene's [reconstruction] table.

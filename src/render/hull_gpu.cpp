@@ -29,14 +29,15 @@ void barrierToHost(const vk::raii::CommandBuffer& cmd) {
 
 }  // namespace
 
-HullGpu::HullGpu(const GpuContext& ctx, const Hull& hull)
+HullGpu::HullGpu(const GpuContext& ctx, const Hull& hull, const dvec3& origin)
     : m_ctx(ctx),
       m_nodes(ctx, checkedTexels(ctx, size_t(hull.stats().nodes) * 2, "node") * sizeof(glm::uvec4),
               vk::BufferUsageFlagBits::eUniformTexelBuffer),
       m_triangles(ctx,
                   checkedTexels(ctx, hull.triangleOrder().size() * 3, "triangle") * sizeof(vec4),
                   vk::BufferUsageFlagBits::eUniformTexelBuffer) {
-    HullGpuData data = hull.gpuData();
+    m_origin = origin;
+    HullGpuData data = hull.gpuData(origin);
     m_nodes.upload(std::span<const glm::uvec4>(data.nodes));
     m_triangles.upload(std::span<const vec4>(data.triangles));
     m_nodeView = m_nodes.makeView(ctx, vk::Format::eR32G32B32A32Uint);
@@ -69,7 +70,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
 
     shared::RenderParams params{};
     if (cam) {
-        params.eye = vec4(vec3(camera->eye), 1.0f);
+        params.eye = vec4(vec3(camera->eye - m_origin), 1.0f);
         params.forward = vec4(vec3(camera->forward), float(camera->tanHalfFov));
         params.right = vec4(vec3(camera->right), float(camera->aspect));
         params.up = vec4(vec3(camera->up), 0.0f);

@@ -25,12 +25,14 @@ struct HullGpuResult {
 
 class HullGpu {
 public:
-    HullGpu(const GpuContext& ctx, const Hull& hull);
+    /// The GPU works in coordinates relative to `origin` (world), so that float keeps its digits
+    /// for a hull far from 0 (the renderer passes the hull's centre).
+    HullGpu(const GpuContext& ctx, const Hull& hull, const dvec3& origin = dvec3(0.0));
 
-    /// Intervals of every pixel's ray (t in world units from the eye); `echo` also returns the
-    /// float rays the GPU used.
+    /// Intervals of every pixel's ray (t in world units from the eye, which does not depend on
+    /// the origin); `echo` also returns the float rays the GPU used (relative to the origin).
     HullGpuResult intervals(const CameraBasis& camera, bool echo = false);
-    /// Intervals of explicit rays (t in units of |dir|).
+    /// Intervals of explicit rays, their origins relative to the origin (t in units of |dir|).
     HullGpuResult intervals(const std::vector<shared::HullRay>& rays);
 
     /// Loop-trip budget of one invocation (below lavapipe's 65,535); tests may lower it.
@@ -52,6 +54,7 @@ private:
     vk::raii::BufferView m_nodeView{nullptr};
     vk::raii::BufferView m_triangleView{nullptr};
     size_t m_bytes = 0;
+    dvec3 m_origin{0.0};
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 1u << 17;
 };

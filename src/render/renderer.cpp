@@ -38,6 +38,11 @@ std::vector<KernelBinding> raycastBindings() {
 /// A 2^3 placeholder grid for the kernels over points.
 }  // namespace
 
+dvec3 renderOrigin(const Box& domain, const ReconstructionParams& mls) {
+    if (mls.method == Method::Analytic || mls.gpuWorldFrame) return dvec3(0.0);
+    return 0.5 * (domain.lo + domain.hi);
+}
+
 RegularGrid placeholderGrid() {
     RegularGrid g;
     g.dims = uvec3(2);
@@ -59,10 +64,11 @@ GpuBuffer texelBuffer(const GpuContext& ctx, const std::vector<T>& data) {
     return b;
 }
 
-std::vector<vec4> pointTexels(const PointSet* p) {
+std::vector<vec4> pointTexels(const PointSet* p, const dvec3& origin) {
     std::vector<vec4> out;
     if (p)
-        for (size_t i = 0; i < p->size(); ++i) out.emplace_back(vec3(p->positions[i]), p->values[i]);
+        for (size_t i = 0; i < p->size(); ++i)
+            out.emplace_back(vec3(p->positions[i] - origin), p->values[i]);
     return out;
 }
 
@@ -108,8 +114,8 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
 }
 
 GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
-                     const TetTexels* tets)
-    : m_samples(texelBuffer(ctx, pointTexels(points))),
+                     const TetTexels* tets, const dvec3& origin)
+    : m_samples(texelBuffer(ctx, pointTexels(points, origin))),
       m_radii(texelBuffer(ctx, radiusTexels(points))),
       m_metrics(texelBuffer(ctx, metricTexels(points))),
       m_nodes(texelBuffer(ctx, octree ? octree->nodes : std::vector<glm::uvec2>{})),
@@ -136,9 +142,9 @@ void GpuPoints::bind(ComputeKernel& kernel) const {
 }
 
 void describePoints(shared::RenderParams& params, const PointSet& points,
-                    const RedundantOctree& octree) {
+                    const RedundantOctree& octree, const dvec3& origin) {
     params.eye.w = float(points.unit);
-    params.octreeRoot = vec4(vec3(octree.lo), float(octree.size));
+    params.octreeRoot = vec4(vec3(octree.lo - origin), float(octree.size));
     params.octreeInfo = glm::uvec4(uint32_t(points.size()), octree.stats.depth, 0u, 0u);
 }
 
@@ -162,16 +168,16 @@ uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls) {
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const ReconstructionParams& mls,
                                       const PreintTables* tables,
                                       const IntegratorSettings& settings,
-                                      const CameraBasis& camera) {
+                                      const CameraBasis& camera, const dvec3& origin) {
     shared::RenderParams p{};
     Box box = grid.box();
-    p.eye = vec4(vec3(camera.eye), float(grid.unit()));
+    p.eye = vec4(vec3(camera.eye - origin), float(grid.unit()));
     p.forward = vec4(vec3(camera.forward), float(camera.tanHalfFov));
     p.right = vec4(vec3(camera.right), float(camera.aspect));
     p.up = vec4(vec3(camera.up), 0.0f);
-    p.boxLo = vec4(vec3(box.lo), 0.0f);
-    p.boxHi = vec4(vec3(box.hi), 0.0f);
-    p.gridOrigin = vec4(vec3(grid.origin), float(mls.support));
+    p.boxLo = vec4(vec3(box.lo - origin), 0.0f);
+    p.boxHi = vec4(vec3(box.hi - origin), 0.0f);
+    p.gridOrigin = vec4(vec3(grid.origin - origin), float(mls.support));
     p.gridInvSpacing = vec4(vec3(1.0 / grid.spacing), 0.0f);
     p.gridDims = glm::uvec4(grid.dims, 0u);
     if (tables) {
@@ -218,10 +224,11 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
       m_octree(octree),
       m_domain(domain),
       m_mls(mls),
+      m_origin(renderOrigin(domain, mls)),
       m_tables(tables),
       m_settings(settings),
       m_gpuGrid(ctx, *m_grid),
-      m_gpuPoints(ctx, points, octree, tets),
+      m_gpuPoints(ctx, points, octree, tets, m_origin),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
     if ((mls.method == Method::TetLinear) != (tets != nullptr))
         fail("internal: method = \"tet_linear\" needs the mesh's tets, and only it uses them");
@@ -245,12 +252,13 @@ Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
     const bool adaptive = m_settings.scheme == Scheme::Adaptive;
     const size_t stateBytes = adaptive ? sizeof(shared::AdaptiveRayState) : sizeof(shared::RayState);
-    shared::RenderParams params = makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera);
+    shared::RenderParams params =
+        makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera, m_origin);
     const double unit = m_points ? m_points->unit : m_grid->unit();
     if (m_points) {
-        describePoints(params, *m_points, *m_octree);
-        params.boxLo = vec4(vec3(m_domain.lo), 0.0f);
-        params.boxHi = vec4(vec3(m_domain.hi), 0.0f);
+        describePoints(params, *m_points, *m_octree, m_origin);
+        params.boxLo = vec4(vec3(m_domain.lo - m_origin), 0.0f);
+        params.boxHi = vec4(vec3(m_domain.hi - m_origin), 0.0f);
     }
 
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
@@ -397,15 +405,18 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                    const ReconstructionParams& mls, const std::vector<dvec3>& points,
                    size_t outBytes, const TetTexels* tets = nullptr) {
     using T = vk::DescriptorType;
+    const dvec3 origin = renderOrigin(samples ? samples->box() : grid.box(), mls);
     GpuGrid gpuGrid(ctx, grid);
-    GpuPoints gpuPoints(ctx, samples, octree, tets);
-    shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, CameraBasis{});
-    if (samples) describePoints(params, *samples, *octree);
+    GpuPoints gpuPoints(ctx, samples, octree, tets, origin);
+    CameraBasis noCamera;
+    noCamera.eye = origin;
+    shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, noCamera, origin);
+    if (samples) describePoints(params, *samples, *octree, origin);
     params.image.z = uint32_t(points.size());
     GpuBuffer paramBuffer(ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     std::vector<vec4> in;
-    for (const auto& p : points) in.emplace_back(vec3(p), 0.0f);
+    for (const auto& p : points) in.emplace_back(vec3(p - origin), 0.0f);
     GpuBuffer inBuffer(ctx, std::max<size_t>(in.size(), 1) * sizeof(vec4),
                        vk::BufferUsageFlagBits::eStorageBuffer);
     inBuffer.upload(std::span<const vec4>(in));

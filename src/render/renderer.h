@@ -44,8 +44,9 @@ struct TetTexels {
 /// the bindings.
 class GpuPoints {
 public:
+    /// Positions are uploaded relative to `origin` (world; see renderOrigin).
     GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
-              const TetTexels* tets = nullptr);
+              const TetTexels* tets = nullptr, const dvec3& origin = dvec3(0.0));
     void bind(ComputeKernel& kernel) const;
 
 private:
@@ -56,13 +57,21 @@ private:
 
 /// The octree's part of the uniform parameters, and the length unit of the points.
 void describePoints(shared::RenderParams& params, const PointSet& points,
-                    const RedundantOctree& octree);
+                    const RedundantOctree& octree, const dvec3& origin = dvec3(0.0));
 
-/// Fills the uniform parameters shared by the ray casters and the probe.
+/// The world position the GPU's coordinates are relative to: the centre of the domain, so that
+/// float positions keep their digits however far the volume lies from 0 (subtracted in double on
+/// the host). Method "analytic" evaluates the Marschner-Lobb function at world positions and
+/// keeps 0.
+dvec3 renderOrigin(const Box& domain, const ReconstructionParams& mls);
+
+/// Fills the uniform parameters shared by the ray casters and the probe; positions relative to
+/// `origin` (world).
 shared::RenderParams makeRenderParams(const RegularGrid& grid, const ReconstructionParams& mls,
                                       const PreintTables* tables,
                                       const IntegratorSettings& settings,
-                                      const CameraBasis& camera);
+                                      const CameraBasis& camera,
+                                      const dvec3& origin = dvec3(0.0));
 
 /// Loop trips one MLS evaluation may take (index window rows and candidates), for the pass budget.
 uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls);
@@ -104,6 +113,7 @@ private:
     const RedundantOctree* m_octree = nullptr;
     Box m_domain;
     ReconstructionParams m_mls;
+    dvec3 m_origin;  // renderOrigin
     const PreintTables& m_tables;
     IntegratorSettings m_settings;
     GpuGrid m_gpuGrid;

@@ -51,12 +51,25 @@ void StudyTable::writeCsv(const fs::path& file) const {
     auto next = [&] {
         if (column++ > 0) out << ',';
     };
-    for (const auto& n : labels) next(), out << n;
-    for (const auto& n : values) next(), out << n;
+    // RFC 4180: a field with a comma or a quote is quoted, its quotes doubled.
+    auto text = [&](const std::string& t) {
+        if (t.find_first_of(",\"") == std::string::npos) {
+            out << t;
+            return;
+        }
+        out << '"';
+        for (char ch : t) {
+            if (ch == '"') out << '"';
+            out << ch;
+        }
+        out << '"';
+    };
+    for (const auto& n : labels) next(), text(n);
+    for (const auto& n : values) next(), text(n);
     out << "\n" << std::setprecision(9);
     for (const Row& r : m_rows) {
         column = 0;
-        for (const auto& n : labels) next(), out << r.label(n);
+        for (const auto& n : labels) next(), text(r.label(n));
         for (const auto& n : values) {
             next();
             for (const auto& [k, v] : r.values)  // absent: empty; a NaN result shows as nan

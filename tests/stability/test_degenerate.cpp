@@ -1,0 +1,2 @@
+// Placeholder: the degenerate study's tests.
+#include "stability/stability_fixture.h"

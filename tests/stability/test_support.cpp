@@ -1,0 +1,2 @@
+// Placeholder: the support study's tests.
+#include "stability/stability_fixture.h"
