@@ -13,6 +13,7 @@ layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
 layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = 0;
 layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = 0;
 layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = 0;
+layout(constant_id = VMLS_SC_PIVOT) const float kPivot = float(VMLS_PIVOT_RELATIVE);
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;

@@ -26,6 +26,11 @@ struct MlsSums {
     vec3 sw3d, sw3fd;                // constant basis' analytic gradient: sum gw d, sum gw f d
     bool onSample;                   // interpolating weight: x is on a sample, of value fOnSample
     float fOnSample;
+    // The sums hold f - fRef, fRef the value of the first sample visited: MLS is exact under a
+    // constant shift of the values, and float keeps their variation, not their magnitude, so
+    // data offset far from 0 (1e6 + a small field) keeps its gradient (docs/stability.md).
+    float fRef;
+    bool haveRef;
 };
 
 // The quadratic basis' further sums: the moments sum w d^a of degree 3 and 4 and sum w f d^a of
@@ -60,6 +65,10 @@ float mlsPolyAt(MlsPoly p, vec3 d) {
 // weight) is only noted.
 void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
               inout MlsQuadSums qs, MlsPoly c, MlsPoly z, inout vec3 correction) {
+    if (pass == 0 && !s.haveRef) {
+        s.haveRef = true;
+        s.fRef = f;
+    }
     float w, gw;
     if (kWeight == 0) {
         float om = 1.0 - q;
@@ -82,6 +91,7 @@ void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
         w = max((lnr - s1) * (lnr + s1), 0.0);
         gw = -2.0 * (lnr + r * s1) / q;
     }
+    f -= s.fRef;
     vec3 gradW = (kWeight == 0 ? 8.0 * gw : gw) * g;
     if (pass == 1) {
         float residual = f - mlsPolyAt(c, d);
@@ -278,7 +288,7 @@ int mlsQuadratic(MlsSums s, MlsQuadSums qs, out MlsPoly c, out MlsPoly z) {
 
     // LDL^T; from the first failing pivot on, D = 1 and L = identity, so that everything stays
     // finite, and the rank cuts the solve to the leading block.
-    float tol = float(VMLS_PIVOT_RELATIVE);
+    float tol = kPivot;
     float l[10][10];
     float dg[10];
     int firstFail = 10;
@@ -317,7 +327,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
     // Local units to world: per axis for the grid.
     vec3 toWorld = kNeighbours == 0 ? params.gridInvSpacing.xyz : vec3(1.0 / params.eye.w);
     MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
-                           vec3(0.0), false, 0.0);
+                           vec3(0.0), false, 0.0, 0.0, false);
     MlsQuadSums qsums = MlsQuadSums(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, vec3(0.0), vec3(0.0),
                                     vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0));
     MlsPoly none = MlsPoly(vec4(0.0), vec3(0.0), vec3(0.0));
@@ -339,13 +349,14 @@ MlsResult mlsEvaluate(vec3 xWorld) {
         r.fallback = !onSample || kBasis > 0;
         return r;
     }
-    float mean = swf / sw;
-    r.value = onSample ? sums.fOnSample : mean;
+    float mean = swf / sw;  // of f - fRef, as every sum and fit below
     if (kBasis == 0) {
         // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i.
+        r.value = onSample ? sums.fOnSample : mean + sums.fRef;
         r.gradient = (sw3fd - mean * sw3d) / sw * toWorld;
         return r;
     }
+    r.value = mean;  // the constant fit where the basis is undetermined
 
     // The fit c and, for Eq. 9, z = A^-1 e0; the constant basis where the requested one is
     // undetermined (the quadratic falls back to the linear basis first).
@@ -361,7 +372,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
         float a00 = sw, a10 = swd.x, a20 = swd.y, a30 = swd.z;
         float a11 = swdDiag.x, a22 = swdDiag.y, a33 = swdDiag.z;
         float a21 = swdOff.x, a32 = swdOff.y, a31 = swdOff.z;
-        float tol = float(VMLS_PIVOT_RELATIVE);
+        float tol = kPivot;
 
         float d0 = a00;
         float l10 = a10 / d0, l20 = a20 / d0, l30 = a30 / d0;
@@ -411,7 +422,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
         mlsNeighbours(1, p, sums, qsums, c, z, correction);
         r.gradient += correction;
     }
-    if (onSample) r.value = sums.fOnSample;
+    r.value = onSample ? sums.fOnSample : r.value + sums.fRef;
     r.gradient *= toWorld;
     return r;
 }

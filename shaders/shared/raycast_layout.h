@@ -45,6 +45,7 @@
 #define VMLS_SC_DOMAIN 8       // where rays integrate: 0 the box, 1 the spans of RaySpans
 #define VMLS_SC_SUPPORT 9      // supports of scattered samples: 0 balls (radii), 1 ellipsoids
                                // (metrics, Eq. 7)
+#define VMLS_SC_PIVOT 10       // float: the relative LDL^T pivot threshold (VMLS_PIVOT_RELATIVE)
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4

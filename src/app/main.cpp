@@ -232,8 +232,13 @@ void describeVolume(const Prepared& p) {
         std::cout << "hull:         none (scattered points): rays integrate over the box\n";
 }
 
+void printWarnings(const Prepared& p) {
+    for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
+}
+
 int cmdInfo(const Args& args) {
     Prepared p = prepare(args);
+    printWarnings(p);
     std::cout << "scene:        " << p.scene.file.string() << "\n";
     describeVolume(p);
     std::cout << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
@@ -279,6 +284,7 @@ int cmdCompare(const Args& args) {
 
 int cmdRender(const Args& args) {
     Prepared p = prepare(args);
+    printWarnings(p);
     fs::path out = args.output ? *args.output : fs::path("out") / (p.scene.file.stem().string() + ".exr");
 
     double tableMs = 0.0;

@@ -231,6 +231,35 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
     return out;
 }
 
+std::vector<std::string> stabilityWarnings(const Prepared& p) {
+    std::vector<std::string> out;
+    const ReconstructionDesc& rec = p.scene.reconstruction;
+    if (p.mls.method == Method::Mls) {
+        // Study 1 (bench/stability/support.toml): the smallest supports with no fallback.
+        const bool irregular = p.irregular && !p.irregular->fromGrid;
+        const double safeGrid[3] = {kSafeGridSupport[0], kSafeGridSupport[1], kSafeGridSupport[2]};
+        const double safeMesh[3] = {kSafeMeshSupport[0], kSafeMeshSupport[1], kSafeMeshSupport[2]};
+        const int b = int(p.mls.basis);
+        const double support = irregular ? (rec.supportGiven ? rec.support : kMeshSupport) : rec.support;
+        const double safe = irregular ? safeMesh[b] : safeGrid[b];
+        if (support < safe)
+            out.push_back(cat("support ", support, irregular ? "" : " spacings",
+                              " is below the smallest safe support of the ", toString(p.mls.basis),
+                              " basis (", safe, irregular ? " x the k-th neighbour distance" : " spacings",
+                              "): some evaluations will fall back to a smaller basis "
+                              "(docs/stability.md, study 1)"));
+    }
+    // Study 3 (bench/stability/far_from_origin.toml): the GPU works relative to the domain's
+    // centre, which holds until double itself cannot resolve the length unit.
+    const Box box = p.irregular ? p.irregular->box : p.grid.box();
+    const double distance = glm::length(0.5 * (box.lo + box.hi)) / p.unit();
+    if (distance > kFarFromOriginUnits)
+        out.push_back(cat("the volume lies ", distance, " length units from the origin, beyond the ",
+                          kFarFromOriginUnits, " up to which the GPU image was measured to hold "
+                          "(docs/stability.md, study 3); translate the data nearer to 0"));
+    return out;
+}
+
 PreintTables buildTables(const Prepared& p, double& ms) {
     TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
                         p.range);

@@ -25,6 +25,15 @@
 
 namespace vmls {
 
+/// Smallest MLS supports with no fallback (constant, linear, quadratic basis) on a regular grid
+/// (spacings) and on a tet mesh's vertices (c x the k-th neighbour distance, k = 12): study 1 of
+/// docs/stability.md (bench/stability/support.toml).
+constexpr double kSafeGridSupport[3] = {0.9, 1.4, 2.2};
+constexpr double kSafeMeshSupport[3] = {0.7, 1.0, 2.0};
+/// Distance of the volume's centre from the origin, in length units, up to which the GPU image
+/// stays within 1e-3 RMSE of the untranslated one: study 3.
+constexpr double kFarFromOriginUnits = 1e12;
+
 /// A tetrahedral mesh or scattered points, ready to render: the samples with their supports, the
 /// redundant octree over them and, for a mesh, the hull of its boundary faces.
 struct IrregularVolume {
@@ -82,6 +91,11 @@ private:
     std::unique_ptr<HullGpu> m_hull;
     double m_hullMs = 0.0;
 };
+
+/// What docs/stability.md found for this scene's parameters: a support below the smallest safe
+/// one of its basis, a volume farther from the origin than the GPU's float holds; one sentence
+/// each (empty when none applies). vmls info and render print them.
+std::vector<std::string> stabilityWarnings(const Prepared& p);
 
 /// Loads the scene with its overrides; `truth` switches to the truth scheme.
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,

@@ -395,16 +395,21 @@ private:
             } else if (name == "support") {
                 rec.support = number(node, what);
                 rec.supportGiven = true;
-                if (!(rec.support >= 1.0))
-                    failAt(node, what, " = ", rec.support,
-                           " must be >= 1 (grid spacings): below one spacing a point may see "
-                           "too few samples and the linear basis is undetermined");
+                // Small supports are allowed (the stability study sweeps them): they fall back
+                // to smaller bases, counted, and vmls warns below the safe minimum of the basis.
+                if (!(rec.support > 0.0) || !(rec.support <= 1000.0))
+                    failAt(node, what, " = ", rec.support, " must be in (0, 1000]");
             } else if (name == "gradient") {
                 rec.gradient = Gradient(choice(node, what, {"approximate", "analytic"}));
             } else if (name == "neighbour_search") {
                 rec.neighbourSearch = NeighbourSearch(choice(node, what, {"grid", "octree"}));
             } else if (name == "neighbours") {
                 rec.neighbours = uint32_t(integerIn(node, what, 1, 256));
+            } else if (name == "pivot") {
+                rec.pivot = number(node, what);
+                if (!(rec.pivot >= 1e-8 && rec.pivot <= 0.5))
+                    failAt(node, what, " = ", rec.pivot, " must be in [1e-8, 0.5]: the relative "
+                           "LDL^T pivot below which MLS falls back to a smaller basis");
             } else if (name == "gpu_frame") {
                 rec.gpuWorldFrame = choice(node, what, {"centred", "world"}) == 1;
             } else if (name == "support_shape") {
@@ -418,7 +423,7 @@ private:
             } else {
                 unknownKey(key, "reconstruction",
                            "method, basis, weight, support, neighbours, neighbour_search, "
-                           "gradient, support_shape, anisotropy_limit, gpu_frame");
+                           "gradient, support_shape, anisotropy_limit, pivot, gpu_frame");
             }
         }
     }

@@ -84,6 +84,7 @@ struct ReconstructionDesc {
     Gradient gradient = Gradient::Approximate;  // "approximate" | "analytic"
     SupportShape supportShape = SupportShape::Ball;  // meshes and curvilinear grids
     double anisotropyLimit = 100.0;  // ellipsoids: longest / shortest semi-axis at most
+    double pivot = 1e-2;          // relative LDL^T pivot threshold, in [1e-8, 0.5]
     bool gpuWorldFrame = false;   // gpu_frame = "world": GPU positions in world coordinates
                                   // instead of relative to the domain's centre (for studies)
 };

@@ -124,7 +124,7 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
     for (int jc = 0; jc < N; ++jc) {
         double v = a[jc][jc];
         for (int p = 0; p < jc; ++p) v -= l[jc][p] * l[jc][p] * dg[p];
-        if (jc > 0 && !(v > mlsPivotThreshold() * a[jc][jc])) {
+        if (jc > 0 && !(v > params.pivot * a[jc][jc])) {
             rank = jc >= 4 ? 4 : 1;
             break;
         }

@@ -43,6 +43,7 @@ ReconstructionParams reconstructionParams(const ReconstructionDesc& desc) {
     p.support = desc.support;
     p.gradient = desc.gradient;
     p.gpuWorldFrame = desc.gpuWorldFrame;
+    p.pivot = desc.pivot;
     return p;
 }
 

@@ -26,6 +26,8 @@ struct ReconstructionParams {
     Method method = Method::Mls;
     Weight weight = Weight::Wendland;
     bool gpuWorldFrame = false;  // GPU positions in world coordinates (see renderOrigin)
+    double pivot = 1e-2;  // relative LDL^T pivot threshold: D_k <= pivot A_kk is undetermined
+                          // (VMLS_PIVOT_RELATIVE; docs/stability.md justifies it)
 };
 
 /// The parameters of a scene's [reconstruction] table.

@@ -2,6 +2,7 @@
 // Rendering.
 #include "render/renderer.h"
 
+#include <bit>
 #include <cmath>
 
 #include "core/error.h"
@@ -306,7 +307,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
                           {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
                           {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u},
                           {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
-                          {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u}},
+                          {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
+                          {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
                          sizeof(shared::BandPush));
     if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
         fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
@@ -435,7 +437,8 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                           {VMLS_SC_METHOD, uint32_t(mls.method)},
                           {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
                           {VMLS_SC_NEIGHBOURS, samples ? 1u : 0u},
-                          {VMLS_SC_SUPPORT, samples && samples->ellipsoidal() ? 1u : 0u}});
+                          {VMLS_SC_SUPPORT, samples && samples->ellipsoidal() ? 1u : 0u},
+                          {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(mls.pivot))}});
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
     gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());

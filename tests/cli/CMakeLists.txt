@@ -28,8 +28,8 @@ vmls_cli_test(fov_not_positive fail "fov_zero.toml:[0-9]+:.*fov" cpu
               ARGS render ${DATA}/bad/fov_zero.toml -o ${CLI_OUT}/x.exr)
 vmls_cli_test(zero_dims fail "zero_dims.toml:[0-9]+:.*dims" cpu
               ARGS render ${DATA}/bad/zero_dims.toml -o ${CLI_OUT}/x.exr)
-vmls_cli_test(support_below_one fail "support_below_one.toml:[0-9]+:.*support" cpu
-              ARGS render ${DATA}/bad/support_below_one.toml -o ${CLI_OUT}/x.exr)
+vmls_cli_test(support_zero fail "support_zero.toml:[0-9]+:.*support = 0 must be in" cpu
+              ARGS render ${DATA}/bad/support_zero.toml -o ${CLI_OUT}/x.exr)
 vmls_cli_test(unknown_option fail "unknown option '--bogus'" cpu ARGS render --bogus)
 vmls_cli_test(bad_device_index fail "--device 99 does not exist" gpu
               ARGS render ${DATA}/ml_small.toml --device 99 -o ${CLI_OUT}/x.exr)

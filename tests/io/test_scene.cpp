@@ -251,9 +251,11 @@ TEST(SceneErrors, RangeReversed) {
 }
 
 TEST(SceneErrors, Support) {
-    EXPECT_ERROR("[reconstruction]\nsupport = 0.5\n", "x.toml:2:",
-                 "[reconstruction] support = 0.5 must be >= 1", "linear basis is undetermined");
-    EXPECT_NO_THROW(parseScene("[reconstruction]\nsupport = 1\n", kPath));
+    EXPECT_ERROR("[reconstruction]\nsupport = 0\n", "x.toml:2:",
+                 "[reconstruction] support = 0 must be in (0, 1000]");
+    EXPECT_ERROR("[reconstruction]\nsupport = -1\n", "x.toml:2:", "support = -1");
+    // Small supports parse (they fall back, counted; vmls warns below the basis' safe minimum).
+    EXPECT_NO_THROW(parseScene("[reconstruction]\nsupport = 0.5\n", kPath));
 }
 
 TEST(SceneErrors, Integration) {
