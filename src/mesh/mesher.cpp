@@ -163,6 +163,22 @@ TetMesh meshBox(const RegularGrid& grid, const MeshingOptions& options, const fs
     return mesh;
 }
 
+TetMesh delaunayMesh(const std::vector<dvec3>& points, const fs::path& name) {
+    tetgenio in;
+    setPoints(in, points);
+    // z: 0-based output; Q: quiet. No 'p' (a point set, not a PLC) and no 'q'/'a' (no Steiner
+    // points): the output vertices are the input ones, in order.
+    TetMesh mesh = runTetgen(in, nullptr, "zQ", name.string(), false);
+    if (mesh.points.size() != points.size())
+        fail(name.string(), ": TetGen returned ", mesh.points.size(), " of ", points.size(),
+             " points");
+    for (size_t i = 0; i < points.size(); ++i)
+        if (mesh.points[i] != points[i])
+            fail(name.string(), ": TetGen reordered the points (point ", i, ")");
+    validate(mesh, true);
+    return mesh;
+}
+
 namespace {
 
 std::vector<std::pair<std::string, size_t>> tokens(const std::string& text, char comment) {

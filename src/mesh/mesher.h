@@ -41,6 +41,12 @@ double maxVolumeForTets(double domainVolume, size_t tets);
 TetMesh meshBox(const RegularGrid& grid, const MeshingOptions& options,
                 const std::filesystem::path& name);
 
+/// TetGen's Delaunay tetrahedralization of `points` (their convex hull; no refinement, so no
+/// point is added and the indices are those of `points`); values zero. Throws Error naming
+/// `name` when TetGen fails or does not return the points as given, and as validate() does
+/// (duplicate points).
+TetMesh delaunayMesh(const std::vector<dvec3>& points, const std::filesystem::path& name);
+
 /// Reads .off or .stl (ASCII or binary; coincident STL corners merged). Throws Error naming the
 /// file on malformed or truncated input.
 Surface readSurface(const std::filesystem::path& file);

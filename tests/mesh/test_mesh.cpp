@@ -9,7 +9,9 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "io/scene.h"
@@ -465,6 +467,28 @@ TEST(Mesher, TargetTetCountIsTheRightOrder) {
         EXPECT_GT(double(m.tets.size()), 0.5 * double(n)) << n;
         EXPECT_LT(double(m.tets.size()), 2.0 * double(n)) << n;
     }
+}
+
+// The Delaunay mesh of a point set keeps every point, in order, and fills its convex hull (here
+// a unit cube through its corners); duplicate points are an error naming the mesh.
+TEST(Mesher, DelaunayOfPointsKeepsThemAndFillsTheHull) {
+    std::vector<dvec3> points;
+    for (int c = 0; c < 8; ++c) points.emplace_back(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    for (int i = 0; i < 500; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+    TetMesh m = delaunayMesh(points, "cloud");
+    ASSERT_EQ(m.points, points);
+    MeshStats s = computeStats(m);
+    EXPECT_NEAR(s.totalVolume, 1.0, 1e-12);
+    EXPECT_EQ(s.negativeVolume, 0u);
+    std::vector<bool> used(points.size(), false);
+    for (const Tet& t : m.tets)
+        for (uint32_t v : t) used[v] = true;
+    for (size_t i = 0; i < used.size(); ++i) EXPECT_TRUE(used[i]) << "point " << i;
+    points.push_back(points[20]);
+    std::string e = errorOf([&] { delaunayMesh(points, "twice"); });
+    EXPECT_NE(e.find("twice"), std::string::npos) << e;
 }
 
 TEST(Mesher, TorusIsClosedNonconvexWithTheRightVolume) {
