@@ -58,7 +58,10 @@
 #define VMLS_MAX_LEVELS 13
 
 // Relative LDL^T pivot threshold: a pivot D_k <= kPivot * A_kk means the neighbourhood does not
-// determine the basis, and the evaluation falls back to the constant basis (Sec. 5.1).
+// determine the basis, and the evaluation falls back to a smaller basis (Sec. 5.1). Study 2 of
+// docs/stability.md: on synthetic thin layers fits down to 1e-4 would still beat the fallback,
+// but on the blunt fin with balls 1e-3 lets through fits whose float result is 17% of the range
+// off the double one (1e-2: 1e-4). The default of [reconstruction] pivot.
 #define VMLS_PIVOT_RELATIVE 1e-2
 
 VMLS_SHARED_BEGIN

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "app/prepared.h"
 #include "core/error.h"
 #include "points/octree.h"
 #include "reference/mls_reference.h"
@@ -130,7 +131,7 @@ Basis basisOf(const std::string& s) {
 
 StudyResult studyDegenerate(const StudyContext& c) {
     const StudyParams& p = c.params;
-    p.checkKnown({"points", "n", "pivots", "thicknesses", "bases"});
+    p.checkKnown({"points", "n", "pivots", "thicknesses", "bases", "noises", "bluntfin_scene"});
     const size_t nq = size_t(p.number("points", 4000));
     const int n = int(p.number("n", 12));
     const std::vector<double> pivots = p.numbers("pivots", {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-6});
@@ -189,41 +190,124 @@ StudyResult studyDegenerate(const StudyContext& c) {
         }
     }
 
-    // 2. The pivot threshold on nearly coplanar sets (linear basis): thickness t of the layer in
-    // spacings; the queries lie in the layer.
-    for (double t : thicknesses)
+    // 2. The pivot threshold on nearly coplanar sets (linear basis). The relative pivot of Eq. 20
+    // is scale-invariant per axis, so a thin layer along an axis stays well determined; a layer
+    // across the axes, here the plane x + y + z = 1.5 of thickness t spacings, makes the third
+    // column nearly a combination of the others (pivot ~ t^2). Values carry noise of relative
+    // size `noise` (0: only their float rounding). Queries lie in the layer.
+    const std::vector<double> noises = p.numbers("noises", {0.0, 1e-3});
+    const dvec3 normal = glm::normalize(dvec3(1.0));
+    const dvec3 e1 = glm::normalize(dvec3(1.0, -1.0, 0.0)), e2 = glm::cross(normal, e1);
+    for (double noise : noises)
+        for (double t : thicknesses) {
+            std::mt19937 rng(13);
+            std::uniform_real_distribution<double> u(-1.0, 1.0);
+            PointSet layer;
+            const int m = 2 * n;
+            for (int j = 0; j < m; ++j)
+                for (int i = 0; i < m; ++i) {
+                    const dvec3 x = dvec3(0.5) + (double(i) / (m - 1) - 0.5 + 0.3 * s * u(rng)) * e1 +
+                                    (double(j) / (m - 1) - 0.5 + 0.3 * s * u(rng)) * e2 +
+                                    t * s * u(rng) * normal;
+                    layer.positions.push_back(x);
+                    layer.values.push_back(float(linear(x) + noise * u(rng)));
+                }
+            layer.radii.assign(layer.positions.size(), h);
+            layer.unit = s;
+            std::vector<dvec3> queries;
+            std::uniform_real_distribution<double> a(-0.3, 0.3);
+            for (size_t q = 0; q < nq; ++q) queries.push_back(dvec3(0.5) + a(rng) * e1 + a(rng) * e2);
+            for (double pivot : pivots) {
+                ReconstructionParams params;
+                params.pivot = pivot;
+                const Errors e = evaluate(gpu, layer, queries, linear, params, 0.0);
+                StudyTable::Row& row = r.table.add();
+                row.labels = {{"part", "pivot"},
+                              {"case", cat("layer ", t, ", noise ", noise)},
+                              {"basis", "linear"},
+                              {"noise", cat(noise)},
+                              {"series", cat("thickness ", fmt(t), " spacings")}};
+                row.values = {{"x", pivot},
+                              {"pivot", pivot},
+                              {"thickness", t},
+                              {"noise", noise},
+                              {"cpu_fallback_share", e.cpuFallbacks},
+                              {"gpu_fallback_share", e.gpuFallbacks},
+                              {"cpu_rms", e.cpuRms},
+                              {"gpu_rms", e.gpuRms},
+                              {"gpu_max", e.gpuMax},
+                              {"cpu_gradient_rms", e.cpuGradRms},
+                              {"gpu_gradient_rms", e.gpuGradRms},
+                              {"cpu_non_finite", double(e.cpuNonFinite)},
+                              {"gpu_non_finite", double(e.gpuNonFinite)}};
+            }
+        }
+    // 3. The pivot on real ill-shaped neighbourhoods: the blunt fin's samples with balls, whose
+    // neighbourhoods in the 100:1 boundary-layer cells are nearly flat. GPU (float) against CPU
+    // (double) over the same points: where a fit is accepted but ill-conditioned they part.
+    const auto finScene = p.path("bluntfin_scene", "../../scenes/bluntfin_balls.toml");
+    if (!finScene.empty() && std::filesystem::exists(finScene)) {
+        Prepared fin = prepare(finScene, {}, false);
+        const IrregularVolume& v = *fin.irregular;
+        const double range = fin.grid.maxValue - fin.grid.minValue;
+        std::mt19937 rng(15);
+        std::uniform_int_distribution<size_t> pick(0, v.mesh.tets.size() - 1);
+        std::exponential_distribution<double> ex(1.0);
+        std::vector<dvec3> queries;
+        for (size_t q = 0; q < nq; ++q) {
+            const Tet& t = v.mesh.tets[pick(rng)];
+            double w[4], sum = 0.0;
+            for (double& x : w) sum += (x = ex(rng));
+            dvec3 x(0.0);
+            for (int k = 0; k < 4; ++k) x += (w[k] / sum) * v.mesh.points[t[size_t(k)]];
+            queries.push_back(x);
+        }
         for (double pivot : pivots) {
-            PointSet layer = lattice(n, n, 1, 0.3, t, 13, h, 0.0);
-            const auto queries = queriesNear(layer, nq, 0.5 * s, 14);
-            for (dvec3& q : const_cast<std::vector<dvec3>&>(queries)) q.z = 0.5;
-            ReconstructionParams params;
+            ReconstructionParams params = fin.mls;
             params.pivot = pivot;
-            const Errors e = evaluate(gpu, layer, queries, linear, params, 0.0);
+            const auto g = probeMlsPoints(gpu, v.points, v.octree, params, queries);
+            double worst = 0.0, sq = 0.0;
+            size_t fallbacks = 0, nonFinite = 0;
+            for (size_t i = 0; i < queries.size(); ++i) {
+                const FieldSample ref = mlsPoints(v.points, v.octree, params, queries[i]);
+                const double d = std::abs(double(g[i].valueGradient.x) - ref.value) / range;
+                nonFinite += !std::isfinite(g[i].valueGradient.x) || !std::isfinite(ref.value);
+                fallbacks += ref.fallback;
+                worst = std::max(worst, d);
+                sq += d * d;
+            }
             StudyTable::Row& row = r.table.add();
-            row.labels = {{"part", "pivot"}, {"case", cat("layer ", t)}, {"basis", "linear"},
-                          {"series", cat("thickness ", fmt(t), " spacings")}};
+            row.labels = {{"part", "bluntfin"}, {"case", "blunt fin, balls"}, {"basis", "linear"},
+                          {"series", "blunt fin with balls"}};
             row.values = {{"x", pivot},
                           {"pivot", pivot},
-                          {"thickness", t},
-                          {"cpu_fallback_share", e.cpuFallbacks},
-                          {"gpu_fallback_share", e.gpuFallbacks},
-                          {"cpu_rms", e.cpuRms},
-                          {"gpu_rms", e.gpuRms},
-                          {"gpu_max", e.gpuMax},
-                          {"cpu_gradient_rms", e.cpuGradRms},
-                          {"gpu_gradient_rms", e.gpuGradRms},
-                          {"cpu_non_finite", double(e.cpuNonFinite)},
-                          {"gpu_non_finite", double(e.gpuNonFinite)}};
+                          {"cpu_fallback_share", double(fallbacks) / double(queries.size())},
+                          {"gpu_vs_cpu_max", worst},
+                          {"gpu_vs_cpu_rms", std::sqrt(sq / double(queries.size()))},
+                          {"cpu_non_finite", double(nonFinite)},
+                          {"gpu_non_finite", 0.0}};
+            if (pivot == 1e-2 || pivot == 1e-3)
+                r.findings.push_back(cat("blunt fin with balls, pivot ", fmt(pivot), ": ",
+                                         fmt(100.0 * double(fallbacks) / double(queries.size())),
+                                         "% fall back; GPU (float) vs CPU (double) max ",
+                                         fmt(worst), " of the range (RMS ",
+                                         fmt(std::sqrt(sq / double(queries.size()))), ")."));
         }
-    r.charts.push_back({"degenerate_pivot_gradient.png",
-                        "Nearly coplanar samples, linear basis: GPU gradient RMS error vs the pivot "
-                        "threshold", "pivot", "gpu_gradient_rms", "series", "part", "pivot", true, true});
-    r.charts.push_back({"degenerate_pivot_value.png",
-                        "Nearly coplanar samples, linear basis: GPU value RMS error vs the pivot "
-                        "threshold", "pivot", "gpu_rms", "series", "part", "pivot", true, true});
-    r.charts.push_back({"degenerate_pivot_fallbacks.png",
-                        "Nearly coplanar samples: share of GPU fallbacks vs the pivot threshold",
-                        "pivot", "gpu_fallback_share", "series", "part", "pivot", true, false});
+        r.charts.push_back({"degenerate_pivot_bluntfin.png",
+                            "Blunt fin with balls: GPU vs CPU max difference (share of the range) "
+                            "vs the pivot", "pivot", "gpu_vs_cpu_max", "series", "part", "bluntfin",
+                            true, true});
+    }
+    for (double noise : noises) {
+        const std::string tag = noise == 0.0 ? "float rounding only" : cat("value noise ", fmt(noise));
+        const std::string file = noise == 0.0 ? "exact" : "noisy";
+        r.charts.push_back({"degenerate_pivot_gradient_" + file + ".png",
+                            "Tilted thin layers (" + tag + "): GPU gradient RMS error vs the pivot",
+                            "pivot", "gpu_gradient_rms", "series", "noise", cat(noise), true, true});
+        r.charts.push_back({"degenerate_pivot_fallbacks_" + file + ".png",
+                            "Tilted thin layers (" + tag + "): share of GPU fallbacks vs the pivot",
+                            "pivot", "gpu_fallback_share", "series", "noise", cat(noise), true, false});
+    }
     return r;
 }
 

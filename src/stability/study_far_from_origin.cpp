@@ -51,14 +51,32 @@ StudyResult studyFarFromOrigin(const StudyContext& c) {
             std::vector<std::string> sets = base;
             sets.push_back("reconstruction.gpu_frame=" + frame);
             const Rendering reference = renderScene(*c.gpu, scene, sets);
-            double firstBad = 0.0;
+            double firstBad = 0.0, firstError = 0.0;
             for (double offset : offsets) {
                 const dvec3 t = offset * direction;
                 std::vector<std::string> moved = sets;
                 moved.push_back("volume.translate=" + vec(t));
                 moved.push_back("camera.eye=" + vec(eye + t));
                 moved.push_back("camera.target=" + vec(target + t));
-                const Rendering img = renderScene(*c.gpu, scene, moved);
+                Rendering img;
+                try {
+                    img = renderScene(*c.gpu, scene, moved);
+                } catch (const Error& e) {
+                    // Far enough out, double itself merges the data's positions (a mesh's hull
+                    // stops being a surface): the error is the finding, not a crash.
+                    StudyTable::Row& row = r.table.add();
+                    row.labels = {{"scene", name}, {"frame", frame}, {"series", name + ", " + frame},
+                                  {"error", e.what()}};
+                    row.values = {{"offset", offset}, {"offset_units", offset / unit}};
+                    if (firstError == 0.0) {
+                        firstError = offset;
+                        r.findings.push_back(cat(name, ", gpu_frame \"", frame, "\": at an offset of ",
+                                                 fmt(offset), " world units the data cannot be "
+                                                 "prepared any more: ", e.what()));
+                    }
+                    if (firstBad == 0.0) firstBad = offset;
+                    continue;
+                }
                 const ImageDiff diff = compareImages(img.image, reference.image);
                 const size_t bad = nonFinitePixels(img.image);
                 StudyTable::Row& row = r.table.add();
