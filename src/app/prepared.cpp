@@ -233,10 +233,12 @@ PreintTables buildTables(const Prepared& p, double& ms) {
     TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
                         p.range);
     std::vector<double> lengths = tableLengths(p.settings);
+    // The quadrature step (Sec. 5): the scene's table_step, else a quarter of the shortest length.
+    const double maxStep = p.scene.integration.tableStep.value_or(lengths.back() / 4.0);
     double start = nowMs();
     Progress progress("preintegration tables", 1.0);
     PreintTables tables =
-        buildPreintTables(tf, p.scene.integration.tableSize, lengths, lengths.back() / 4.0,
+        buildPreintTables(tf, p.scene.integration.tableSize, lengths, maxStep,
                           [&](double done, double total) { progress.update(done / total); },
                           p.settings.lighting.enabled);
     progress.finish();

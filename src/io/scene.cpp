@@ -43,6 +43,8 @@ std::string formatVec(const dvec3& v) { return formatVec(&v.x, 3); }
 constexpr int64_t kMaxImageSize = 16384;
 constexpr int64_t kMaxDim = 65536;
 constexpr int64_t kMaxTableSize = 4096;
+constexpr double kMinTableStep = 1e-5;  // [integration] table_step, units
+constexpr double kMaxTableStep = 100.0;
 
 /// Turns one parsed TOML document into a Scene; `what` strings read "[table] key".
 class SceneParser {
@@ -546,10 +548,18 @@ private:
                     failAt(node, what, " = ", integration.opacityCutoff, " must be in (0, 1]");
             } else if (name == "table_size") {
                 integration.tableSize = uint32_t(integerIn(node, what, 2, kMaxTableSize));
+            } else if (name == "table_step") {
+                const double step = number(node, what);
+                // Below the bound a 512^2 table takes hours; above it, it is no longer a step.
+                if (!(step >= kMinTableStep && step <= kMaxTableStep))
+                    failAt(node, what, " = ", step, " must be in [", kMinTableStep, ", ",
+                           kMaxTableStep, "] (units of the smallest grid spacing: the quadrature "
+                           "step of the preintegration tables)");
+                integration.tableStep = step;
             } else {
                 unknownKey(key, "integration",
-                           "scheme, step, opacity_cutoff, table_size, l_min, l_max, epsilon, "
-                           "extrema, truth_step");
+                           "scheme, step, opacity_cutoff, table_size, table_step, l_min, l_max, "
+                           "epsilon, extrema, truth_step");
             }
         }
         // Cross-key checks name the line of whichever key is given (l_max's when both are).

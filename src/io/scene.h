@@ -138,6 +138,8 @@ struct IntegrationDesc {
     double step = 0.5;            // standard-scheme step, > 0
     double opacityCutoff = 0.99;  // early ray termination threshold, in (0, 1]
     uint32_t tableSize = 512;     // N of the N x N preintegration tables, >= 2
+    std::optional<double> tableStep;  // quadrature step of the tables, units, in [1e-5, 100];
+                                      // default: the shortest table length / 4
     double lMin = 0.16;           // adaptive: shortest interval, > 0
     double lMax = 2.6;            // adaptive: longest interval, >= lMin, lMax/lMin <= 4096
     double epsilon = 0.03;        // adaptive: error threshold of Eq. 17, > 0

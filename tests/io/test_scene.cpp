@@ -58,6 +58,7 @@ TEST(Scene, EmptyFileGivesDefaults) {
     EXPECT_EQ(s.integration.step, 0.5);
     EXPECT_EQ(s.integration.opacityCutoff, 0.99);
     EXPECT_EQ(s.integration.tableSize, 512u);
+    EXPECT_FALSE(s.integration.tableStep);
 }
 
 TEST(Scene, EmptyTablesGiveDefaults) {
@@ -102,6 +103,7 @@ scheme = "standard"
 step = 0.25
 opacity_cutoff = 1
 table_size = 256
+table_step = 0.02
 )";
     const Scene s = parseScene(text, "/scenes/sub/x.toml");
     EXPECT_EQ(*s.camera.eye, dvec3(3, -4.5, 2));
@@ -131,6 +133,8 @@ table_size = 256
     EXPECT_EQ(s.integration.step, 0.25);
     EXPECT_EQ(s.integration.opacityCutoff, 1.0);
     EXPECT_EQ(s.integration.tableSize, 256u);
+    ASSERT_TRUE(s.integration.tableStep);
+    EXPECT_EQ(*s.integration.tableStep, 0.02);
 }
 
 TEST(Scene, EnumsAndByteOrder) {
@@ -264,6 +268,9 @@ TEST(SceneErrors, Integration) {
     EXPECT_ERROR("[integration]\ntable_size = 1\n", "x.toml:2:", "[integration] table_size = 1",
                  "[2, 4096]");
     EXPECT_ERROR("[integration]\ntable_size = 4097\n", "x.toml:2:", "table_size = 4097");
+    EXPECT_ERROR("[integration]\ntable_step = 0\n", "x.toml:2:", "[integration] table_step = 0",
+                 "must be in [1e-05, 100]", "quadrature step");
+    EXPECT_ERROR("[integration]\ntable_step = 101\n", "x.toml:2:", "table_step = 101");
 }
 
 TEST(SceneErrors, TransferPoints) {
