@@ -234,7 +234,7 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
 std::vector<std::string> stabilityWarnings(const Prepared& p) {
     std::vector<std::string> out;
     const ReconstructionDesc& rec = p.scene.reconstruction;
-    if (p.mls.method == Method::Mls) {
+    if (p.mls.method == Method::Mls && !(p.irregular && p.irregular->points.ellipsoidal())) {
         // Study 1 (bench/stability/support.toml): the smallest supports with no fallback.
         const bool irregular = p.irregular && !p.irregular->fromGrid;
         const double safeGrid[3] = {kSafeGridSupport[0], kSafeGridSupport[1], kSafeGridSupport[2]};

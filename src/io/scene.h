@@ -89,8 +89,9 @@ struct ReconstructionDesc {
                                   // instead of relative to the domain's centre (for studies)
 };
 
-/// Support factor c of meshes and points when the scene does not give one.
-constexpr double kMeshSupport = 1.2;
+/// Support factor c of meshes and points when the scene does not give one: 1.4 (was 1.2) has the
+/// lowest error and no fallback inside the torso mesh (docs/stability.md, study 1).
+constexpr double kMeshSupport = 1.4;
 
 /// One control point of the piecewise-linear transfer function.
 struct TransferPoint {
@@ -145,7 +146,8 @@ struct IntegrationDesc {
     std::optional<double> tableStep;  // quadrature step of the tables, units, in [1e-5, 100];
                                       // default: the shortest table length / 4
     double lMin = 0.16;           // adaptive: shortest interval, > 0
-    double lMax = 2.6;            // adaptive: longest interval, >= lMin, lMax/lMin <= 4096
+    double lMax = 2.0;            // adaptive: longest interval, >= lMin, lMax/lMin <= 4096
+                                  // (2, not the paper's 2.6: docs/stability.md, study 4)
     double epsilon = 0.03;        // adaptive: error threshold of Eq. 17, > 0
     bool extrema = true;          // adaptive: subdivide on a derivative sign change (Eq. 18)
     double truthStep = 0.01;      // truth: the very small constant step, > 0

@@ -164,3 +164,11 @@ vmls_cli_test(torso_ellipsoids ok "supports: +ellipsoids from the one-ring" cpu
                    --set reconstruction.support_shape=ellipsoid)
 vmls_cli_test(ellipsoids_need_irregular fail "support_shape = \"ellipsoid\".*needs \\[volume\\] source" cpu
               ARGS info ${DATA}/ml_small.toml --set reconstruction.support_shape=ellipsoid)
+
+# Stability warnings (docs/stability.md): a support below the basis' safe one, a volume far out.
+vmls_cli_test(support_warning ok "warning: support 1 spacings is below the smallest safe support of the linear basis" cpu
+              ARGS info ${DATA}/ml_small.toml --set reconstruction.support=1.0)
+vmls_cli_test(far_from_origin_warning ok "warning: the volume lies [0-9.e+]+ length units from the origin" cpu
+              ARGS info ${DATA}/ml_small.toml "--set" "volume.translate=[1e11, 0, 0]")
+vmls_cli_test(analytic_translate fail "translate moves the samples, but method = \"analytic\"" cpu
+              ARGS info ${DATA}/ml_small.toml --set reconstruction.method=analytic "--set" "volume.translate=[1, 0, 0]")

@@ -175,7 +175,7 @@ TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
     std::printf("torso mesh, linear field, 5000 points in tets: CPU max rel error %.3g, GPU %.3g "
                 "(gradient %.3g), %zu fallbacks\n", cpuWorst, gpuWorst, gpuGrad, fallbacks);
     EXPECT_LE(cpuWorst, 1e-6);  // float samples
-    EXPECT_LE(gpuWorst, 1e-5);
+    EXPECT_LE(gpuWorst, 3e-5);  // float; 2e-5 at the default c = 1.4 (1e-5 at 1.2)
     EXPECT_LE(gpuGrad, 1e-3);
     EXPECT_LE(fallbacks, queries.size() / 20);
 }
