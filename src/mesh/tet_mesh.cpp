@@ -5,6 +5,7 @@
 #include <iostream>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <thread>
 
 #include "core/error.h"
@@ -208,6 +209,23 @@ bool finite(const dvec3& p) {
 }
 
 }  // namespace
+
+std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
+    std::exponential_distribution<double> e(1.0);
+    std::vector<dvec3> out;
+    out.reserve(n);
+    for (size_t i = 0; i < n && !mesh.tets.empty(); ++i) {
+        const Tet& t = mesh.tets[pick(rng)];
+        double w[4], sum = 0.0;
+        for (double& x : w) sum += (x = e(rng));
+        dvec3 p(0.0);
+        for (int k = 0; k < 4; ++k) p += (w[k] / sum) * mesh.points[t[size_t(k)]];
+        out.push_back(p);
+    }
+    return out;
+}
 
 std::vector<std::vector<uint32_t>> vertexRings(const TetMesh& mesh) {
     std::vector<std::vector<uint32_t>> rings(mesh.points.size());

@@ -59,6 +59,10 @@ OddEdge findOddBoundaryEdge(const std::vector<Tri>& faces);
 /// Largest number of boundary faces sharing one edge (2 for a closed 2-manifold surface).
 size_t maxFacesPerEdge(const std::vector<Tri>& faces);
 
+/// n points inside random tets of the mesh (uniform barycentric weights; seeded), for tests and
+/// studies that need points inside the domain.
+std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed);
+
 /// Per vertex, the vertices it shares a tet edge with (its one-ring), sorted and unique.
 std::vector<std::vector<uint32_t>> vertexRings(const TetMesh& mesh);
 

@@ -106,10 +106,11 @@ Errors evaluate(const GpuContext& gpu, const PointSet& p, const std::vector<dvec
     return e;
 }
 
-void addRow(StudyTable& t, const std::string& study, const std::string& name,
-            const std::string& basis, double x, const Errors& e) {
+StudyTable::Row& addRow(StudyTable& t, const std::string& study, const std::string& name,
+                        const std::string& basis, const std::string& series, double x,
+                        const Errors& e) {
     StudyTable::Row& row = t.add();
-    row.labels = {{"part", study}, {"case", name}, {"basis", basis}, {"series", basis}};
+    row.labels = {{"part", study}, {"case", name}, {"basis", basis}, {"series", series}};
     row.values = {{"x", x},
                   {"cpu_fallback_share", e.cpuFallbacks},
                   {"gpu_fallback_share", e.gpuFallbacks},
@@ -121,6 +122,7 @@ void addRow(StudyTable& t, const std::string& study, const std::string& name,
                   {"gpu_gradient_rms", e.gpuGradRms},
                   {"cpu_non_finite", double(e.cpuNonFinite)},
                   {"gpu_non_finite", double(e.gpuNonFinite)}};
+    return row;
 }
 
 Basis basisOf(const std::string& s) {
@@ -180,7 +182,7 @@ StudyResult studyDegenerate(const StudyContext& c) {
             params.basis = basisOf(b);
             params.gradient = Gradient::Approximate;
             const Errors e = evaluate(gpu, cs.points, cs.queries, cs.truth, params, offset);
-            addRow(r.table, "cases", cs.name, b, double(ci), e);
+            addRow(r.table, "cases", cs.name, b, b, double(ci), e);
             if (b == "linear")
                 r.findings.push_back(cat(
                     cs.name, ", linear basis: ", fmt(100.0 * e.cpuFallbacks), "% of evaluations fall back (GPU ",
@@ -221,25 +223,12 @@ StudyResult studyDegenerate(const StudyContext& c) {
                 ReconstructionParams params;
                 params.pivot = pivot;
                 const Errors e = evaluate(gpu, layer, queries, linear, params, 0.0);
-                StudyTable::Row& row = r.table.add();
-                row.labels = {{"part", "pivot"},
-                              {"case", cat("layer ", t, ", noise ", noise)},
-                              {"basis", "linear"},
-                              {"noise", cat(noise)},
-                              {"series", cat("thickness ", fmt(t), " spacings")}};
-                row.values = {{"x", pivot},
-                              {"pivot", pivot},
-                              {"thickness", t},
-                              {"noise", noise},
-                              {"cpu_fallback_share", e.cpuFallbacks},
-                              {"gpu_fallback_share", e.gpuFallbacks},
-                              {"cpu_rms", e.cpuRms},
-                              {"gpu_rms", e.gpuRms},
-                              {"gpu_max", e.gpuMax},
-                              {"cpu_gradient_rms", e.cpuGradRms},
-                              {"gpu_gradient_rms", e.gpuGradRms},
-                              {"cpu_non_finite", double(e.cpuNonFinite)},
-                              {"gpu_non_finite", double(e.gpuNonFinite)}};
+                StudyTable::Row& row = addRow(r.table, "pivot", cat("layer ", t, ", noise ", noise),
+                                              "linear", cat("thickness ", fmt(t), " spacings"),
+                                              pivot, e);
+                row.labels.emplace_back("noise", cat(noise));
+                row.values.insert(row.values.end(),
+                                  {{"pivot", pivot}, {"thickness", t}});
             }
         }
     // 3. The pivot on real ill-shaped neighbourhoods: the blunt fin's samples with balls, whose
@@ -250,18 +239,7 @@ StudyResult studyDegenerate(const StudyContext& c) {
         Prepared fin = prepare(finScene, {}, false);
         const IrregularVolume& v = *fin.irregular;
         const double range = fin.grid.maxValue - fin.grid.minValue;
-        std::mt19937 rng(15);
-        std::uniform_int_distribution<size_t> pick(0, v.mesh.tets.size() - 1);
-        std::exponential_distribution<double> ex(1.0);
-        std::vector<dvec3> queries;
-        for (size_t q = 0; q < nq; ++q) {
-            const Tet& t = v.mesh.tets[pick(rng)];
-            double w[4], sum = 0.0;
-            for (double& x : w) sum += (x = ex(rng));
-            dvec3 x(0.0);
-            for (int k = 0; k < 4; ++k) x += (w[k] / sum) * v.mesh.points[t[size_t(k)]];
-            queries.push_back(x);
-        }
+        const std::vector<dvec3> queries = pointsInTets(v.mesh, nq, 15);
         for (double pivot : pivots) {
             ReconstructionParams params = fin.mls;
             params.pivot = pivot;

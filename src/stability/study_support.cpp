@@ -29,22 +29,6 @@ double torsoField(const dvec3& x) {
     return std::sin(x.x / 60.0) * std::cos(x.y / 45.0) + 0.5 * std::sin(x.z / 70.0);
 }
 
-std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
-    std::exponential_distribution<double> e(1.0);
-    std::vector<dvec3> out;
-    for (size_t i = 0; i < n; ++i) {
-        const Tet& t = mesh.tets[pick(rng)];
-        double w[4], sum = 0.0;
-        for (double& x : w) sum += (x = e(rng));
-        dvec3 p(0.0);
-        for (int k = 0; k < 4; ++k) p += (w[k] / sum) * mesh.points[t[size_t(k)]];
-        out.push_back(p);
-    }
-    return out;
-}
-
 template <class Cpu, class Truth>
 Measure measure(const std::vector<dvec3>& queries, Cpu&& cpu, Truth&& truth,
                 const std::vector<shared::ProbeResult>& gpu) {

@@ -58,23 +58,6 @@ PointSet samplesOf(const TetMesh& mesh) {
     return p;
 }
 
-// Random points inside random tets (uniform barycentric), so inside the mesh.
-std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
-    std::exponential_distribution<double> e(1.0);
-    std::vector<dvec3> out;
-    for (size_t i = 0; i < n; ++i) {
-        const Tet& t = mesh.tets[pick(rng)];
-        double w[4], sum = 0.0;
-        for (double& x : w) sum += (x = e(rng));
-        dvec3 p(0.0);
-        for (int k = 0; k < 4; ++k) p += (w[k] / sum) * mesh.points[t[size_t(k)]];
-        out.push_back(p);
-    }
-    return out;
-}
-
 /// A prepared scene rendered on the GPU and by the CPU reference with the same tables.
 struct RenderPair {
     Rendering gpu, cpu;

@@ -468,20 +468,11 @@ TEST(Plot3dMesh, EllipsoidsBeatBallsOnTheBluntFinGrid) {
     const SupportStats s = assignEllipsoids(ellipsoids, c.rings, {});
     const RedundantOctree ballTree = RedundantOctree::build(balls);
     const RedundantOctree ellipsoidTree = RedundantOctree::build(ellipsoids);
-    // Random points in random tets.
-    std::mt19937 rng(51);
-    std::uniform_int_distribution<size_t> pick(0, c.mesh.tets.size() - 1);
-    std::exponential_distribution<double> e(1.0);
     ReconstructionParams params;
     double ballSq = 0.0, ellipsoidSq = 0.0;
     size_t ballFallbacks = 0, ellipsoidFallbacks = 0;
     const size_t n = 20000;
-    for (size_t q = 0; q < n; ++q) {
-        const Tet& t = c.mesh.tets[pick(rng)];
-        double w[4], sum = 0.0;
-        for (double& x : w) sum += (x = e(rng));
-        dvec3 x(0.0);
-        for (int k = 0; k < 4; ++k) x += (w[k] / sum) * c.mesh.points[t[size_t(k)]];
+    for (const dvec3& x : pointsInTets(c.mesh, n, 51)) {
         const FieldSample b = mlsPoints(balls, ballTree, params, x);
         const FieldSample el = mlsPoints(ellipsoids, ellipsoidTree, params, x);
         ballSq += (b.value - field(x)) * (b.value - field(x));
