@@ -237,11 +237,9 @@ std::vector<std::string> stabilityWarnings(const Prepared& p) {
     if (p.mls.method == Method::Mls && !(p.irregular && p.irregular->points.ellipsoidal())) {
         // Study 1 (bench/stability/support.toml): the smallest supports with no fallback.
         const bool irregular = p.irregular && !p.irregular->fromGrid;
-        const double safeGrid[3] = {kSafeGridSupport[0], kSafeGridSupport[1], kSafeGridSupport[2]};
-        const double safeMesh[3] = {kSafeMeshSupport[0], kSafeMeshSupport[1], kSafeMeshSupport[2]};
         const int b = int(p.mls.basis);
         const double support = irregular ? (rec.supportGiven ? rec.support : kMeshSupport) : rec.support;
-        const double safe = irregular ? safeMesh[b] : safeGrid[b];
+        const double safe = irregular ? kSafeMeshSupport[b] : kSafeGridSupport[b];
         if (support < safe)
             out.push_back(cat("support ", support, irregular ? "" : " spacings",
                               " is below the smallest safe support of the ", toString(p.mls.basis),

@@ -13,27 +13,39 @@ namespace {
 
 class Builder {
 public:
-    Builder(const PointSet& points, const OctreeParams& params, RedundantOctree& tree,
-            const std::vector<dvec3>& extents)
-        : m_points(points), m_params(params), m_tree(tree), m_extents(extents) {
-        // Ellipsoids: the principal axes and semi-axes, for the separating-axis test, and the
-        // geometric mean of the semi-axes (the radius of the ball of equal volume) as the size
-        // below which subdividing stops. With the shortest semi-axis instead, thin ellipsoids
-        // are referenced by many small leaves: on a 20:1 grid 20x the bytes for lists 2x shorter.
-        m_reach.resize(points.size());
+    Builder(const PointSet& points, const OctreeParams& params, RedundantOctree& tree)
+        : m_points(points), m_params(params), m_tree(tree) {
+        // Ellipsoids: the principal axes and semi-axes, for the separating-axis test and the
+        // box around each support, and the geometric mean of the semi-axes (the radius of the
+        // ball of equal volume) as the size below which subdividing stops. With the shortest
+        // semi-axis instead, thin ellipsoids are referenced by many small leaves: on a 20:1 grid
+        // 20x the bytes for lists 2x shorter.
+        const size_t n = points.size();
+        m_reach.resize(n);
+        m_extents.resize(n);
         if (points.ellipsoidal()) {
-            m_axes.resize(points.size());
-            m_semi.resize(points.size());
-            for (size_t i = 0; i < points.size(); ++i) {
+            m_axes.resize(n);
+            m_semi.resize(n);
+            for (size_t i = 0; i < n; ++i) {
                 dvec3 values;
                 symmetricEigen(points.metrics[i], values, m_axes[i]);
                 m_semi[i] = 1.0 / glm::sqrt(glm::max(values, dvec3(1e-300)));
                 m_reach[i] = std::cbrt(m_semi[i].x * m_semi[i].y * m_semi[i].z);
+                // M^-1 = sum_e semi_e^2 a_e a_e^T: the support reaches sqrt((M^-1)_jj) along j.
+                dvec3 e2(0.0);
+                for (int e = 0; e < 3; ++e) e2 += m_semi[i][e] * m_semi[i][e] * m_axes[i][e] * m_axes[i][e];
+                m_extents[i] = glm::sqrt(e2);
             }
         } else {
-            for (size_t i = 0; i < points.size(); ++i) m_reach[i] = points.radii[i];
+            for (size_t i = 0; i < n; ++i) {
+                m_reach[i] = points.radii[i];
+                m_extents[i] = dvec3(points.radii[i]);
+            }
         }
     }
+
+    /// Half-extents of the box around each sample's support (world).
+    const std::vector<dvec3>& extents() const { return m_extents; }
 
     void node(uint32_t index, const dvec3& lo, double size, std::vector<uint32_t> candidates,
               uint32_t depth) {
@@ -70,7 +82,7 @@ private:
     const PointSet& m_points;
     const OctreeParams& m_params;
     RedundantOctree& m_tree;
-    const std::vector<dvec3>& m_extents;  // supports' box half-extents
+    std::vector<dvec3> m_extents;  // supports' box half-extents
     std::vector<double> m_reach;
     std::vector<glm::dmat3> m_axes;  // ellipsoids: unit principal axes (columns)
     std::vector<dvec3> m_semi;       // and the semi-axes along them
@@ -111,8 +123,8 @@ RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParam
         fail("internal: ", points.metrics.size(), " support metrics for ", points.size(), " samples");
     const double start = nowMs();
     RedundantOctree tree;
-    std::vector<dvec3> extents(points.size());
-    for (size_t i = 0; i < points.size(); ++i) extents[i] = points.supportHalfExtent(i);
+    Builder builder(points, params, tree);
+    const std::vector<dvec3>& extents = builder.extents();
     // The root cube covers every support (queries may lie beyond the outermost samples).
     Box box{dvec3(std::numeric_limits<double>::max()), dvec3(std::numeric_limits<double>::lowest())};
     for (size_t i = 0; i < points.size(); ++i) {
@@ -127,7 +139,7 @@ RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParam
     std::vector<uint32_t> all(points.size());
     for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
     tree.nodes.resize(1);
-    Builder(points, params, tree, extents).node(0, tree.lo, tree.size, std::move(all), 0);
+    builder.node(0, tree.lo, tree.size, std::move(all), 0);
     tree.stats.nodes = uint32_t(tree.nodes.size());
     tree.stats.meanLeafList = double(tree.refs.size()) / double(tree.stats.leaves);
     tree.stats.referencesPerSample = double(tree.refs.size()) / double(points.size());

@@ -19,13 +19,6 @@ Box PointSet::box() const {
     return b;
 }
 
-dvec3 PointSet::supportHalfExtent(size_t i) const {
-    if (metrics.empty()) return dvec3(radii[i]);
-    // The ellipsoid x^T M x <= 1 reaches sqrt((M^-1)_jj) along axis j.
-    const glm::dmat3 inv = glm::inverse(metrics[i]);
-    return glm::sqrt(dvec3(inv[0][0], inv[1][1], inv[2][2]));
-}
-
 KdTree::KdTree(const std::vector<dvec3>& positions) : m_positions(positions) {
     m_order.resize(positions.size());
     std::iota(m_order.begin(), m_order.end(), 0u);

@@ -29,8 +29,6 @@ struct PointSet {
         if (metrics.empty()) return glm::dot(d, d) / (radii[i] * radii[i]);
         return glm::dot(d, metrics[i] * d);
     }
-    /// Half-extents of the axis-aligned box around sample i's support (world).
-    dvec3 supportHalfExtent(size_t i) const;
 };
 
 /// A static k-d tree over positions for k-nearest-neighbour queries.

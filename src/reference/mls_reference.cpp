@@ -194,7 +194,9 @@ FieldSample mlsFitBasis(const ReconstructionParams& params, Enumerate&& enumerat
     return mlsFit<4>(params, enumerate);
 }
 
-double mlsPivotThreshold() { return VMLS_PIVOT_RELATIVE; }
+// One default pivot threshold for the scene key, the CPU reference and the shaders.
+static_assert(ReconstructionParams{}.pivot == VMLS_PIVOT_RELATIVE);
+static_assert(ReconstructionDesc{}.pivot == VMLS_PIVOT_RELATIVE);
 
 FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
     // Grid coordinates: d in spacings, so the support is per axis.

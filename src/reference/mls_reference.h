@@ -22,7 +22,4 @@ FieldSample mlsPoints(const PointSet& points, const RedundantOctree& octree,
 FieldSample mlsPointsBruteForce(const PointSet& points, const ReconstructionParams& params,
                                 const dvec3& x);
 
-/// Relative LDL^T pivot threshold shared with the shaders (VMLS_PIVOT_RELATIVE).
-double mlsPivotThreshold();
-
 }  // namespace vmls
