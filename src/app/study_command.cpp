@@ -16,7 +16,13 @@ namespace vmls {
 
 int runStudy(const BenchOptions& options) {
     const StudyParams params = loadStudyFile(options.file, options.quick);
-    const StudyInfo& study = findStudy(params.study);
+    const StudyInfo* found = nullptr;
+    try {
+        found = &findStudy(params.study);
+    } catch (const Error& e) {
+        fail(options.file.string(), ": [study] name: ", e.what());
+    }
+    const StudyInfo& study = *found;
     std::unique_ptr<GpuContext> gpu;
     if (study.needsGpu) gpu = std::make_unique<GpuContext>(options.gpu);
     std::cout << "study " << study.name << " (" << study.title << ")"

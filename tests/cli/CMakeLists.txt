@@ -172,3 +172,5 @@ vmls_cli_test(far_from_origin_warning ok "warning: the volume lies [0-9.e+]+ len
               ARGS info ${DATA}/ml_small.toml "--set" "volume.translate=[1e11, 0, 0]")
 vmls_cli_test(analytic_translate fail "translate moves the samples, but method = \"analytic\"" cpu
               ARGS info ${DATA}/ml_small.toml --set reconstruction.method=analytic "--set" "volume.translate=[1, 0, 0]")
+vmls_cli_test(study_unknown fail "unknown_study.toml: \\[study\\] name: unknown study 'nope'" cpu
+              ARGS bench ${DATA}/bad/unknown_study.toml -o ${CLI_OUT}/study)
