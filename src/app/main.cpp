@@ -11,6 +11,7 @@
 
 #include "app/bench.h"
 #include "app/mesh_command.h"
+#include "app/view_command.h"
 #include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -39,6 +40,8 @@ constexpr const char* kUsage = R"(usage:
       integrates with the scene's truth_step (ground truth); --heatmap writes MLS evaluations
       per pixel as a colour-mapped PNG. --set overrides a scene key, e.g.
       --set integration.scheme=standard --set camera.width=256 (repeatable).
+  vmls view SCENE [--set TABLE.KEY=VALUE ...] [--frames N --orbit DEG --screenshot FILE.exr]
+      Opens SCENE in a window (mouse orbit, pan, zoom; R resets); 'vmls view' prints the options.
   vmls compare A.exr B.exr [--diff FILE.png] [--gain G]
       RMSE over premultiplied RGB, max abs error and the share of pixels differing by more than
       1/255; --diff writes |A - B| * G (default 10) as a PNG.
@@ -368,6 +371,7 @@ int cmdRender(const Args& args) {
 int main(int argc, char** argv) {
     try {
         if (argc >= 2 && std::string(argv[1]) == "mesh") return runMeshCommand(argc, argv);
+        if (argc >= 2 && std::string(argv[1]) == "view") return runViewCommand(argc, argv);
         Args args = parseArgs(argc, argv);
         if (args.command == "render") return cmdRender(args);
         if (args.command == "info") return cmdInfo(args);

@@ -37,28 +37,51 @@ int typeRank(vk::PhysicalDeviceType t) {
     }
 }
 
-std::optional<uint32_t> computeQueueFamily(const vk::raii::PhysicalDevice& pd) {
+// Whether a device's queue family can present; the instance is bound in.
+using PresentTest = std::function<bool(VkPhysicalDevice, uint32_t)>;
+
+// A compute queue family; with `canPresent`, one that can also present.
+std::optional<uint32_t> computeQueueFamily(const vk::raii::PhysicalDevice& pd,
+                                           const PresentTest& canPresent = {}) {
     auto families = pd.getQueueFamilyProperties();
-    for (uint32_t i = 0; i < families.size(); ++i)
-        if (families[i].queueFlags & vk::QueueFlagBits::eCompute) return i;
+    for (uint32_t i = 0; i < families.size(); ++i) {
+        if (!(families[i].queueFlags & vk::QueueFlagBits::eCompute)) continue;
+        if (canPresent && !canPresent(*pd, i))
+            continue;
+        return i;
+    }
     return std::nullopt;
 }
 
+bool hasDeviceExtension(const vk::raii::PhysicalDevice& pd, const char* name) {
+    for (const auto& e : pd.enumerateDeviceExtensionProperties())
+        if (std::strcmp(e.extensionName, name) == 0) return true;
+    return false;
+}
+
 // The verdict on one device; empty string = suitable.
-std::string rejectionReason(const vk::raii::PhysicalDevice& pd) {
+std::string rejectionReason(const vk::raii::PhysicalDevice& pd, const PresentTest& canPresent = {}) {
     auto props = pd.getProperties();
     if (props.apiVersion < kMinApi)
         return cat("supports Vulkan ", versionString(props.apiVersion), ", vmls needs 1.2");
     if (!computeQueueFamily(pd)) return "has no compute queue";
+    if (canPresent) {
+        if (!hasDeviceExtension(pd, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
+            return "lacks VK_KHR_swapchain, so it cannot show a window";
+        if (!computeQueueFamily(pd, canPresent))
+            return "has no compute queue family that can present to this display";
+    }
     if (props.limits.maxTexelBufferElements < (1u << 20))
         return cat("maxTexelBufferElements = ", props.limits.maxTexelBufferElements,
                    " is below 2^20");
     return {};
 }
 
-vk::raii::Instance makeInstance(const vk::raii::Context& context, bool validation) {
+vk::raii::Instance makeInstance(const vk::raii::Context& context, bool validation,
+                                const std::vector<std::string>& required = {}) {
     vk::ApplicationInfo app("vmls", 1, "vmls", 1, VK_API_VERSION_1_2);
     std::vector<const char*> layers, extensions;
+    for (const auto& e : required) extensions.push_back(e.c_str());
     if (validation) {
         bool found = false;
         for (const auto& l : context.enumerateInstanceLayerProperties())
@@ -110,7 +133,14 @@ GpuContext::GpuContext(const GpuOptions& options)
     : m_validation(std::make_unique<ValidationCounter>()) {
     const char* env = std::getenv("VMLS_VALIDATION");
     m_validationEnabled = options.validation || (env && env[0] == '1');
-    m_instance = makeInstance(m_context, m_validationEnabled);
+    m_instance = makeInstance(m_context, m_validationEnabled, options.instanceExtensions);
+    PresentTest canPresent;
+    if (options.canPresent) {
+        VkInstance instance = *m_instance;
+        canPresent = [instance, test = options.canPresent](VkPhysicalDevice pd, uint32_t family) {
+            return test(instance, pd, family);
+        };
+    }
     if (m_validationEnabled) {
         using S = vk::DebugUtilsMessageSeverityFlagBitsEXT;
         using T = vk::DebugUtilsMessageTypeFlagBitsEXT;
@@ -129,13 +159,13 @@ GpuContext::GpuContext(const GpuOptions& options)
         if (size_t(options.device) >= devices.size())
             fail("--device ", options.device, " does not exist: there are ", devices.size(),
                  " devices (see 'vmls devices')");
-        std::string reason = rejectionReason(devices[size_t(options.device)]);
+        std::string reason = rejectionReason(devices[size_t(options.device)], canPresent);
         if (!reason.empty()) fail("--device ", options.device, " cannot be used: it ", reason);
         chosen = options.device;
     } else {
         std::string reasons;
         for (size_t i = 0; i < devices.size(); ++i) {
-            std::string reason = rejectionReason(devices[i]);
+            std::string reason = rejectionReason(devices[i], canPresent);
             if (!reason.empty()) {
                 reasons += cat("\n  device ", i, " (", devices[i].getProperties().deviceName.data(),
                                ") ", reason);
@@ -151,13 +181,15 @@ GpuContext::GpuContext(const GpuOptions& options)
     auto props = m_physicalDevice.getProperties();
     m_deviceName = props.deviceName.data();
     m_limits = props.limits;
-    m_queueFamily = *computeQueueFamily(m_physicalDevice);
+    m_queueFamily = *computeQueueFamily(m_physicalDevice, canPresent);
     auto family = m_physicalDevice.getQueueFamilyProperties()[m_queueFamily];
     m_timestampPeriodNs = family.timestampValidBits > 0 ? double(props.limits.timestampPeriod) : 0.0;
 
     float priority = 1.0f;
     vk::DeviceQueueCreateInfo queueInfo({}, m_queueFamily, 1, &priority);
-    vk::DeviceCreateInfo deviceInfo({}, queueInfo);
+    std::vector<const char*> deviceExtensions;
+    if (canPresent) deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    vk::DeviceCreateInfo deviceInfo({}, queueInfo, {}, deviceExtensions);
     m_device = vk::raii::Device(m_physicalDevice, deviceInfo);
     m_queue = vk::raii::Queue(m_device, m_queueFamily, 0);
     m_commandPool = vk::raii::CommandPool(

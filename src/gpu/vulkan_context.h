@@ -1,5 +1,6 @@
-// Headless Vulkan compute context: instance (with the validation layer on request), the chosen
-// physical device, a compute queue and a command pool. Knows nothing of volumes or MLS.
+// Vulkan compute context: instance (with the validation layer on request), the chosen physical
+// device, a compute queue and a command pool; headless unless a window asks for presentation.
+// Knows nothing of volumes or MLS.
 #pragma once
 
 #include <atomic>
@@ -16,6 +17,12 @@ namespace vmls {
 struct GpuOptions {
     int device = -1;          // index into enumerateDevices(); -1 = best suitable
     bool validation = false;  // enable VK_LAYER_KHRONOS_validation and count its messages
+    /// Presentation (vmls view): instance extensions the window system needs, e.g. from
+    /// glfwGetRequiredInstanceExtensions. Empty = headless.
+    std::vector<std::string> instanceExtensions;
+    /// Presentation: whether queue family `family` of a device can present to the window; when
+    /// set, the device gets VK_KHR_swapchain and a queue family that computes and presents.
+    std::function<bool(VkInstance, VkPhysicalDevice, uint32_t family)> canPresent;
 };
 
 /// A physical device and whether vmls can use it (reason says why not).
@@ -42,6 +49,7 @@ public:
     /// All physical devices with the verdict for each (creates a throwaway instance).
     static std::vector<DeviceInfo> enumerateDevices();
 
+    const vk::raii::Instance& instance() const { return m_instance; }
     const vk::raii::Device& device() const { return m_device; }
     const vk::raii::PhysicalDevice& physicalDevice() const { return m_physicalDevice; }
     const vk::raii::Queue& queue() const { return m_queue; }

@@ -174,3 +174,15 @@ vmls_cli_test(analytic_translate fail "translate moves the samples, but method =
               ARGS info ${DATA}/ml_small.toml --set reconstruction.method=analytic "--set" "volume.translate=[1, 0, 0]")
 vmls_cli_test(study_unknown fail "unknown_study.toml: \\[study\\] name: unknown study 'nope'" cpu
               ARGS bench ${DATA}/bad/unknown_study.toml -o ${CLI_OUT}/study)
+
+# vmls view: without a display it points to vmls render; under Xvfb (skipped when xvfb-run is
+# missing) a scripted session's screenshot equals vmls render of the same camera.
+add_test(NAME cli.view_no_display
+         COMMAND ${CMAKE_COMMAND} -DVMLS=env
+                 "-DARGS=-u;DISPLAY;-u;WAYLAND_DISPLAY;$<TARGET_FILE:vmls>;view;${DATA}/ml_small.toml"
+                 -DEXPECT=fail "-DREGEX=needs a display.*vmls render" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_vmls.cmake)
+set_tests_properties(cli.view_no_display PROPERTIES LABELS cpu)
+add_test(NAME cli.view_xvfb_matches_render
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_xvfb.sh $<TARGET_FILE:vmls> ${DATA}/ml_small.toml
+                 ${CLI_OUT}/view)
+set_tests_properties(cli.view_xvfb_matches_render PROPERTIES LABELS "gpu;render" SKIP_RETURN_CODE 77)

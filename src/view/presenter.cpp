@@ -1,0 +1,221 @@
+// Swapchain creation and recreation, the staging upload and the blit to the window.
+#include "view/presenter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include "core/error.h"
+
+namespace vmls {
+namespace {
+
+uint8_t encode8(float linear, bool srgb) {
+    double c = std::isnan(linear) ? 0.0 : std::clamp(double(linear), 0.0, 1.0);
+    if (srgb) c = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+    return uint8_t(std::lround(c * 255.0));
+}
+
+// The window's framebuffer size in pixels (0 x 0 while minimized).
+vk::Extent2D framebufferExtent(GLFWwindow* window) {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window, &w, &h);
+    return vk::Extent2D(uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0)));
+}
+
+void barrier(const vk::raii::CommandBuffer& cmd, vk::Image image, vk::ImageLayout from,
+             vk::ImageLayout to, vk::AccessFlags srcAccess, vk::AccessFlags dstAccess,
+             vk::PipelineStageFlags srcStage, vk::PipelineStageFlags dstStage) {
+    vk::ImageMemoryBarrier b(srcAccess, dstAccess, from, to, VK_QUEUE_FAMILY_IGNORED,
+                             VK_QUEUE_FAMILY_IGNORED, image,
+                             vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1));
+    cmd.pipelineBarrier(srcStage, dstStage, {}, {}, {}, b);
+}
+
+}  // namespace
+
+std::vector<uint8_t> toSrgbRgba8(const Image& image) {
+    std::vector<uint8_t> out(image.pixels.size() * 4);
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const vec4& p = image.pixels[i];
+        out[4 * i + 0] = encode8(p.x, true);
+        out[4 * i + 1] = encode8(p.y, true);
+        out[4 * i + 2] = encode8(p.z, true);
+        out[4 * i + 3] = 255;  // premultiplied over black: opaque
+    }
+    return out;
+}
+
+Presenter::Presenter(const GpuContext& ctx, GLFWwindow* window) : m_ctx(ctx), m_window(window) {
+    VkSurfaceKHR raw = VK_NULL_HANDLE;
+    VkResult r = glfwCreateWindowSurface(*ctx.instance(), window, nullptr, &raw);
+    if (r != VK_SUCCESS)
+        fail("cannot create a Vulkan surface for the window (", vk::to_string(vk::Result(r)),
+             "); use 'vmls render SCENE' to render to a file instead");
+    m_surface = vk::raii::SurfaceKHR(ctx.instance(), raw);
+    if (!ctx.physicalDevice().getSurfaceSupportKHR(ctx.queueFamily(), *m_surface))
+        fail("the Vulkan device ", ctx.deviceName(),
+             " cannot present to this window; use 'vmls render SCENE' to render to a file instead");
+
+    // Prefer a UNORM target and encode sRGB on the CPU (as the PNG preview does); an sRGB target
+    // encodes by itself, so it gets linear values.
+    auto formats = ctx.physicalDevice().getSurfaceFormatsKHR(*m_surface);
+    if (formats.empty()) fail("the window's Vulkan surface offers no formats");
+    m_format = formats[0];
+    for (const auto& f : formats)
+        if (f.format == vk::Format::eB8G8R8A8Unorm || f.format == vk::Format::eR8G8B8A8Unorm) {
+            m_format = f;
+            break;
+        }
+    m_srgbTarget = m_format.format == vk::Format::eB8G8R8A8Srgb ||
+                   m_format.format == vk::Format::eR8G8B8A8Srgb;
+    auto features = ctx.physicalDevice().getFormatProperties(m_format.format).optimalTilingFeatures;
+    if (!(features & vk::FormatFeatureFlagBits::eBlitDst))
+        fail("the window's surface format ", vk::to_string(m_format.format),
+             " cannot be a blit target on ", ctx.deviceName());
+
+    m_acquired = vk::raii::Semaphore(ctx.device(), vk::SemaphoreCreateInfo());
+    m_frameDone = vk::raii::Fence(ctx.device(), vk::FenceCreateInfo(vk::FenceCreateFlagBits::eSignaled));
+    m_pool = vk::raii::CommandPool(
+        ctx.device(), vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eResetCommandBuffer,
+                                                ctx.queueFamily()));
+    vk::raii::CommandBuffers cmds(
+        ctx.device(), vk::CommandBufferAllocateInfo(*m_pool, vk::CommandBufferLevel::ePrimary, 1));
+    m_cmd = std::move(cmds[0]);
+    recreateSwapchain();
+}
+
+Presenter::~Presenter() {
+    if (*m_ctx.device()) m_ctx.device().waitIdle();
+}
+
+void Presenter::recreateSwapchain() {
+    m_ctx.device().waitIdle();
+    vk::Extent2D size = framebufferExtent(m_window);
+    while (size.width == 0 || size.height == 0) {  // minimized: wait until it has a size again
+        glfwWaitEvents();
+        if (glfwWindowShouldClose(m_window)) return;
+        size = framebufferExtent(m_window);
+    }
+    auto caps = m_ctx.physicalDevice().getSurfaceCapabilitiesKHR(*m_surface);
+    if (caps.currentExtent.width != UINT32_MAX) {
+        size = caps.currentExtent;
+    } else {
+        size.width = std::clamp(size.width, caps.minImageExtent.width, caps.maxImageExtent.width);
+        size.height = std::clamp(size.height, caps.minImageExtent.height, caps.maxImageExtent.height);
+    }
+    if (!(caps.supportedUsageFlags & vk::ImageUsageFlagBits::eTransferDst))
+        fail("the window's swapchain images cannot be transfer targets on ", m_ctx.deviceName());
+    uint32_t count = caps.minImageCount + 1;
+    if (caps.maxImageCount > 0) count = std::min(count, caps.maxImageCount);
+    vk::SwapchainCreateInfoKHR info(
+        {}, *m_surface, count, m_format.format, m_format.colorSpace, size, 1,
+        vk::ImageUsageFlagBits::eTransferDst, vk::SharingMode::eExclusive, {},
+        caps.currentTransform, vk::CompositeAlphaFlagBitsKHR::eOpaque, vk::PresentModeKHR::eFifo,
+        VK_TRUE, *m_swapchain);
+    if (!(caps.supportedCompositeAlpha & vk::CompositeAlphaFlagBitsKHR::eOpaque))
+        info.compositeAlpha = vk::CompositeAlphaFlagBitsKHR::eInherit;
+    vk::raii::SwapchainKHR next(m_ctx.device(), info);
+    m_swapchain = std::move(next);
+    m_extent = size;
+    m_images = m_swapchain.getImages();
+    m_renderDone.clear();
+    for (size_t i = 0; i < m_images.size(); ++i)
+        m_renderDone.emplace_back(m_ctx.device(), vk::SemaphoreCreateInfo());
+}
+
+void Presenter::prepareSource(uint32_t width, uint32_t height) {
+    if (width == m_sourceWidth && height == m_sourceHeight) return;
+    m_ctx.device().waitIdle();
+    m_staging = std::make_unique<GpuBuffer>(m_ctx, vk::DeviceSize(width) * height * 4,
+                                            vk::BufferUsageFlagBits::eTransferSrc);
+    vk::ImageCreateInfo info({}, vk::ImageType::e2D, vk::Format::eR8G8B8A8Unorm,
+                             vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
+                             vk::ImageTiling::eOptimal,
+                             vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc);
+    m_source = vk::raii::Image(m_ctx.device(), info);
+    auto req = m_source.getMemoryRequirements();
+    uint32_t type = m_ctx.memoryType(req.memoryTypeBits, {}, vk::MemoryPropertyFlagBits::eDeviceLocal);
+    m_sourceMemory = vk::raii::DeviceMemory(m_ctx.device(), vk::MemoryAllocateInfo(req.size, type));
+    m_source.bindMemory(*m_sourceMemory, 0);
+    m_sourceWidth = width;
+    m_sourceHeight = height;
+}
+
+void Presenter::present(const Image& image) {
+    if (glfwWindowShouldClose(m_window)) return;
+    vk::Extent2D size = framebufferExtent(m_window);
+    if (size != m_extent) recreateSwapchain();
+
+    auto waited = m_ctx.device().waitForFences(*m_frameDone, VK_TRUE, UINT64_MAX);
+    if (waited != vk::Result::eSuccess) fail("waiting for the previous frame failed");
+    uint32_t index = 0;
+    try {
+        auto [result, i] = m_swapchain.acquireNextImage(UINT64_MAX, *m_acquired);
+        index = i;
+        (void)result;  // suboptimal still presents; the size check above recreates
+    } catch (const vk::OutOfDateKHRError&) {
+        recreateSwapchain();
+        return;
+    }
+    m_ctx.device().resetFences(*m_frameDone);
+
+    prepareSource(image.width, image.height);
+    if (m_srgbTarget) {
+        auto* dst = static_cast<uint8_t*>(m_staging->mapped());
+        for (size_t i = 0; i < image.pixels.size(); ++i) {
+            const vec4& p = image.pixels[i];
+            dst[4 * i + 0] = encode8(p.x, false);
+            dst[4 * i + 1] = encode8(p.y, false);
+            dst[4 * i + 2] = encode8(p.z, false);
+            dst[4 * i + 3] = 255;
+        }
+    } else {
+        auto bytes = toSrgbRgba8(image);
+        m_staging->upload(std::span<const uint8_t>(bytes));
+    }
+
+    using A = vk::AccessFlagBits;
+    using L = vk::ImageLayout;
+    using S = vk::PipelineStageFlagBits;
+    vk::Image target = m_images[index];
+    const vk::raii::CommandBuffer& cmd = m_cmd;
+    cmd.reset();
+    cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    barrier(cmd, *m_source, L::eUndefined, L::eTransferDstOptimal, {}, A::eTransferWrite,
+            S::eTopOfPipe, S::eTransfer);
+    vk::ImageSubresourceLayers layers(vk::ImageAspectFlagBits::eColor, 0, 0, 1);
+    vk::BufferImageCopy copy(0, 0, 0, layers, {0, 0, 0}, vk::Extent3D(image.width, image.height, 1));
+    cmd.copyBufferToImage(m_staging->buffer(), *m_source, L::eTransferDstOptimal, copy);
+    barrier(cmd, *m_source, L::eTransferDstOptimal, L::eTransferSrcOptimal, A::eTransferWrite,
+            A::eTransferRead, S::eTransfer, S::eTransfer);
+    barrier(cmd, target, L::eUndefined, L::eTransferDstOptimal, {}, A::eTransferWrite, S::eTransfer,
+            S::eTransfer);
+    vk::ImageBlit blit(layers,
+                       {vk::Offset3D(0, 0, 0), vk::Offset3D(int32_t(image.width), int32_t(image.height), 1)},
+                       layers,
+                       {vk::Offset3D(0, 0, 0), vk::Offset3D(int32_t(m_extent.width), int32_t(m_extent.height), 1)});
+    // Nearest keeps a reduced-resolution preview's pixels square and an equal-size copy exact.
+    cmd.blitImage(*m_source, L::eTransferSrcOptimal, target, L::eTransferDstOptimal, blit,
+                  vk::Filter::eNearest);
+    barrier(cmd, target, L::eTransferDstOptimal, L::ePresentSrcKHR, A::eTransferWrite, {},
+            S::eTransfer, S::eBottomOfPipe);
+    cmd.end();
+
+    vk::PipelineStageFlags waitStage = S::eTransfer;
+    vk::CommandBuffer raw = *cmd;
+    vk::Semaphore acquired = *m_acquired;
+    vk::Semaphore done = *m_renderDone[index];
+    m_ctx.queue().submit(vk::SubmitInfo(acquired, waitStage, raw, done), *m_frameDone);
+    vk::SwapchainKHR swapchain = *m_swapchain;
+    try {
+        auto result = m_ctx.queue().presentKHR(vk::PresentInfoKHR(done, swapchain, index));
+        if (result == vk::Result::eSuboptimalKHR) recreateSwapchain();
+    } catch (const vk::OutOfDateKHRError&) {
+        recreateSwapchain();
+    }
+}
+
+}  // namespace vmls
