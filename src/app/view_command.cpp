@@ -217,9 +217,11 @@ int runViewCommand(int argc, char** argv) {
                 c.orbit(glm::radians(args.orbitDeg) * double(i + 1) / double(*args.frames), 0.0);
                 auto t0 = std::chrono::steady_clock::now();
                 Rendering r = renderer.render(c.basis(sceneCamera.width, sceneCamera.height));
+                double renderMs = msSince(t0);
                 presenter.present(r.image);
                 std::cout << "frame " << i + 1 << ": " << r.image.width << "x" << r.image.height
-                          << " in " << msSince(t0) << " ms\n";
+                          << " in " << msSince(t0) << " ms (render " << renderMs << " ms, GPU "
+                          << r.stats.renderMs << " ms)\n";
                 last = std::move(r.image);
             }
             if (args.screenshot) {
