@@ -295,21 +295,29 @@ Rendering Renderer::render(const CameraBasis& camera) {
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     GpuBuffer rays(m_ctx, tileRays * stateBytes, vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer counters(m_ctx, sizeof(shared::PassCounters), vk::BufferUsageFlagBits::eStorageBuffer);
-    ComputeKernel kernel(m_ctx,
-                         shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
-                         raycastBindings(),
-                         {{VMLS_SC_WORKGROUP_X, kWorkgroup},
-                          {VMLS_SC_WORKGROUP_Y, kWorkgroup},
-                          {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
-                          {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
-                          {VMLS_SC_METHOD, uint32_t(m_mls.method)},
-                          {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
-                          {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
-                          {VMLS_SC_DOMAIN, m_spans.empty() ? 0u : 1u},
-                          {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
-                          {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
-                          {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
-                         sizeof(shared::BandPush));
+    // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
+    // small frame's rays): only whether the rays have spans changes between frames.
+    const bool domain = !m_spans.empty();
+    if (!m_kernel || m_kernelDomain != domain) {
+        // new, not make_unique: the specialization list is a braced initializer.
+        m_kernel.reset(new ComputeKernel(m_ctx,
+                             shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
+                             raycastBindings(),
+                             {{VMLS_SC_WORKGROUP_X, kWorkgroup},
+                              {VMLS_SC_WORKGROUP_Y, kWorkgroup},
+                              {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
+                              {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
+                              {VMLS_SC_METHOD, uint32_t(m_mls.method)},
+                              {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
+                              {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
+                              {VMLS_SC_DOMAIN, domain ? 1u : 0u},
+                              {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
+                              {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
+                              {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
+                             sizeof(shared::BandPush)));
+        m_kernelDomain = domain;
+    }
+    ComputeKernel& kernel = *m_kernel;
     if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
         fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
              " image");

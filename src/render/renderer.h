@@ -123,6 +123,8 @@ private:
     std::vector<shared::RaySpans> m_spans;
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 65536;
+    std::unique_ptr<ComputeKernel> m_kernel;  // the ray caster, kept across frames
+    bool m_kernelDomain = false;              // whether m_kernel was built for ray spans
 };
 
 /// Evaluates MLS at given points on the GPU with the same code the ray casters use.

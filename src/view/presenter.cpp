@@ -108,12 +108,17 @@ void Presenter::recreateSwapchain() {
     }
     if (!(caps.supportedUsageFlags & vk::ImageUsageFlagBits::eTransferDst))
         fail("the window's swapchain images cannot be transfer targets on ", m_ctx.deviceName());
+    // Mailbox where offered: a frame never waits for the display's refresh (FIFO, always there,
+    // otherwise).
+    vk::PresentModeKHR mode = vk::PresentModeKHR::eFifo;
+    for (auto m : m_ctx.physicalDevice().getSurfacePresentModesKHR(*m_surface))
+        if (m == vk::PresentModeKHR::eMailbox) mode = m;
     uint32_t count = caps.minImageCount + 1;
     if (caps.maxImageCount > 0) count = std::min(count, caps.maxImageCount);
     vk::SwapchainCreateInfoKHR info(
         {}, *m_surface, count, m_format.format, m_format.colorSpace, size, 1,
         vk::ImageUsageFlagBits::eTransferDst, vk::SharingMode::eExclusive, {},
-        caps.currentTransform, vk::CompositeAlphaFlagBitsKHR::eOpaque, vk::PresentModeKHR::eFifo,
+        caps.currentTransform, vk::CompositeAlphaFlagBitsKHR::eOpaque, mode,
         VK_TRUE, *m_swapchain);
     if (!(caps.supportedCompositeAlpha & vk::CompositeAlphaFlagBitsKHR::eOpaque))
         info.compositeAlpha = vk::CompositeAlphaFlagBitsKHR::eInherit;
