@@ -2,6 +2,7 @@
 // the mouse; reduced resolution while the view moves, full resolution once it rests.
 #include "app/view_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -37,6 +38,34 @@ namespace {
 constexpr const char* kUseRender = "use 'vmls render SCENE' to render to a file instead";
 constexpr uint32_t kPreviewDivisor = 4;  // reduced resolution while the view moves, per axis
 constexpr int kIdleFramesBeforeRefine = 2;
+constexpr double kFrameBudgetMs = 100.0;  // a refinement band's target render time
+
+// The rows [row0, row0 + rows) of `full`'s image as a camera of their own: the same rays (the
+// vertical extent and centre of the image plane shift; forward need not be unit length, the ray
+// direction is normalized after the sum).
+CameraBasis bandCamera(const CameraBasis& full, uint32_t row0, uint32_t rows) {
+    CameraBasis b = full;
+    double share = double(rows) / double(full.height);
+    b.height = rows;
+    b.tanHalfFov = full.tanHalfFov * share;
+    b.aspect = full.aspect / share;
+    b.forward = full.forward +
+                (1.0 - double(2 * row0 + rows) / double(full.height)) * full.tanHalfFov * full.up;
+    return b;
+}
+
+// `image` scaled to width x height by nearest pixel.
+Image upscaled(const Image& image, uint32_t width, uint32_t height) {
+    Image out;
+    out.width = width;
+    out.height = height;
+    out.pixels.resize(size_t(width) * height);
+    for (uint32_t y = 0; y < height; ++y)
+        for (uint32_t x = 0; x < width; ++x)
+            out.at(x, y) = image.at(uint32_t(uint64_t(x) * image.width / width),
+                                    uint32_t(uint64_t(y) * image.height / height));
+    return out;
+}
 
 struct ViewArgs {
     fs::path scene;
@@ -243,7 +272,10 @@ int runViewCommand(int argc, char** argv) {
             glfwSetWindowRefreshCallback(window, onRefresh);
             int idleFrames = 0;
             bool refined = false;
-            Image last;
+            Image shown;               // what the window shows
+            uint32_t bandRow = 0;      // refinement: the next full-resolution row to render
+            uint32_t bandRows = 0;     // rows per band, sized to kFrameBudgetMs
+            auto refineStart = std::chrono::steady_clock::now();
             while (!glfwWindowShouldClose(window)) {
                 if (refined) glfwWaitEvents(); else glfwPollEvents();
                 if (input.changed) {
@@ -254,23 +286,49 @@ int runViewCommand(int argc, char** argv) {
                 int fw = 0, fh = 0;
                 glfwGetFramebufferSize(window, &fw, &fh);
                 if (fw <= 0 || fh <= 0) continue;
+                const uint32_t width = uint32_t(fw), height = uint32_t(fh);
                 if (refined) {
-                    if (input.redraw && !last.pixels.empty()) presenter.present(last);
+                    if (input.redraw && !shown.pixels.empty()) presenter.present(shown);
                     input.redraw = false;
                     continue;
                 }
-                bool preview = idleFrames < kIdleFramesBeforeRefine;
-                uint32_t div = preview ? kPreviewDivisor : 1;
-                uint32_t w = std::max(1u, uint32_t(fw) / div), h = std::max(1u, uint32_t(fh) / div);
-                auto t0 = std::chrono::steady_clock::now();
-                Rendering r = renderer.render(camera.basis(w, h));
-                presenter.present(r.image);
-                std::string status = cat(title, " - ", w, "x", h, " in ", int(msSince(t0)), " ms",
-                                         preview ? " (preview)" : "");
-                glfwSetWindowTitle(window, status.c_str());
-                last = std::move(r.image);
                 input.redraw = false;
-                if (preview) ++idleFrames; else refined = true;
+                if (idleFrames < kIdleFramesBeforeRefine) {
+                    uint32_t w = std::max(1u, width / kPreviewDivisor);
+                    uint32_t h = std::max(1u, height / kPreviewDivisor);
+                    auto t0 = std::chrono::steady_clock::now();
+                    Rendering r = renderer.render(camera.basis(w, h));
+                    presenter.present(r.image);
+                    glfwSetWindowTitle(window, cat(title, " - preview ", w, "x", h, " in ",
+                                                   int(msSince(t0)), " ms").c_str());
+                    if (++idleFrames == kIdleFramesBeforeRefine) {
+                        // Refine over the preview, band by band, each within the frame budget.
+                        shown = upscaled(r.image, width, height);
+                        bandRow = 0;
+                        bandRows = std::max(1u, height / 16);
+                        refineStart = std::chrono::steady_clock::now();
+                    }
+                    continue;
+                }
+                if (shown.width != width || shown.height != height) {
+                    idleFrames = 0;  // resized without a callback: start over
+                    continue;
+                }
+                uint32_t rows = std::min(bandRows, height - bandRow);
+                auto t0 = std::chrono::steady_clock::now();
+                Rendering r = renderer.render(bandCamera(camera.basis(width, height), bandRow, rows));
+                double ms = msSince(t0);
+                std::copy(r.image.pixels.begin(), r.image.pixels.end(),
+                          shown.pixels.begin() + ptrdiff_t(size_t(bandRow) * width));
+                bandRow += rows;
+                bandRows = std::clamp(uint32_t(double(rows) * kFrameBudgetMs / std::max(ms, 1.0)), 1u,
+                                      height);
+                presenter.present(shown);
+                if (bandRow >= height) {
+                    refined = true;
+                    glfwSetWindowTitle(window, cat(title, " - ", width, "x", height, " in ",
+                                                   int(msSince(refineStart)), " ms").c_str());
+                }
             }
         }
         if (ctx->validation().errors + ctx->validation().warnings > 0) exitCode = -1;
