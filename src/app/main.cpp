@@ -159,7 +159,7 @@ std::string describeIntegration(const Prepared& p) {
     std::string tables = cat("tables ", p.scene.integration.tableSize, "^2 x ", lengths.size(),
                              " lengths ", lengths.front(), " .. ", lengths.back(),
                              ", quadrature step ",
-                             p.scene.integration.tableStep.value_or(lengths.back() / 4.0));
+                             tableQuadratureStep(p.scene.integration, lengths));
     if (s.scheme == Scheme::Adaptive)
         return cat("adaptive, l_min ", s.adaptive.lMin, ", l_max ", s.adaptive.lMax, ", epsilon ",
                    s.adaptive.epsilon, ", extrema test ", s.adaptive.extrema ? "on" : "off", ", ",

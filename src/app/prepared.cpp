@@ -258,12 +258,15 @@ std::vector<std::string> stabilityWarnings(const Prepared& p) {
     return out;
 }
 
+double tableQuadratureStep(const IntegrationDesc& integration, const std::vector<double>& lengths) {
+    return integration.tableStep.value_or(lengths.front());
+}
+
 PreintTables buildTables(const Prepared& p, double& ms) {
     TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
                         p.range);
     std::vector<double> lengths = tableLengths(p.settings);
-    // The quadrature step (Sec. 5): the scene's table_step, else a quarter of the shortest length.
-    const double maxStep = p.scene.integration.tableStep.value_or(lengths.back() / 4.0);
+    const double maxStep = tableQuadratureStep(p.scene.integration, lengths);
     double start = nowMs();
     Progress progress("preintegration tables", 1.0);
     PreintTables tables =

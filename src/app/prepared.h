@@ -101,6 +101,13 @@ std::vector<std::string> stabilityWarnings(const Prepared& p);
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
                  bool truth);
 
+/// The tables' largest quadrature step (Sec. 5), units: the scene's table_step, else the longest
+/// table length. The sub-steps are bounded by optical depth 0.25 as well and the colour of each
+/// transfer-function piece is exact, so the step never limits accuracy: from 1/16 to 256 times the
+/// shortest length the texels agree to 6e-8 (docs/stability.md, table accuracy). It was a quarter
+/// of the shortest length, which made the standard scheme's 7 clip levels 2x slower to build.
+double tableQuadratureStep(const IntegrationDesc& integration, const std::vector<double>& lengths);
+
 /// The preintegration tables of the scene's transfer function for the scheme's lengths; ms is set
 /// to the build time. Progress shows on a terminal.
 PreintTables buildTables(const Prepared& p, double& ms);

@@ -144,7 +144,7 @@ struct IntegrationDesc {
     double opacityCutoff = 0.99;  // early ray termination threshold, in (0, 1]
     uint32_t tableSize = 512;     // N of the N x N preintegration tables, >= 2
     std::optional<double> tableStep;  // quadrature step of the tables, units, in [1e-5, 100];
-                                      // default: the shortest table length / 4
+                                      // default: the longest table length
     double lMin = 0.16;           // adaptive: shortest interval, > 0
     double lMax = 2.0;            // adaptive: longest interval, >= lMin, lMax/lMin <= 4096
                                   // (2, not the paper's 2.6: docs/stability.md, study 4)

@@ -696,5 +696,27 @@ TEST(PreintTables, ShadedConstantSlab) {
         worstBack, worstExact, worstRemainder);
 }
 
+
+// vmls builds the tables with the longest length as the largest quadrature step (it was a quarter
+// of the shortest; prepared.h, tableQuadratureStep): the sub-steps are bounded by optical depth and
+// the colour of each piece is exact, so the coarse step must give the same texels, plain and
+// weighted, for the 7 clip levels of the standard scheme and the adaptive lengths alike.
+TEST(PreintTables, CoarseQuadratureStepGivesTheSameTexels) {
+    TransferFunction tf = spikeTf();
+    for (bool weighted : {false, true})
+        for (const std::vector<double>& lengths : {standardLengths(0.5), adaptiveLengths(2.6, 0.16)}) {
+            PreintTables fine = buildPreintTables(tf, 128, lengths, lengths.back() / 4.0, {}, weighted);
+            PreintTables coarse = buildPreintTables(tf, 128, lengths, lengths.front(), {}, weighted);
+            ASSERT_EQ(fine.texels.size(), coarse.texels.size());
+            double worst = 0.0;
+            for (size_t i = 0; i < fine.texels.size(); ++i)
+                worst = std::max(worst, maxAbsDiff(dvec4(fine.texels[i]), dvec4(coarse.texels[i])));
+            std::printf("%s, %zu lengths from %g: max texel difference, step %g vs %g: %.3g\n",
+                        weighted ? "weighted" : "plain", lengths.size(), lengths.front(),
+                        lengths.front(), lengths.back() / 4.0, worst);
+            EXPECT_LE(worst, 1e-6);
+        }
+}
+
 }  // namespace
 }  // namespace vmls
