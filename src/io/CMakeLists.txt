@@ -1,5 +1,5 @@
 # Scene files (TOML) and the outputs of a render: EXR/PNG images and stats JSON.
-add_library(vmls_scene STATIC scene.cpp bench_file.cpp study_file.cpp)
+add_library(vmls_scene STATIC scene.cpp scene_writer.cpp bench_file.cpp study_file.cpp)
 target_link_libraries(vmls_scene PUBLIC vmls_core PRIVATE tomlplusplus::tomlplusplus vmls_warnings)
 
 add_library(vmls_io STATIC image_io.cpp stats_json.cpp)

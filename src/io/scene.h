@@ -172,6 +172,15 @@ Scene loadScene(const std::filesystem::path& path, const std::vector<std::string
 Scene parseScene(std::string_view text, const std::filesystem::path& path,
                  const std::vector<std::string>& overrides = {});
 
+/// The scene as TOML text that parseScene reads back into an equal Scene (scene_writer.cpp): every
+/// table and key in the reader's spelling, optional values only when set, paths absolute, numbers
+/// in their shortest exact form. Throws Error naming the key for a value no scene file can hold
+/// (NaN, infinity).
+std::string sceneToToml(const Scene& scene);
+
+/// Writes sceneToToml(scene) to `path`; throws Error naming the path when it cannot be written.
+void saveScene(const std::filesystem::path& path, const Scene& scene);
+
 /// The transfer function to use over scalar range [range.x, range.y]: desc.points, or when empty
 /// the default ramp from (colour 1, tau 0) at range.x to (colour 1, tau 1) at range.y.
 std::vector<TransferPoint> transferPoints(const TransferDesc& desc, dvec2 range);

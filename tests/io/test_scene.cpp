@@ -1,9 +1,18 @@
-// Scene parsing: defaults, every key, and every error naming the file, the line and the key.
+// Scene parsing: defaults, every key, and every error naming the file, the line and the key;
+// scene writing: every scene reads back equal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <optional>
+#include <set>
 #include <string>
+#include <type_traits>
 #include <unistd.h>
+#include <vector>
 
 #include "core/error.h"
 #include "io/scene.h"
@@ -514,6 +523,322 @@ TEST(SceneErrors, Lighting) {
     EXPECT_ERROR("[lighting]\nlights = { direction = [1, 0, 0] }\n", "scenes/x.toml:2:",
                  "[lighting] lights must be an array of tables", "[[lighting.lights]]");
     EXPECT_ERROR("[lightning]\n", "scenes/x.toml:1:", "unknown table [lightning]", "[lighting]");
+}
+
+// ---- Scene writer: sceneToToml / saveScene read back into the same Scene. ----
+
+void expectSame(const dvec3& a, const dvec3& b, const std::string& what) {
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(a[i], b[i]) << what << "[" << i << "]";
+}
+void expectSame(const dvec2& a, const dvec2& b, const std::string& what) {
+    for (int i = 0; i < 2; ++i) EXPECT_EQ(a[i], b[i]) << what << "[" << i << "]";
+}
+template <class T>
+void expectSame(const std::optional<T>& a, const std::optional<T>& b, const std::string& what) {
+    ASSERT_EQ(a.has_value(), b.has_value()) << what;
+    if (!a) return;
+    if constexpr (std::is_same_v<T, double>)
+        EXPECT_EQ(*a, *b) << what;
+    else
+        expectSame(*a, *b, what);
+}
+
+/// Every member of the two scenes, doubles exactly.
+void expectSameScene(const Scene& a, const Scene& b) {
+    EXPECT_EQ(a.file, b.file);
+
+    const CameraDesc &ca = a.camera, &cb = b.camera;
+    expectSame(ca.eye, cb.eye, "camera.eye");
+    expectSame(ca.target, cb.target, "camera.target");
+    expectSame(ca.up, cb.up, "camera.up");
+    EXPECT_EQ(ca.fov, cb.fov);
+    EXPECT_EQ(ca.width, cb.width);
+    EXPECT_EQ(ca.height, cb.height);
+
+    const VolumeDesc &va = a.volume, &vb = b.volume;
+    EXPECT_EQ(va.source, vb.source);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(va.dims[i], vb.dims[i]) << "volume.dims[" << i << "]";
+    expectSame(va.origin, vb.origin, "volume.origin");
+    expectSame(va.spacing, vb.spacing, "volume.spacing");
+    expectSame(va.range, vb.range, "volume.range");
+    EXPECT_EQ(va.file, vb.file);
+    EXPECT_EQ(va.array, vb.array);
+    EXPECT_EQ(va.solution, vb.solution);
+    expectSame(va.translate, vb.translate, "volume.translate");
+    EXPECT_EQ(va.dtype, vb.dtype);
+    EXPECT_EQ(va.bigEndian, vb.bigEndian);
+    EXPECT_EQ(va.headerBytes, vb.headerBytes);
+
+    const ReconstructionDesc &ra = a.reconstruction, &rb = b.reconstruction;
+    EXPECT_EQ(ra.method, rb.method);
+    EXPECT_EQ(ra.basis, rb.basis);
+    EXPECT_EQ(ra.weight, rb.weight);
+    EXPECT_EQ(ra.support, rb.support);
+    EXPECT_EQ(ra.supportGiven, rb.supportGiven);
+    EXPECT_EQ(ra.neighbours, rb.neighbours);
+    EXPECT_EQ(ra.neighbourSearch, rb.neighbourSearch);
+    EXPECT_EQ(ra.gradient, rb.gradient);
+    EXPECT_EQ(ra.supportShape, rb.supportShape);
+    EXPECT_EQ(ra.anisotropyLimit, rb.anisotropyLimit);
+    EXPECT_EQ(ra.pivot, rb.pivot);
+    EXPECT_EQ(ra.gpuWorldFrame, rb.gpuWorldFrame);
+
+    const TransferDesc &ta = a.transfer, &tb = b.transfer;
+    ASSERT_EQ(ta.points.size(), tb.points.size());
+    for (size_t i = 0; i < ta.points.size(); ++i) {
+        const std::string what = cat("transfer.points[", i, "]");
+        EXPECT_EQ(ta.points[i].s, tb.points[i].s) << what;
+        expectSame(ta.points[i].color, tb.points[i].color, what + ".color");
+        EXPECT_EQ(ta.points[i].tau, tb.points[i].tau) << what;
+    }
+    ASSERT_EQ(ta.isos.size(), tb.isos.size());
+    for (size_t i = 0; i < ta.isos.size(); ++i) {
+        const std::string what = cat("transfer.isos[", i, "]");
+        EXPECT_EQ(ta.isos[i].value, tb.isos[i].value) << what;
+        expectSame(ta.isos[i].color, tb.isos[i].color, what + ".color");
+        EXPECT_EQ(ta.isos[i].tau, tb.isos[i].tau) << what;
+        EXPECT_EQ(ta.isos[i].width, tb.isos[i].width) << what;
+    }
+
+    const IntegrationDesc &ia = a.integration, &ib = b.integration;
+    EXPECT_EQ(ia.scheme, ib.scheme);
+    EXPECT_EQ(ia.step, ib.step);
+    EXPECT_EQ(ia.opacityCutoff, ib.opacityCutoff);
+    EXPECT_EQ(ia.tableSize, ib.tableSize);
+    expectSame(ia.tableStep, ib.tableStep, "integration.tableStep");
+    EXPECT_EQ(ia.lMin, ib.lMin);
+    EXPECT_EQ(ia.lMax, ib.lMax);
+    EXPECT_EQ(ia.epsilon, ib.epsilon);
+    EXPECT_EQ(ia.extrema, ib.extrema);
+    EXPECT_EQ(ia.truthStep, ib.truthStep);
+
+    const LightingDesc &la = a.lighting, &lb = b.lighting;
+    EXPECT_EQ(la.enabled, lb.enabled);
+    EXPECT_EQ(la.ambient, lb.ambient);
+    EXPECT_EQ(la.diffuse, lb.diffuse);
+    EXPECT_EQ(la.specular, lb.specular);
+    EXPECT_EQ(la.shininess, lb.shininess);
+    EXPECT_EQ(la.headlight, lb.headlight);
+    ASSERT_EQ(la.lights.size(), lb.lights.size());
+    for (size_t i = 0; i < la.lights.size(); ++i) {
+        const std::string what = cat("lighting.lights[", i, "]");
+        expectSame(la.lights[i].direction, lb.lights[i].direction, what + ".direction");
+        EXPECT_EQ(la.lights[i].intensity, lb.lights[i].intensity) << what;
+    }
+}
+
+/// Writes, reads back (as a file at scene.file would be read) and compares; writing the read-back
+/// scene again must give the same bytes.
+void expectRoundTrip(const Scene& scene) {
+    const std::string text = sceneToToml(scene);
+    SCOPED_TRACE(text);
+    const Scene back = parseScene(text, scene.file);
+    expectSameScene(scene, back);
+    EXPECT_EQ(sceneToToml(back), text);
+}
+
+TEST(SceneWriter, ShippedScenesRoundTrip) {
+    // loadScene resolves data paths but does not open them, so scenes whose data (../shared/data,
+    // out/data) is absent here still load.
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(VMLS_SOURCE_DIR "/scenes"))
+        if (entry.path().extension() == ".toml") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    std::set<std::string> names;
+    for (const auto& file : files) {
+        SCOPED_TRACE(file.string());
+        expectRoundTrip(loadScene(file));
+        names.insert(file.filename().string());
+    }
+    for (const char* name : {"marschner_lobb.toml", "marschner_lobb_shaded.toml", "torso.toml",
+                             "bluntfin.toml", "bucky_shaded.toml"})
+        EXPECT_TRUE(names.count(name)) << name << " not found in " VMLS_SOURCE_DIR "/scenes";
+}
+
+/// A scene with a non-default value in every member the reader can set together (the raw keys
+/// need source = "raw", the ellipsoids an irregular source: see RawKeysRoundTrip).
+Scene everyValueScene() {
+    Scene s;
+    s.file = "/tmp/vmls edited/scene.toml";
+    s.camera.eye = dvec3(0.1 + 0.2, -1.0 / 3.0, 1e21);
+    s.camera.target = dvec3(-0.0, 5e-324, 2.0 / 3.0);
+    s.camera.up = dvec3(0.0, 1.0, 1e-300);
+    s.camera.fov = 179.99999999999997;
+    s.camera.width = 16384;
+    s.camera.height = 1;
+    s.volume.source = VolumeSource::Plot3d;
+    s.volume.dims = uvec3(2, 65536, 77);
+    s.volume.origin = dvec3(-1e-7, 123456789.125, -3.0);
+    s.volume.spacing = dvec3(0.1, 1e-9, 7.0);
+    s.volume.range = dvec2(-0.30000000000000004, 2.5e15);
+    s.volume.file = "/data/with \"quotes\" and \\back\\slashes/grid.xyz";
+    s.volume.solution = "/data/ünïcödé\tq.bin";
+    s.volume.array = "pressure";
+    s.volume.translate = dvec3(1e-3, -2.0, 9007199254740993.0);
+    s.reconstruction.method = Method::Mls;
+    s.reconstruction.basis = Basis::Quadratic;
+    s.reconstruction.weight = Weight::Interpolating;
+    s.reconstruction.support = 1.7000000000000002;
+    s.reconstruction.supportGiven = true;
+    s.reconstruction.neighbours = 256;
+    s.reconstruction.neighbourSearch = NeighbourSearch::Octree;
+    s.reconstruction.gradient = Gradient::Analytic;
+    s.reconstruction.supportShape = SupportShape::Ellipsoid;
+    s.reconstruction.anisotropyLimit = 37.5;
+    s.reconstruction.pivot = 1e-8;
+    s.reconstruction.gpuWorldFrame = true;
+    s.transfer.points = {TransferPoint{-0.1, dvec3(0.0, 0.25, 1.0 / 7.0), 0.0},
+                         TransferPoint{0.5, dvec3(1.0, 0.5, 0.125), 3.0e-5},
+                         TransferPoint{2.0, dvec3(2.0, 0.0, 1.0), 40.0}};
+    s.transfer.isos = {IsoPeak{0.3, dvec3(0.2, 0.4, 0.6), 7.5, 0.01},
+                       IsoPeak{1.25, dvec3(1.0), 0.0, 0.0}};  // width 0: 1% of the range
+    s.integration.scheme = Scheme::Adaptive;
+    s.integration.step = 0.125;
+    s.integration.opacityCutoff = 1.0;
+    s.integration.tableSize = 4096;
+    s.integration.tableStep = 1e-5;
+    s.integration.lMin = 0.125;
+    s.integration.lMax = 512.0;  // the largest ratio, 4096
+    s.integration.epsilon = 0.0123;
+    s.integration.extrema = false;
+    s.integration.truthStep = 0.003;
+    s.lighting.enabled = true;
+    s.lighting.ambient = 0.0;
+    s.lighting.diffuse = 1.1;
+    s.lighting.specular = 0.45;
+    s.lighting.shininess = 12.5;
+    s.lighting.headlight = false;
+    s.lighting.lights = {DirectionalLight{dvec3(-1.0, 1.0, -1.0), 0.8},
+                         DirectionalLight{dvec3(0.3, 0.5, -1.0), 0.0},
+                         DirectionalLight{dvec3(1e-9, 0.0, 0.0), 2.0}};
+    return s;
+}
+
+TEST(SceneWriter, EveryValueRoundTrips) {
+    const Scene s = everyValueScene();
+    expectRoundTrip(s);
+    const std::string text = sceneToToml(s);
+    EXPECT_EQ(text.rfind("# saved by vmls view", 0), 0u) << text;
+    for (const char* table : {"\n[camera]\n", "\n[volume]\n", "\n[reconstruction]\n",
+                              "\n[transfer]\n", "\n[[transfer.iso]]\n", "\n[integration]\n",
+                              "\n[lighting]\n", "\n[[lighting.lights]]\n"})
+        EXPECT_NE(text.find(table), std::string::npos) << table;
+    // Integers stay integers; whole doubles stay floats (a bare digit string beyond int64 would
+    // not be TOML); the width of the second iso is left to its default.
+    EXPECT_NE(text.find("dims = [2, 65536, 77]\n"), std::string::npos);
+    EXPECT_NE(text.find("width = 16384\n"), std::string::npos);
+    EXPECT_NE(text.find("opacity_cutoff = 1.0\n"), std::string::npos);
+    EXPECT_NE(text.find("eye = [0.30000000000000004, -0.3333333333333333, 1e+21]\n"),
+              std::string::npos);
+    EXPECT_EQ(parseScene(text, s.file).transfer.isos[1].width, 0.0);
+}
+
+TEST(SceneWriter, RawKeysRoundTrip) {
+    Scene s;
+    s.file = "/scenes/raw.toml";
+    s.volume.source = VolumeSource::Raw;
+    s.volume.file = "/data/v.raw";
+    s.volume.dtype = DType::F32;
+    s.volume.bigEndian = true;
+    s.volume.headerBytes = uint64_t(1) << 40;
+    s.reconstruction.method = Method::Bspline;
+    s.reconstruction.support = 3.25;  // grids use support given or not: written, read as given
+    s.integration.scheme = Scheme::Truth;
+    expectRoundTrip([&] {
+        Scene given = s;
+        given.reconstruction.supportGiven = true;
+        return given;
+    }());
+    EXPECT_TRUE(parseScene(sceneToToml(s), s.file).reconstruction.supportGiven);
+    for (DType dtype : {DType::U8, DType::U16, DType::I16}) {
+        s.volume.dtype = dtype;
+        s.volume.bigEndian = false;
+        s.reconstruction.supportGiven = true;
+        expectRoundTrip(s);
+    }
+}
+
+TEST(SceneWriter, OptionalValuesOnlyWhenSet) {
+    Scene s;
+    s.file = kPath;
+    const std::string text = sceneToToml(s);
+    for (const char* key : {"eye =", "target =", "range =", "table_step =", "support =", "file =",
+                            "solution =", "array =", "dtype =", "byte_order =", "header_bytes =",
+                            "points =", "[[transfer.iso]]", "[[lighting.lights]]"})
+        EXPECT_EQ(text.find(key), std::string::npos) << key << " in\n" << text;
+    expectRoundTrip(s);
+    // A mesh without support keeps kMeshSupport: its ignored grid default is not written.
+    Scene mesh = parseScene("[volume]\nsource = \"mesh\"\nfile = \"m.vtk\"\n", kPath);
+    EXPECT_EQ(sceneToToml(mesh).find("support ="), std::string::npos);
+    expectRoundTrip(mesh);
+    // Relative paths are written absolute (relative to the working directory, as the program
+    // meant them), so the scene file may be saved anywhere.
+    mesh.volume.file = "rel/m.vtk";
+    EXPECT_EQ(parseScene(sceneToToml(mesh), "/elsewhere/s.toml").volume.file,
+              std::filesystem::absolute("rel/m.vtk"));
+}
+
+TEST(SceneWriter, EveryEnumRoundTrips) {
+    for (Method method : {Method::Mls, Method::Trilinear, Method::Bspline, Method::Analytic,
+                          Method::TetLinear}) {
+        Scene s;
+        s.file = kPath;
+        s.reconstruction.method = method;
+        if (method == Method::TetLinear) {
+            s.volume.source = VolumeSource::Mesh;
+            s.volume.file = "/data/m.vtk";
+        }
+        expectRoundTrip(s);
+    }
+    for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic})
+        for (Weight weight : {Weight::Wendland, Weight::Interpolating})
+            for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive, Scheme::Truth}) {
+                Scene s;
+                s.file = kPath;
+                s.reconstruction.basis = basis;
+                s.reconstruction.weight = weight;
+                s.integration.scheme = scheme;
+                expectRoundTrip(s);
+            }
+}
+
+TEST(SceneWriter, NonFiniteValueNamesTheKey) {
+    Scene s;
+    s.lighting.shininess = std::numeric_limits<double>::infinity();
+    try {
+        sceneToToml(s);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("[lighting] shininess = inf is not finite"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(SceneWriter, SaveWritesAndLoadReadsBack) {
+    const auto dir = std::filesystem::temp_directory_path() / cat("vmls_test_save_", ::getpid());
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "saved.toml";
+    Scene s = everyValueScene();
+    s.file = file;
+    saveScene(file, s);
+    const Scene back = loadScene(file);
+    expectSameScene(s, back);
+    std::ifstream in(file, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, sceneToToml(s));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SceneWriter, SaveToUnwritablePathNamesIt) {
+    try {
+        saveScene("/nonexistent/dir/x.toml", Scene{});
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(),
+                     "cannot write scene file '/nonexistent/dir/x.toml': No such file or directory");
+    }
+    EXPECT_FALSE(std::filesystem::exists("/nonexistent/dir/x.toml"));
 }
 
 }  // namespace
