@@ -7,4 +7,5 @@ target_link_libraries(vmls_prepared PUBLIC vmls_render vmls_hull vmls_mesh vmls_
 
 add_executable(vmls main.cpp bench.cpp mesh_command.cpp study_command.cpp view_command.cpp)
 target_compile_definitions(vmls PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(vmls PRIVATE vmls_prepared vmls_view vmls_stability vmls_io vmls_warnings)
+target_link_libraries(vmls PRIVATE vmls_prepared vmls_view vmls_imgui_backends vmls_stability vmls_io
+                      vmls_warnings)

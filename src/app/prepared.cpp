@@ -151,8 +151,12 @@ Field Prepared::field() const {
 
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
                  bool truth) {
+    return prepareScene(loadScene(scene, overrides), truth);
+}
+
+Prepared prepareScene(Scene scene, bool truth) {
     Prepared p;
-    p.scene = loadScene(scene, overrides);
+    p.scene = std::move(scene);
     if (truth) p.scene.integration.scheme = Scheme::Truth;
     if (p.scene.volume.source == VolumeSource::Mesh ||
         p.scene.volume.source == VolumeSource::Plot3d) {
@@ -175,10 +179,14 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
             p.irregular = gridSamples(p.scene, p.grid);
     }
     p.range = transferRange(p.scene.volume, p.grid);
+    refreshSettings(p);
+    return p;
+}
+
+void refreshSettings(Prepared& p) {
     p.mls = reconstructionParams(p.scene.reconstruction);
     p.settings = integratorSettings(p.scene.integration);
     p.settings.lighting = makeLighting(p.scene.lighting, p.range, p.unit());
-    return p;
 }
 
 SceneRenderer::SceneRenderer(const GpuContext& ctx, const Prepared& p, const PreintTables& tables)
@@ -263,17 +271,23 @@ double tableQuadratureStep(const IntegrationDesc& integration, const std::vector
 }
 
 PreintTables buildTables(const Prepared& p, double& ms) {
-    TransferFunction tf(mergeIsoPeaks(p.scene.transfer.points, p.scene.transfer.isos, p.range),
-                        p.range);
-    std::vector<double> lengths = tableLengths(p.settings);
-    const double maxStep = tableQuadratureStep(p.scene.integration, lengths);
+    return buildTables(p.scene, p.range, ms, false);
+}
+
+PreintTables buildTables(const Scene& scene, dvec2 range, double& ms, bool quiet) {
+    TransferFunction tf(mergeIsoPeaks(scene.transfer.points, scene.transfer.isos, range), range);
+    std::vector<double> lengths = tableLengths(integratorSettings(scene.integration));
+    const double maxStep = tableQuadratureStep(scene.integration, lengths);
     double start = nowMs();
-    Progress progress("preintegration tables", 1.0);
-    PreintTables tables =
-        buildPreintTables(tf, p.scene.integration.tableSize, lengths, maxStep,
-                          [&](double done, double total) { progress.update(done / total); },
-                          p.settings.lighting.enabled);
-    progress.finish();
+    std::optional<Progress> progress;
+    if (!quiet) progress.emplace("preintegration tables", 1.0);
+    PreintTables tables = buildPreintTables(
+        tf, scene.integration.tableSize, lengths, maxStep,
+        [&](double done, double total) {
+            if (progress) progress->update(done / total);
+        },
+        scene.lighting.enabled);
+    if (progress) progress->finish();
     ms = nowMs() - start;
     return tables;
 }

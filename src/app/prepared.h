@@ -84,6 +84,8 @@ public:
     Rendering render(const CameraBasis& camera);
     double hullMs() const { return m_hullMs; }
     Renderer& renderer() { return *m_renderer; }
+    /// See Renderer::reloadTables.
+    void reloadTables() { m_renderer->reloadTables(); }
 
 private:
     const Prepared& m_prepared;
@@ -101,6 +103,13 @@ std::vector<std::string> stabilityWarnings(const Prepared& p);
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
                  bool truth);
 
+/// Recomputes what follows from the scene's [reconstruction], [integration] and [lighting]
+/// without loading the volume again (p.mls, p.settings); for edits that keep the samples.
+void refreshSettings(Prepared& p);
+
+/// The same for a scene already loaded (an edited one: vmls view).
+Prepared prepareScene(Scene scene, bool truth = false);
+
 /// The tables' largest quadrature step (Sec. 5), units: the scene's table_step, else the longest
 /// table length. The sub-steps are bounded by optical depth 0.25 as well and the colour of each
 /// transfer-function piece is exact, so the step never limits accuracy: from 1/16 to 256 times the
@@ -111,5 +120,9 @@ double tableQuadratureStep(const IntegrationDesc& integration, const std::vector
 /// The preintegration tables of the scene's transfer function for the scheme's lengths; ms is set
 /// to the build time. Progress shows on a terminal.
 PreintTables buildTables(const Prepared& p, double& ms);
+
+/// The same for a scene whose transfer function, integration or lighting was edited, over the
+/// scalar range `range`; with `quiet`, no progress (a background build).
+PreintTables buildTables(const Scene& scene, dvec2 range, double& ms, bool quiet);
 
 }  // namespace vmls

@@ -19,18 +19,32 @@
 #include "app/prepared.h"
 #include "core/error.h"
 #include "io/image_io.h"
+#include "core/progress.h"
 #include "view/orbit_camera.h"
+#include "view/panel.h"
 #include "view/presenter.h"
+#include "view/transfer_editor.h"
+#include "view/view_session.h"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_vulkan.h>
 
 namespace fs = std::filesystem;
 
 namespace vmls {
 
 const char* const kViewUsage = R"(  vmls view SCENE [--set TABLE.KEY=VALUE ...] [--device N] [--validate]
-            [--frames N --orbit DEG --screenshot FILE.exr]
-      Opens a window on SCENE: left drag orbits, right or middle drag pans, the wheel zooms, R
-      resets the camera, Esc closes. --frames renders N full-resolution frames orbiting DEG
-      degrees in total about the up axis, writes the last to FILE.exr and .png, and exits.
+            [--frames N [--orbit DEG] [--screenshot FILE.exr] [--panel] [--window-shot FILE.png]]
+            [--measure [--frames N]]
+      Opens a window on SCENE with a panel (F1 hides it): the transfer-function editor,
+      integration, reconstruction and lighting, statistics, screenshot and save. Left drag
+      orbits, right or middle drag pans, the wheel zooms, R resets the camera, Esc closes. While
+      the view or a parameter changes it renders at 1/4 resolution, then refines to full quality.
+      --frames renders N full-resolution frames orbiting DEG degrees in total about the up axis,
+      writes the last to FILE.exr and .png (the rendering) and, with --window-shot, the window as
+      shown (with --panel, the panel open), and exits. --measure prints frames per second while
+      orbiting (progressive) and at full quality, and the latency of transfer-function edits.
 )";
 
 namespace {
@@ -74,6 +88,9 @@ struct ViewArgs {
     std::optional<int> frames;
     double orbitDeg = 0.0;
     std::optional<fs::path> screenshot;
+    std::optional<fs::path> windowShot;
+    bool panel = false;
+    bool measure = false;
 };
 
 ViewArgs parseViewArgs(int argc, char** argv) {
@@ -102,6 +119,12 @@ ViewArgs parseViewArgs(int argc, char** argv) {
             a.orbitDeg = number("an angle in degrees");
         } else if (s == "--screenshot") {
             a.screenshot = value("an EXR path");
+        } else if (s == "--window-shot") {
+            a.windowShot = value("a PNG path");
+        } else if (s == "--panel") {
+            a.panel = true;
+        } else if (s == "--measure") {
+            a.measure = true;
         } else if (s == "--validate") {
             a.gpu.validation = true;
         } else if (s == "--device") {
@@ -117,6 +140,10 @@ ViewArgs parseViewArgs(int argc, char** argv) {
     if (inputs.size() != 1) fail("vmls view needs exactly one scene file\nusage:\n", kViewUsage);
     a.scene = inputs[0];
     if (a.screenshot && !a.frames) fail("--screenshot needs --frames N (a scripted session)");
+    if (a.windowShot && !a.frames) fail("--window-shot needs --frames N (a scripted session)");
+    if (a.panel && !a.frames) fail("--panel is for scripted sessions (--frames N); the window shows it anyway");
+    if (a.measure && (a.screenshot || a.windowShot || a.orbitDeg != 0.0))
+        fail("--measure runs its own session; it takes --frames N only");
     if (a.orbitDeg != 0.0 && !a.frames) fail("--orbit needs --frames N (a scripted session)");
     return a;
 }
@@ -143,9 +170,26 @@ struct GlfwSession {
     ~GlfwSession() { glfwTerminate(); }
 };
 
+// The Dear ImGui context and its GLFW backend (installed after vmls's callbacks, which it
+// chains to).
+struct ImGuiSession {
+    explicit ImGuiSession(GLFWwindow* window) {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
+        ImGui::StyleColorsDark();
+        if (!ImGui_ImplGlfw_InitForVulkan(window, true)) fail("the panel's GLFW backend failed to start");
+    }
+    ~ImGuiSession() {
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+};
+
 // What the input callbacks change; read by the frame loop.
 struct Input {
     OrbitCamera* camera = nullptr;
+    bool panel = false;     // the panel is drawn (and so ImGui's capture flags are current)
     bool changed = true;    // the view moved: preview, then refine
     bool redraw = false;    // the window needs the last frame again
     double lastX = 0.0, lastY = 0.0;
@@ -153,14 +197,17 @@ struct Input {
 
 Input& inputOf(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
 
+bool panelHasMouse(const Input& in) { return in.panel && ImGui::GetIO().WantCaptureMouse; }
+
 void onCursor(GLFWwindow* w, double x, double y) {
     Input& in = inputOf(w);
     double dx = x - in.lastX, dy = y - in.lastY;
     in.lastX = x;
     in.lastY = y;
+    in.redraw = in.redraw || in.panel;  // hover feedback of the panel
     int width = 0, height = 0;
     glfwGetWindowSize(w, &width, &height);
-    if (height <= 0) return;
+    if (height <= 0 || panelHasMouse(in)) return;
     if (glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
         // A drag across the window's height turns the view by pi.
         double k = 3.14159265358979 / height;
@@ -174,25 +221,164 @@ void onCursor(GLFWwindow* w, double x, double y) {
 }
 
 void onScroll(GLFWwindow* w, double, double yoffset) {
-    inputOf(w).camera->zoom(std::pow(0.9, yoffset));
-    inputOf(w).changed = true;
+    Input& in = inputOf(w);
+    in.redraw = true;
+    if (panelHasMouse(in)) return;
+    in.camera->zoom(std::pow(0.9, yoffset));
+    in.changed = true;
 }
 
 void onKey(GLFWwindow* w, int key, int, int action, int) {
+    Input& in = inputOf(w);
+    in.redraw = true;
     if (action != GLFW_PRESS) return;
+    if (key == GLFW_KEY_F1) {
+        in.panel = !in.panel;
+        return;
+    }
+    if (in.panel && ImGui::GetIO().WantCaptureKeyboard) return;  // typing in the panel
     if (key == GLFW_KEY_R) {
-        inputOf(w).camera->reset();
-        inputOf(w).changed = true;
+        in.camera->reset();
+        in.changed = true;
     } else if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) {
         glfwSetWindowShouldClose(w, GLFW_TRUE);
     }
 }
 
+void onButton(GLFWwindow* w, int, int, int) { inputOf(w).redraw = true; }
 void onResize(GLFWwindow* w, int, int) { inputOf(w).changed = true; }
 void onRefresh(GLFWwindow* w) { inputOf(w).redraw = true; }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Frames per second over the last second of presents.
+class FpsCounter {
+public:
+    void tick() {
+        double now = nowMs();
+        m_times.push_back(now);
+        while (m_times.size() > 2 && now - m_times.front() > 1000.0) m_times.erase(m_times.begin());
+    }
+    double fps() const {
+        if (m_times.size() < 2) return 0.0;
+        return 1000.0 * double(m_times.size() - 1) / (m_times.back() - m_times.front());
+    }
+
+private:
+    std::vector<double> m_times;
+};
+
+// The stats of two renders of one frame (bands) together.
+void accumulate(RenderStats& total, const RenderStats& band) {
+    total.rays += band.rays;
+    total.mlsEvaluations += band.mlsEvaluations;
+    total.evaluationsMaxPerRay = std::max(total.evaluationsMaxPerRay, band.evaluationsMaxPerRay);
+    total.fallbacks += band.fallbacks;
+    total.unfinishedRays += band.unfinishedRays;
+    total.passes += band.passes;
+    total.renderMs += band.renderMs;
+}
+
+// One frame of the window: the panel built (when shown) and drawn over `image`.
+class FrameDrawer {
+public:
+    FrameDrawer(Presenter& presenter, Panel& panel) : m_presenter(presenter), m_panel(panel) {}
+    PanelActions present(const Image& image, const FrameInfo& info, bool panel,
+                         std::vector<uint8_t>* capture = nullptr) {
+        PanelActions actions;
+        ImDrawData* ui = nullptr;
+        if (panel) {
+            ImGui_ImplVulkan_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            actions = m_panel.draw(info);
+            ImGui::Render();
+            ui = ImGui::GetDrawData();
+        }
+        m_presenter.present(image, ui, capture);
+        m_fps.tick();
+        return actions;
+    }
+    double fps() const { return m_fps.fps(); }
+
+private:
+    Presenter& m_presenter;
+    Panel& m_panel;
+    FpsCounter m_fps;
+};
+
+// The scene as the window has it: edited, with the window's camera.
+Scene sceneToSave(const ViewSession& session, const OrbitCamera& camera) {
+    Scene s = session.scene();
+    CameraDesc c = camera.desc();
+    c.width = s.camera.width;
+    c.height = s.camera.height;
+    s.camera = c;
+    return s;
+}
+
+// --measure: figures of the window at the scene's size, presented as the interactive loop does.
+void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start, uint32_t width,
+             uint32_t height, int frames) {
+    FrameInfo info;
+    info.width = width;
+    info.height = height;
+    const uint32_t pw = std::max(1u, width / kPreviewDivisor), ph = std::max(1u, height / kPreviewDivisor);
+    auto orbitFps = [&](uint32_t w, uint32_t h, int n) {
+        OrbitCamera c = start;
+        drawer.present(session.render(c.basis(w, h)).image, info, false);  // warm-up
+        double t0 = nowMs();
+        for (int i = 0; i < n; ++i) {
+            glfwPollEvents();
+            c.orbit(glm::radians(2.0), 0.0);
+            Rendering r = session.render(c.basis(w, h));
+            drawer.present(r.image, info, false);
+        }
+        return 1000.0 * n / (nowMs() - t0);
+    };
+    double progressive = orbitFps(pw, ph, frames);
+    std::cout << "orbiting, progressive (" << pw << "x" << ph << " preview, shown at " << width << "x"
+              << height << "): " << progressive << " frames/s\n";
+    int fullFrames = std::max(1, std::min(frames, 5));
+    double full = orbitFps(width, height, fullFrames);
+    std::cout << "orbiting, full quality (" << width << "x" << height << "): " << full
+              << " frames/s (" << 1000.0 / full << " ms per frame)\n";
+
+    // Transfer-function edits through the editor, as the panel makes them: the extinction of the
+    // middle control point raised by 10% (its colour shifted), then the refined frame.
+    std::vector<double> latency, applied, tables;
+    for (int e = 0; e < 5; ++e) {
+        TransferEditor editor(session.scene().transfer, session.range());
+        size_t i = editor.points() / 2;
+        TransferPoint p = editor.point(i);
+        editor.movePoint(i, p.s, p.tau * 1.1 + 0.01);
+        editor.setColor(i, glm::clamp(p.color * 0.95 + 0.05 * dvec3(e % 2, 0.5, 1 - e % 2), 0.0, 1.0));
+        double t0 = nowMs();
+        session.setTransfer(editor.desc());
+        // The interactive loop keeps showing previews while the tables build.
+        while (!session.update()) {
+            glfwPollEvents();
+            drawer.present(session.render(start.basis(pw, ph)).image, info, false);
+        }
+        double appliedMs = nowMs() - t0;
+        Rendering r = session.render(start.basis(width, height));
+        drawer.present(r.image, info, false);
+        latency.push_back(nowMs() - t0);
+        applied.push_back(appliedMs);
+        tables.push_back(session.tableMs());
+        if (!session.error().empty()) fail("the measured edit failed: ", session.error());
+    }
+    auto mean = [](const std::vector<double>& v) {
+        double s = 0.0;
+        for (double x : v) s += x;
+        return s / double(v.size());
+    };
+    std::cout << "transfer-function edit to refined frame: " << mean(latency) << " ms mean, "
+              << *std::max_element(latency.begin(), latency.end()) << " ms max over " << latency.size()
+              << " edits (tables " << mean(tables) << " ms, edit applied after " << mean(applied)
+              << " ms)\n";
 }
 
 }  // namespace
@@ -203,8 +389,6 @@ int runViewCommand(int argc, char** argv) {
 
     Prepared p = prepare(args.scene, args.overrides, false);
     for (const auto& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
-    double tableMs = 0.0;
-    PreintTables tables = buildTables(p, tableMs);
 
     uint32_t extensionCount = 0;
     const char** extensions = glfwGetRequiredInstanceExtensions(&extensionCount);
@@ -220,11 +404,13 @@ int runViewCommand(int argc, char** argv) {
         fail("no Vulkan device can show a window on this display (", e.what(), "); ", kUseRender);
     }
 
-    const CameraDesc& sceneCamera = p.scene.camera;
+    const CameraDesc sceneCamera = p.scene.camera;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     std::string title = "vmls view " + p.scene.file.filename().string();
-    GLFWwindow* window = glfwCreateWindow(int(sceneCamera.width), int(sceneCamera.height),
-                                          title.c_str(), nullptr, nullptr);
+    // A scripted session's window is the scene's image; an interactive one has room for the panel.
+    const int windowWidth = int(sceneCamera.width) + (args.frames || args.measure ? 0 : 340);
+    GLFWwindow* window = glfwCreateWindow(windowWidth, int(sceneCamera.height), title.c_str(),
+                                          nullptr, nullptr);
     if (!window) fail("cannot open a window (", g_glfwError, "); ", kUseRender);
     struct WindowCloser {
         GLFWwindow* w;
@@ -233,24 +419,54 @@ int runViewCommand(int argc, char** argv) {
 
     int exitCode = 0;
     {
-        Presenter presenter(*ctx, window);
-        SceneRenderer renderer(*ctx, p, tables);
         OrbitCamera camera(sceneCamera);
+        Input input;
+        input.camera = &camera;
+        input.panel = !args.frames || args.panel;
+        glfwSetWindowUserPointer(window, &input);
+        glfwGetCursorPos(window, &input.lastX, &input.lastY);
+        glfwSetCursorPosCallback(window, onCursor);
+        glfwSetScrollCallback(window, onScroll);
+        glfwSetKeyCallback(window, onKey);
+        glfwSetMouseButtonCallback(window, onButton);
+        glfwSetFramebufferSizeCallback(window, onResize);
+        glfwSetWindowRefreshCallback(window, onRefresh);
+        ImGuiSession imgui(window);
 
-        if (args.frames) {
+        Presenter presenter(*ctx, window, true);
+        ViewSession session(*ctx, std::move(p));
+        Panel panel(session, ctx->deviceName());
+        FrameDrawer drawer(presenter, panel);
+        FrameInfo info;
+
+        if (args.measure) {
+            measure(session, drawer, camera, sceneCamera.width, sceneCamera.height,
+                    args.frames.value_or(20));
+        } else if (args.frames) {
             // Scripted: full resolution at the scene's size, so that frame N equals vmls render.
             Image last;
+            std::vector<uint8_t> shot;
             for (int i = 0; i < *args.frames; ++i) {
                 glfwPollEvents();
                 OrbitCamera c = camera;
                 c.orbit(glm::radians(args.orbitDeg) * double(i + 1) / double(*args.frames), 0.0);
                 auto t0 = std::chrono::steady_clock::now();
-                Rendering r = renderer.render(c.basis(sceneCamera.width, sceneCamera.height));
+                Rendering r = session.render(c.basis(sceneCamera.width, sceneCamera.height));
                 double renderMs = msSince(t0);
-                presenter.present(r.image);
+                info.stats = r.stats;
+                info.frameMs = renderMs;
+                info.refineMs = renderMs;
+                info.fps = drawer.fps();
+                info.width = r.image.width;
+                info.height = r.image.height;
+                info.state = "full quality";
+                const bool lastFrame = i + 1 == *args.frames;
+                drawer.present(r.image, info, args.panel, lastFrame && args.windowShot ? &shot : nullptr);
                 std::cout << "frame " << i + 1 << ": " << r.image.width << "x" << r.image.height
-                          << " in " << msSince(t0) << " ms (render " << renderMs << " ms, GPU "
-                          << r.stats.renderMs << " ms)\n";
+                          << " in " << msSince(t0) << " ms (render " << renderMs << " ms";
+                // (lavapipe's timestamps miss compute work after the panel's graphics pass)
+                if (!args.panel) std::cout << ", GPU " << r.stats.renderMs << " ms";
+                std::cout << ")\n";
                 last = std::move(r.image);
             }
             if (args.screenshot) {
@@ -260,16 +476,13 @@ int runViewCommand(int argc, char** argv) {
                 std::cout << args.screenshot->string() << ": " << last.width << "x" << last.height
                           << " after " << *args.frames << " frames\n";
             }
+            if (args.windowShot) {
+                writePngRgba8(*args.windowShot, presenter.captureWidth(), presenter.captureHeight(), shot);
+                std::cout << args.windowShot->string() << ": the window, " << presenter.captureWidth()
+                          << "x" << presenter.captureHeight() << (args.panel ? ", panel open" : "")
+                          << "\n";
+            }
         } else {
-            Input input;
-            input.camera = &camera;
-            glfwSetWindowUserPointer(window, &input);
-            glfwGetCursorPos(window, &input.lastX, &input.lastY);
-            glfwSetCursorPosCallback(window, onCursor);
-            glfwSetScrollCallback(window, onScroll);
-            glfwSetKeyCallback(window, onKey);
-            glfwSetFramebufferSizeCallback(window, onResize);
-            glfwSetWindowRefreshCallback(window, onRefresh);
             int idleFrames = 0;
             bool refined = false;
             Image shown;               // what the window shows
@@ -277,57 +490,96 @@ int runViewCommand(int argc, char** argv) {
             uint32_t bandRows = 0;     // rows per band, sized to kFrameBudgetMs
             auto refineStart = std::chrono::steady_clock::now();
             while (!glfwWindowShouldClose(window)) {
-                if (refined) glfwWaitEvents(); else glfwPollEvents();
+                // At rest, wake for input, for a finished edit and for the panel's hover.
+                if (refined && !session.busy()) glfwWaitEventsTimeout(0.1);
+                else glfwPollEvents();
+                if (session.update()) input.changed = true;
                 if (input.changed) {
                     input.changed = false;
                     idleFrames = 0;
                     refined = false;
                 }
+                info.fps = drawer.fps();
                 int fw = 0, fh = 0;
                 glfwGetFramebufferSize(window, &fw, &fh);
                 if (fw <= 0 || fh <= 0) continue;
                 const uint32_t width = uint32_t(fw), height = uint32_t(fh);
+                PanelActions actions;
                 if (refined) {
-                    if (input.redraw && !shown.pixels.empty()) presenter.present(shown);
+                    if ((input.redraw || input.panel) && !shown.pixels.empty())
+                        actions = drawer.present(shown, info, input.panel);
                     input.redraw = false;
-                    continue;
-                }
-                input.redraw = false;
-                if (idleFrames < kIdleFramesBeforeRefine) {
+                } else if (idleFrames < kIdleFramesBeforeRefine) {
+                    input.redraw = false;
                     uint32_t w = std::max(1u, width / kPreviewDivisor);
                     uint32_t h = std::max(1u, height / kPreviewDivisor);
                     auto t0 = std::chrono::steady_clock::now();
-                    Rendering r = renderer.render(camera.basis(w, h));
-                    presenter.present(r.image);
-                    glfwSetWindowTitle(window, cat(title, " - preview ", w, "x", h, " in ",
-                                                   int(msSince(t0)), " ms").c_str());
+                    Rendering r = session.render(camera.basis(w, h));
+                    info.stats = r.stats;
+                    info.frameMs = msSince(t0);
+                    info.width = w;
+                    info.height = h;
+                    info.state = cat("preview ", w, "x", h);
                     if (++idleFrames == kIdleFramesBeforeRefine) {
                         // Refine over the preview, band by band, each within the frame budget.
                         shown = upscaled(r.image, width, height);
                         bandRow = 0;
                         bandRows = std::max(1u, height / 16);
                         refineStart = std::chrono::steady_clock::now();
+                        info.stats = RenderStats{};
                     }
-                    continue;
-                }
-                if (shown.width != width || shown.height != height) {
+                    actions = drawer.present(r.image, info, input.panel);
+                } else if (shown.width != width || shown.height != height) {
                     idleFrames = 0;  // resized without a callback: start over
                     continue;
+                } else {
+                    input.redraw = false;
+                    uint32_t rows = std::min(bandRows, height - bandRow);
+                    auto t0 = std::chrono::steady_clock::now();
+                    Rendering r = session.render(bandCamera(camera.basis(width, height), bandRow, rows));
+                    double ms = msSince(t0);
+                    std::copy(r.image.pixels.begin(), r.image.pixels.end(),
+                              shown.pixels.begin() + ptrdiff_t(size_t(bandRow) * width));
+                    bandRow += rows;
+                    bandRows = std::clamp(uint32_t(double(rows) * kFrameBudgetMs / std::max(ms, 1.0)),
+                                          1u, height);
+                    accumulate(info.stats, r.stats);
+                    info.frameMs = ms;
+                    info.width = width;
+                    info.height = height;
+                    info.state = cat("refining ", int(100.0 * bandRow / height), "%");
+                    if (bandRow >= height) {
+                        refined = true;
+                        info.refineMs = msSince(refineStart);
+                        info.state = "full quality";
+                        glfwSetWindowTitle(window, cat(title, " - ", width, "x", height, " in ",
+                                                       int(info.refineMs), " ms").c_str());
+                    }
+                    actions = drawer.present(shown, info, input.panel);
                 }
-                uint32_t rows = std::min(bandRows, height - bandRow);
-                auto t0 = std::chrono::steady_clock::now();
-                Rendering r = renderer.render(bandCamera(camera.basis(width, height), bandRow, rows));
-                double ms = msSince(t0);
-                std::copy(r.image.pixels.begin(), r.image.pixels.end(),
-                          shown.pixels.begin() + ptrdiff_t(size_t(bandRow) * width));
-                bandRow += rows;
-                bandRows = std::clamp(uint32_t(double(rows) * kFrameBudgetMs / std::max(ms, 1.0)), 1u,
-                                      height);
-                presenter.present(shown);
-                if (bandRow >= height) {
-                    refined = true;
-                    glfwSetWindowTitle(window, cat(title, " - ", width, "x", height, " in ",
-                                                   int(msSince(refineStart)), " ms").c_str());
+                if (actions.resetCamera) {
+                    camera.reset();
+                    input.changed = true;
+                }
+                if (actions.screenshot) {
+                    try {
+                        // The full-quality frame of the current view, rendered now if need be.
+                        Image image = refined ? shown : session.render(camera.basis(width, height)).image;
+                        fs::path exr = *actions.screenshot + ".exr", png = *actions.screenshot + ".png";
+                        writeExr(exr, image);
+                        writePng(png, image);
+                        panel.setMessage(cat("wrote ", exr.string(), " and ", png.string()));
+                    } catch (const Error& e) {
+                        panel.setMessage(e.what());
+                    }
+                }
+                if (actions.saveScene) {
+                    try {
+                        saveScene(*actions.saveScene, sceneToSave(session, camera));
+                        panel.setMessage(cat("saved ", *actions.saveScene));
+                    } catch (const Error& e) {
+                        panel.setMessage(e.what());
+                    }
                 }
             }
         }

@@ -100,22 +100,42 @@ Image readExr(const std::filesystem::path& path) {
     }
 }
 
-void writePng(const std::filesystem::path& path, const Image& image) {
-    checkImage(path, image);
+namespace {
+
+void writePngRgb(const std::filesystem::path& path, uint32_t width, uint32_t height,
+                 const std::vector<uint8_t>& rgb) {
     createParent(path);
-    std::vector<uint8_t> rgb(image.pixels.size() * 3);
-    for (size_t n = 0; n < image.pixels.size(); ++n)
-        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toSrgb8(image.pixels[n][c]);
     png_image png{};
     png.version = PNG_IMAGE_VERSION;
-    png.width = image.width;
-    png.height = image.height;
+    png.width = width;
+    png.height = height;
     png.format = PNG_FORMAT_RGB;
     if (!png_image_write_to_file(&png, path.c_str(), 0, rgb.data(), 0, nullptr)) {
         const std::string message = png.message;
         png_image_free(&png);
         fail("cannot write PNG '", path.string(), "': ", message);
     }
+}
+
+}  // namespace
+
+void writePng(const std::filesystem::path& path, const Image& image) {
+    checkImage(path, image);
+    std::vector<uint8_t> rgb(image.pixels.size() * 3);
+    for (size_t n = 0; n < image.pixels.size(); ++n)
+        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toSrgb8(image.pixels[n][c]);
+    writePngRgb(path, image.width, image.height, rgb);
+}
+
+void writePngRgba8(const std::filesystem::path& path, uint32_t width, uint32_t height,
+                   const std::vector<uint8_t>& rgba) {
+    if (width == 0 || height == 0 || rgba.size() != size_t(width) * height * 4)
+        fail("cannot write PNG '", path.string(), "': ", rgba.size(), " bytes for a ", width, "x",
+             height, " RGBA image");
+    std::vector<uint8_t> rgb(size_t(width) * height * 3);
+    for (size_t n = 0; n < size_t(width) * height; ++n)
+        for (size_t c = 0; c < 3; ++c) rgb[3 * n + c] = rgba[4 * n + c];
+    writePngRgb(path, width, height, rgb);
 }
 
 }  // namespace vmls

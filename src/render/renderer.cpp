@@ -249,6 +249,13 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
     m_tableView = m_tableBuffer.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
 }
 
+void Renderer::reloadTables() {
+    if (m_tables.texels.size() * sizeof(vec4) != m_tableBuffer.size() ||
+        m_tables.weighted != m_settings.lighting.enabled)
+        fail("internal: reloaded preintegration tables differ in size or weighting from the renderer's");
+    m_tableBuffer.upload(std::span<const vec4>(m_tables.texels));
+}
+
 Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
     const bool adaptive = m_settings.scheme == Scheme::Adaptive;

@@ -93,6 +93,10 @@ public:
     /// Renders the image the camera sees; stats.renderMs sums GPU timestamps over all passes.
     Rendering render(const CameraBasis& camera);
 
+    /// The tables given at construction were rebuilt in place for a new transfer function (same
+    /// size, lengths and weighting): uploads them again for the next render.
+    void reloadTables();
+
     /// Loop-trip budget of one invocation in one pass (below lavapipe's 65,535); tests may change it.
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
     /// Rays per tile (ray states are allocated for one tile); tests may lower it.

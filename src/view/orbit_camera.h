@@ -16,6 +16,8 @@ public:
     explicit OrbitCamera(const CameraDesc& initial) : m_initial(initial), m_desc(initial) {}
 
     void reset() { m_desc = m_initial; }
+    /// The camera as a scene's [camera] (what vmls view saves).
+    const CameraDesc& desc() const { return m_desc; }
 
     /// Rotates the eye about the world up axis through the target by `yaw` and about the camera's
     /// right axis by `pitch` (radians), keeping the eye off the up axis.

@@ -2,10 +2,14 @@
 #include "view/presenter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
+
+#include <imgui.h>
+#include <backends/imgui_impl_vulkan.h>
 
 #include "core/error.h"
 
@@ -48,7 +52,12 @@ std::vector<uint8_t> toSrgbRgba8(const Image& image) {
     return out;
 }
 
-Presenter::Presenter(const GpuContext& ctx, GLFWwindow* window) : m_ctx(ctx), m_window(window) {
+void checkUi(VkResult r) {
+    if (r < 0) fail("the panel's Vulkan backend (Dear ImGui) failed: ", vk::to_string(vk::Result(r)));
+}
+
+Presenter::Presenter(const GpuContext& ctx, GLFWwindow* window, bool ui)
+    : m_ctx(ctx), m_window(window), m_ui(ui) {
     VkSurfaceKHR raw = VK_NULL_HANDLE;
     VkResult r = glfwCreateWindowSurface(*ctx.instance(), window, nullptr, &raw);
     if (r != VK_SUCCESS)
@@ -84,11 +93,61 @@ Presenter::Presenter(const GpuContext& ctx, GLFWwindow* window) : m_ctx(ctx), m_
     vk::raii::CommandBuffers cmds(
         ctx.device(), vk::CommandBufferAllocateInfo(*m_pool, vk::CommandBufferLevel::ePrimary, 1));
     m_cmd = std::move(cmds[0]);
+
+    // The panel's pass: loads the scaled image, draws over it, leaves it to be copied out.
+    vk::AttachmentDescription color({}, m_compositeFormat, vk::SampleCountFlagBits::e1,
+                                    vk::AttachmentLoadOp::eLoad, vk::AttachmentStoreOp::eStore,
+                                    vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare,
+                                    vk::ImageLayout::eTransferDstOptimal,
+                                    vk::ImageLayout::eTransferSrcOptimal);
+    vk::AttachmentReference ref(0, vk::ImageLayout::eColorAttachmentOptimal);
+    vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, ref);
+    using S = vk::PipelineStageFlagBits;
+    using A = vk::AccessFlagBits;
+    std::array<vk::SubpassDependency, 2> deps = {
+        vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0, S::eTransfer, S::eColorAttachmentOutput,
+                              A::eTransferWrite, A::eColorAttachmentRead | A::eColorAttachmentWrite),
+        vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, S::eColorAttachmentOutput, S::eTransfer,
+                              A::eColorAttachmentWrite, A::eTransferRead)};
+    m_renderPass = vk::raii::RenderPass(ctx.device(), vk::RenderPassCreateInfo({}, color, subpass, deps));
     recreateSwapchain();
+    if (m_ui) initUi();
+}
+
+void Presenter::initUi() {
+    vk::DescriptorPoolSize size(vk::DescriptorType::eCombinedImageSampler, 4);
+    m_uiPool = vk::raii::DescriptorPool(
+        m_ctx.device(),
+        vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 4, size));
+    ImGui_ImplVulkan_InitInfo info{};
+    info.Instance = *m_ctx.instance();
+    info.PhysicalDevice = *m_ctx.physicalDevice();
+    info.Device = *m_ctx.device();
+    info.QueueFamily = m_ctx.queueFamily();
+    info.Queue = *m_ctx.queue();
+    info.DescriptorPool = *m_uiPool;
+    info.Subpass = 0;
+    info.MinImageCount = 2;
+    info.ImageCount = uint32_t(std::max<size_t>(2, m_images.size()));
+    info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+    info.CheckVkResultFn = checkUi;
+    if (!ImGui_ImplVulkan_Init(&info, *m_renderPass)) fail("the panel's Vulkan backend (Dear ImGui) failed to start");
+    // The font atlas, uploaded once.
+    m_cmd.reset();
+    m_cmd.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    ImGui_ImplVulkan_CreateFontsTexture(*m_cmd);
+    m_cmd.end();
+    vk::CommandBuffer raw = *m_cmd;
+    m_ctx.device().resetFences(*m_frameDone);
+    m_ctx.queue().submit(vk::SubmitInfo({}, {}, raw), *m_frameDone);
+    auto waited = m_ctx.device().waitForFences(*m_frameDone, VK_TRUE, UINT64_MAX);
+    if (waited != vk::Result::eSuccess) fail("uploading the panel's font failed");
+    ImGui_ImplVulkan_DestroyFontUploadObjects();
 }
 
 Presenter::~Presenter() {
     if (*m_ctx.device()) m_ctx.device().waitIdle();
+    if (m_ui) ImGui_ImplVulkan_Shutdown();
 }
 
 void Presenter::recreateSwapchain() {
@@ -129,6 +188,28 @@ void Presenter::recreateSwapchain() {
     m_renderDone.clear();
     for (size_t i = 0; i < m_images.size(); ++i)
         m_renderDone.emplace_back(m_ctx.device(), vk::SemaphoreCreateInfo());
+
+    m_framebuffer = nullptr;
+    m_compositeView = nullptr;
+    m_composite = nullptr;
+    m_compositeMemory = nullptr;
+    vk::ImageCreateInfo image({}, vk::ImageType::e2D, m_compositeFormat,
+                              vk::Extent3D(size.width, size.height, 1), 1, 1,
+                              vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
+                              vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc |
+                                  vk::ImageUsageFlagBits::eColorAttachment);
+    m_composite = vk::raii::Image(m_ctx.device(), image);
+    auto req = m_composite.getMemoryRequirements();
+    uint32_t type = m_ctx.memoryType(req.memoryTypeBits, {}, vk::MemoryPropertyFlagBits::eDeviceLocal);
+    m_compositeMemory = vk::raii::DeviceMemory(m_ctx.device(), vk::MemoryAllocateInfo(req.size, type));
+    m_composite.bindMemory(*m_compositeMemory, 0);
+    m_compositeView = vk::raii::ImageView(
+        m_ctx.device(),
+        vk::ImageViewCreateInfo({}, *m_composite, vk::ImageViewType::e2D, m_compositeFormat, {},
+                                vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
+    vk::ImageView view = *m_compositeView;
+    m_framebuffer = vk::raii::Framebuffer(
+        m_ctx.device(), vk::FramebufferCreateInfo({}, *m_renderPass, view, size.width, size.height, 1));
 }
 
 void Presenter::prepareSource(uint32_t width, uint32_t height) {
@@ -149,7 +230,7 @@ void Presenter::prepareSource(uint32_t width, uint32_t height) {
     m_sourceHeight = height;
 }
 
-void Presenter::present(const Image& image) {
+void Presenter::present(const Image& image, ImDrawData* ui, std::vector<uint8_t>* capture) {
     if (glfwWindowShouldClose(m_window)) return;
     vk::Extent2D size = framebufferExtent(m_window);
     if (size != m_extent) recreateSwapchain();
@@ -196,17 +277,48 @@ void Presenter::present(const Image& image) {
     cmd.copyBufferToImage(m_staging->buffer(), *m_source, L::eTransferDstOptimal, copy);
     barrier(cmd, *m_source, L::eTransferDstOptimal, L::eTransferSrcOptimal, A::eTransferWrite,
             A::eTransferRead, S::eTransfer, S::eTransfer);
+    // The image scaled to the window (nearest keeps a reduced-resolution preview's pixels square
+    // and an equal-size copy exact), the panel over it, then to the swapchain image.
+    vk::Image composite = *m_composite;
+    barrier(cmd, composite, L::eUndefined, L::eTransferDstOptimal, {}, A::eTransferWrite,
+            S::eTransfer, S::eTransfer);
+    auto whole = [](uint32_t w, uint32_t h) {
+        return std::array<vk::Offset3D, 2>{vk::Offset3D(0, 0, 0),
+                                           vk::Offset3D(int32_t(w), int32_t(h), 1)};
+    };
+    cmd.blitImage(*m_source, L::eTransferSrcOptimal, composite, L::eTransferDstOptimal,
+                  vk::ImageBlit(layers, whole(image.width, image.height), layers,
+                                whole(m_extent.width, m_extent.height)),
+                  vk::Filter::eNearest);
+    if (ui && m_ui) {
+        cmd.beginRenderPass(vk::RenderPassBeginInfo(*m_renderPass, *m_framebuffer,
+                                                    vk::Rect2D({0, 0}, m_extent)),
+                            vk::SubpassContents::eInline);
+        ImGui_ImplVulkan_RenderDrawData(ui, *cmd);
+        cmd.endRenderPass();  // leaves the composite in transfer-source layout
+    } else {
+        barrier(cmd, composite, L::eTransferDstOptimal, L::eTransferSrcOptimal, A::eTransferWrite,
+                A::eTransferRead, S::eTransfer, S::eTransfer);
+    }
     barrier(cmd, target, L::eUndefined, L::eTransferDstOptimal, {}, A::eTransferWrite, S::eTransfer,
             S::eTransfer);
-    vk::ImageBlit blit(layers,
-                       {vk::Offset3D(0, 0, 0), vk::Offset3D(int32_t(image.width), int32_t(image.height), 1)},
-                       layers,
-                       {vk::Offset3D(0, 0, 0), vk::Offset3D(int32_t(m_extent.width), int32_t(m_extent.height), 1)});
-    // Nearest keeps a reduced-resolution preview's pixels square and an equal-size copy exact.
-    cmd.blitImage(*m_source, L::eTransferSrcOptimal, target, L::eTransferDstOptimal, blit,
+    cmd.blitImage(composite, L::eTransferSrcOptimal, target, L::eTransferDstOptimal,
+                  vk::ImageBlit(layers, whole(m_extent.width, m_extent.height), layers,
+                                whole(m_extent.width, m_extent.height)),
                   vk::Filter::eNearest);
     barrier(cmd, target, L::eTransferDstOptimal, L::ePresentSrcKHR, A::eTransferWrite, {},
             S::eTransfer, S::eBottomOfPipe);
+    if (capture) {
+        const vk::DeviceSize bytes = vk::DeviceSize(m_extent.width) * m_extent.height * 4;
+        if (!m_capture || m_capture->size() < bytes)
+            m_capture = std::make_unique<GpuBuffer>(m_ctx, bytes, vk::BufferUsageFlagBits::eTransferDst);
+        cmd.copyImageToBuffer(composite, L::eTransferSrcOptimal, m_capture->buffer(),
+                              vk::BufferImageCopy(0, 0, 0, layers, {0, 0, 0},
+                                                  vk::Extent3D(m_extent.width, m_extent.height, 1)));
+        vk::BufferMemoryBarrier toHost(A::eTransferWrite, A::eHostRead, VK_QUEUE_FAMILY_IGNORED,
+                                       VK_QUEUE_FAMILY_IGNORED, m_capture->buffer(), 0, bytes);
+        cmd.pipelineBarrier(S::eTransfer, S::eHost, {}, {}, toHost, {});
+    }
     cmd.end();
 
     vk::PipelineStageFlags waitStage = S::eTransfer;
@@ -215,6 +327,16 @@ void Presenter::present(const Image& image) {
     vk::Semaphore done = *m_renderDone[index];
     m_ctx.queue().submit(vk::SubmitInfo(acquired, waitStage, raw, done), *m_frameDone);
     vk::SwapchainKHR swapchain = *m_swapchain;
+    if (capture) {
+        auto waited2 = m_ctx.device().waitForFences(*m_frameDone, VK_TRUE, UINT64_MAX);
+        if (waited2 != vk::Result::eSuccess) fail("waiting for the captured frame failed");
+        const size_t bytes = size_t(m_extent.width) * m_extent.height * 4;
+        const auto* src = static_cast<const uint8_t*>(m_capture->mapped());
+        capture->assign(src, src + bytes);
+        if (m_srgbTarget)  // the composite holds linear values then: encode as the window does
+            for (size_t i = 0; i < bytes; ++i)
+                if (i % 4 != 3) (*capture)[i] = encode8(float((*capture)[i]) / 255.0f, true);
+    }
     try {
         auto result = m_ctx.queue().presentKHR(vk::PresentInfoKHR(done, swapchain, index));
         if (result == vk::Result::eSuboptimalKHR) recreateSwapchain();

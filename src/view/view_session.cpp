@@ -1,0 +1,145 @@
+// Edits are built on a worker thread from a copy of the edited scene (tables, and for scattered
+// samples a new preparation); the frame loop takes a finished build into use between frames.
+#include "view/view_session.h"
+
+#include <chrono>
+#include <thread>
+#include <utility>
+
+#include "core/error.h"
+#include "core/progress.h"
+
+namespace vmls {
+
+ViewSession::ViewSession(const GpuContext& ctx, Prepared prepared)
+    : m_ctx(ctx), m_prepared(std::make_unique<Prepared>(std::move(prepared))) {
+    m_edited = m_prepared->scene;
+    m_tables = std::make_unique<PreintTables>(buildTables(*m_prepared, m_tableMs));
+    m_renderer = std::make_unique<SceneRenderer>(ctx, *m_prepared, *m_tables);
+}
+
+ViewSession::~ViewSession() {
+    if (m_job.valid()) m_job.wait();
+}
+
+void ViewSession::setTransfer(const TransferDesc& transfer) {
+    m_edited.transfer = transfer;
+    request(Change::Transfer);
+}
+
+void ViewSession::setIntegration(const IntegrationDesc& integration) {
+    m_edited.integration = integration;
+    request(Change::Settings);
+}
+
+void ViewSession::setLighting(const LightingDesc& lighting) {
+    m_edited.lighting = lighting;
+    request(Change::Settings);
+}
+
+void ViewSession::setReconstruction(const ReconstructionDesc& reconstruction) {
+    m_edited.reconstruction = reconstruction;
+    // A grid's MLS parameters are uniforms and specialization constants; scattered samples carry
+    // supports (and an octree over them) that follow from the reconstruction.
+    request(m_prepared->irregular ? Change::Volume : Change::Settings);
+}
+
+void ViewSession::request(Change change) {
+    if (!m_pending && !m_job.valid()) m_requestedAt = nowMs();
+    m_pendingChanges |= unsigned(change);
+    m_pending = true;
+    if (!m_job.valid()) start();
+}
+
+void ViewSession::start() {
+    // The worker gets copies only: the scene as edited, the value range.
+    unsigned changes = m_pendingChanges;
+    m_pendingChanges = 0;
+    m_pending = false;
+    Scene scene = m_edited;
+    dvec2 range = m_prepared->range;
+    m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range]() {
+        Built b;
+        b.changes = changes;
+        try {
+            // The reader's checks of every value, through the text the panel would save.
+            // (Messages name the scene file "as edited": their line numbers are the saved text's.)
+            b.scene = parseScene(sceneToToml(scene), scene.file.string() + " (as edited)");
+            b.scene.file = scene.file;
+            b.scene.camera = scene.camera;
+            if (changes & unsigned(Change::Volume)) {
+                b.prepared = std::make_unique<Prepared>(prepareScene(b.scene));
+                b.tables = std::make_unique<PreintTables>(
+                    buildTables(b.prepared->scene, b.prepared->range, b.tableMs, true));
+            } else {
+                // What refreshSettings will compute, so that an invalid value fails here.
+                integratorSettings(b.scene.integration);
+                reconstructionParams(b.scene.reconstruction);
+                b.tables = std::make_unique<PreintTables>(buildTables(b.scene, range, b.tableMs, true));
+            }
+        } catch (const std::exception& e) {
+            b.error = e.what();
+        }
+        return b;
+    });
+}
+
+void ViewSession::apply(Built b) {
+    if (!b.error.empty()) {
+        m_error = b.error;
+        return;
+    }
+    auto tables = std::move(b.tables);
+    if (b.changes & unsigned(Change::Volume)) {
+        auto prepared = std::move(b.prepared);
+        auto renderer = std::make_unique<SceneRenderer>(m_ctx, *prepared, *tables);
+        m_renderer = std::move(renderer);
+        m_prepared = std::move(prepared);
+        m_tables = std::move(tables);
+    } else if (b.changes & unsigned(Change::Settings)) {
+        auto prepared = std::make_unique<Prepared>(*m_prepared);
+        prepared->scene.transfer = b.scene.transfer;
+        prepared->scene.integration = b.scene.integration;
+        prepared->scene.reconstruction = b.scene.reconstruction;
+        prepared->scene.lighting = b.scene.lighting;
+        refreshSettings(*prepared);
+        auto renderer = std::make_unique<SceneRenderer>(m_ctx, *prepared, *tables);
+        m_renderer = std::move(renderer);
+        m_prepared = std::move(prepared);
+        m_tables = std::move(tables);
+    } else {
+        // Same lengths and weighting: the renderer keeps its pipeline and uploads the texels.
+        m_prepared->scene.transfer = b.scene.transfer;
+        *m_tables = std::move(*tables);
+        m_renderer->reloadTables();
+    }
+    m_error.clear();
+    m_tableMs = b.tableMs;
+    ++m_applied;
+}
+
+bool ViewSession::update(bool wait) {
+    bool changed = false;
+    while (m_job.valid()) {
+        if (!wait && m_job.wait_for(std::chrono::seconds(0)) != std::future_status::ready) break;
+        uint64_t before = m_applied;
+        try {
+            apply(m_job.get());
+        } catch (const std::exception& e) {
+            m_error = e.what();  // the renderer of the edit failed; the previous one stays
+        }
+        changed = changed || m_applied != before;
+        if (m_pending) {
+            start();
+        } else {
+            m_editMs = nowMs() - m_requestedAt;
+            if (!m_error.empty()) m_edited = m_prepared->scene;  // back to what is shown
+        }
+        if (!wait) break;
+    }
+    return changed;
+}
+
+Rendering ViewSession::render(const CameraBasis& camera) { return m_renderer->render(camera); }
+
+}  // namespace vmls
