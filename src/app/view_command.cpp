@@ -329,14 +329,19 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
     auto orbitFps = [&](uint32_t w, uint32_t h, int n) {
         OrbitCamera c = start;
         drawer.present(session.render(c.basis(w, h)).image, info, false);  // warm-up
-        double t0 = nowMs();
+        double t0 = nowMs(), renderMs = 0.0;
         for (int i = 0; i < n; ++i) {
             glfwPollEvents();
             c.orbit(glm::radians(2.0), 0.0);
+            double r0 = nowMs();
             Rendering r = session.render(c.basis(w, h));
+            renderMs += nowMs() - r0;
             drawer.present(r.image, info, false);
         }
-        return 1000.0 * n / (nowMs() - t0);
+        double total = nowMs() - t0;
+        std::cout << "  " << w << "x" << h << ": " << n << " frames in " << total << " ms, rendering "
+                  << renderMs << " ms of it\n";
+        return 1000.0 * n / total;
     };
     double progressive = orbitFps(pw, ph, frames);
     std::cout << "orbiting, progressive (" << pw << "x" << ph << " preview, shown at " << width << "x"
@@ -408,9 +413,10 @@ int runViewCommand(int argc, char** argv) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     std::string title = "vmls view " + p.scene.file.filename().string();
     // A scripted session's window is the scene's image; an interactive one has room for the panel.
-    const int windowWidth = int(sceneCamera.width) + (args.frames || args.measure ? 0 : 340);
-    GLFWwindow* window = glfwCreateWindow(windowWidth, int(sceneCamera.height), title.c_str(),
-                                          nullptr, nullptr);
+    const bool scripted = args.frames || args.measure;
+    const int windowWidth = int(sceneCamera.width) + (scripted ? 0 : 340);
+    const int windowHeight = scripted ? int(sceneCamera.height) : std::max(int(sceneCamera.height), 720);
+    GLFWwindow* window = glfwCreateWindow(windowWidth, windowHeight, title.c_str(), nullptr, nullptr);
     if (!window) fail("cannot open a window (", g_glfwError, "); ", kUseRender);
     struct WindowCloser {
         GLFWwindow* w;

@@ -1,6 +1,6 @@
 // The panel's widgets. The transfer function is a plot over the scalar range: extinction tau on y
 // (up to an adjustable scale), the colour of each piece under it, iso peaks as vertical lines.
-// Left-drag moves a point, double-click adds one, right-click removes one.
+// A click adds a point or takes one, a drag moves it, a right-click removes it.
 #include "view/panel.h"
 
 #include <algorithm>
@@ -190,16 +190,19 @@ bool Panel::transferEditor() {
 
     // Mouse: pick within 8 pixels.
     const double radius = 8.0 / size.x;
-    auto picked = m_editor.pick(sMouse, tauMouse * double(size.x / size.y), m_tauScale * double(size.x / size.y),
-                                radius);
-    if (hovered && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && !picked) {
-        size_t i = m_editor.addPoint(sMouse);
-        m_editor.movePoint(i, m_editor.point(i).s, tauMouse);
-        m_selected = i;
-        changed = true;
-    } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    // (tau over the plot's height, in units of its width, so that the radius is round)
+    auto picked = m_editor.pick(sMouse, tauMouse, m_tauScale * double(size.x / size.y), radius);
+    // A click on a point takes it (to drag, to colour); a click elsewhere adds one there. (Not a
+    // double-click: at lavapipe's frame times both clicks can fall into one frame.)
+    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+        if (!picked) {
+            size_t i = m_editor.addPoint(sMouse);
+            m_editor.movePoint(i, m_editor.point(i).s, std::max(0.0, tauMouse));
+            picked = i;
+            changed = true;
+        }
         m_selected = picked;
-        m_dragging = picked.has_value();
+        m_dragging = true;
     } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right) && picked) {
         if (m_editor.removePoint(*picked)) {
             m_selected.reset();
@@ -217,7 +220,7 @@ bool Panel::transferEditor() {
             m_dragging = false;
         }
     }
-    ImGui::TextDisabled("drag: move, double-click: add, right-click: remove");
+    ImGui::TextDisabled("click: add or take, drag: move, right-click: remove");
     ImGui::DragFloat("tau scale", &m_tauScale, 0.01f * m_tauScale, 1e-4f, 1e6f, "%.3g",
                      ImGuiSliderFlags_Logarithmic);
 
