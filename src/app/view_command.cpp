@@ -11,6 +11,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #define GLFW_INCLUDE_VULKAN
@@ -50,7 +51,8 @@ const char* const kViewUsage = R"(  vmls view SCENE [--set TABLE.KEY=VALUE ...] 
 namespace {
 
 constexpr const char* kUseRender = "use 'vmls render SCENE' to render to a file instead";
-constexpr uint32_t kPreviewDivisor = 4;  // reduced resolution while the view moves, per axis
+constexpr double kPreviewDivisor = 4.0;      // reduced resolution while the view moves, per axis
+constexpr double kMaxPreviewDivisor = 16.0;  // ... and at most this much reduced
 constexpr int kIdleFramesBeforeRefine = 2;
 constexpr double kFrameBudgetMs = 100.0;  // a refinement band's target render time
 
@@ -249,6 +251,22 @@ void onButton(GLFWwindow* w, int, int, int) { inputOf(w).redraw = true; }
 void onResize(GLFWwindow* w, int, int) { inputOf(w).changed = true; }
 void onRefresh(GLFWwindow* w) { inputOf(w).redraw = true; }
 
+// The preview's resolution while the view moves: 1/4 per axis, coarser (to 1/16) while a preview
+// takes longer than the frame budget, finer again when it is fast, so that input stays live on a
+// slow device or a large window.
+class PreviewScale {
+public:
+    uint32_t of(uint32_t full) const { return std::max(1u, uint32_t(double(full) / m_divisor)); }
+    void update(double ms) {
+        if (ms > 1.25 * kFrameBudgetMs || ms < 0.5 * kFrameBudgetMs)
+            m_divisor = std::clamp(m_divisor * std::sqrt(std::max(ms, 1.0) / kFrameBudgetMs),
+                                   kPreviewDivisor, kMaxPreviewDivisor);
+    }
+
+private:
+    double m_divisor = kPreviewDivisor;
+};
+
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -325,35 +343,46 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
     FrameInfo info;
     info.width = width;
     info.height = height;
-    const uint32_t pw = std::max(1u, width / kPreviewDivisor), ph = std::max(1u, height / kPreviewDivisor);
-    auto orbitFps = [&](uint32_t w, uint32_t h, int n) {
+    // Orbiting by 2 degrees a frame; previews (scale given) adapt their resolution as the window's.
+    PreviewScale scale;
+    auto orbitFps = [&](PreviewScale* preview, int n) {
         OrbitCamera c = start;
-        drawer.present(session.render(c.basis(w, h)).image, info, false);  // warm-up
+        auto size = [&] { return preview ? std::pair(preview->of(width), preview->of(height))
+                                         : std::pair(width, height); };
+        drawer.present(session.render(c.basis(size().first, size().second)).image, info, false);
         double t0 = nowMs(), renderMs = 0.0;
+        uint32_t minW = width, maxW = 0;
         for (int i = 0; i < n; ++i) {
             glfwPollEvents();
             c.orbit(glm::radians(2.0), 0.0);
+            auto [w, h] = size();
+            minW = std::min(minW, w);
+            maxW = std::max(maxW, w);
             double r0 = nowMs();
             Rendering r = session.render(c.basis(w, h));
             renderMs += nowMs() - r0;
+            if (preview) preview->update(nowMs() - r0);
             drawer.present(r.image, info, false);
         }
         double total = nowMs() - t0;
-        std::cout << "  " << w << "x" << h << ": " << n << " frames in " << total << " ms, rendering "
-                  << renderMs << " ms of it\n";
+        std::cout << "  " << n << " frames " << minW << (minW != maxW ? cat("..", maxW) : std::string())
+                  << " pixels wide in " << total << " ms, rendering " << renderMs << " ms of it\n";
         return 1000.0 * n / total;
     };
-    double progressive = orbitFps(pw, ph, frames);
-    std::cout << "orbiting, progressive (" << pw << "x" << ph << " preview, shown at " << width << "x"
-              << height << "): " << progressive << " frames/s\n";
+    double progressive = orbitFps(&scale, frames);
+    std::cout << "orbiting, progressive (previews shown at " << width << "x" << height
+              << ", " << scale.of(width) << "x" << scale.of(height) << " at the end): " << progressive
+              << " frames/s\n";
     int fullFrames = std::max(1, std::min(frames, 5));
-    double full = orbitFps(width, height, fullFrames);
+    double full = orbitFps(nullptr, fullFrames);
     std::cout << "orbiting, full quality (" << width << "x" << height << "): " << full
               << " frames/s (" << 1000.0 / full << " ms per frame)\n";
 
     // Transfer-function edits through the editor, as the panel makes them: the extinction of the
-    // middle control point raised by 10% (its colour shifted), then the refined frame.
-    std::vector<double> latency, applied, tables;
+    // middle control point raised by 10% (its colour shifted). Then what the window does: it waits
+    // for the tables (the frame on screen stays, the cores build), shows two previews and the
+    // full-quality frame.
+    std::vector<double> latency, preview, applied, tables;
     for (int e = 0; e < 5; ++e) {
         TransferEditor editor(session.scene().transfer, session.range());
         size_t i = editor.points() / 2;
@@ -362,16 +391,19 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
         editor.setColor(i, glm::clamp(p.color * 0.95 + 0.05 * dvec3(e % 2, 0.5, 1 - e % 2), 0.0, 1.0));
         double t0 = nowMs();
         session.setTransfer(editor.desc());
-        // The interactive loop keeps showing previews while the tables build.
         while (!session.update()) {
             glfwPollEvents();
-            drawer.present(session.render(start.basis(pw, ph)).image, info, false);
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
-        double appliedMs = nowMs() - t0;
+        applied.push_back(nowMs() - t0);
+        for (int k = 0; k < kIdleFramesBeforeRefine; ++k) {
+            drawer.present(session.render(start.basis(scale.of(width), scale.of(height))).image, info,
+                           false);
+            if (k == 0) preview.push_back(nowMs() - t0);
+        }
         Rendering r = session.render(start.basis(width, height));
         drawer.present(r.image, info, false);
         latency.push_back(nowMs() - t0);
-        applied.push_back(appliedMs);
         tables.push_back(session.tableMs());
         if (!session.error().empty()) fail("the measured edit failed: ", session.error());
     }
@@ -380,10 +412,10 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
         for (double x : v) s += x;
         return s / double(v.size());
     };
-    std::cout << "transfer-function edit to refined frame: " << mean(latency) << " ms mean, "
-              << *std::max_element(latency.begin(), latency.end()) << " ms max over " << latency.size()
-              << " edits (tables " << mean(tables) << " ms, edit applied after " << mean(applied)
-              << " ms)\n";
+    std::cout << "transfer-function edit (" << latency.size() << " edits, means): tables built in "
+              << mean(tables) << " ms, applied after " << mean(applied) << " ms, first preview after "
+              << mean(preview) << " ms, refined full-quality frame after " << mean(latency)
+              << " ms (max " << *std::max_element(latency.begin(), latency.end()) << " ms)\n";
 }
 
 }  // namespace
@@ -491,6 +523,7 @@ int runViewCommand(int argc, char** argv) {
         } else {
             int idleFrames = 0;
             bool refined = false;
+            PreviewScale previewScale;
             Image shown;               // what the window shows
             uint32_t bandRow = 0;      // refinement: the next full-resolution row to render
             uint32_t bandRows = 0;     // rows per band, sized to kFrameBudgetMs
@@ -500,6 +533,9 @@ int runViewCommand(int argc, char** argv) {
                 if (refined && !session.busy()) glfwWaitEventsTimeout(0.1);
                 else glfwPollEvents();
                 if (session.update()) input.changed = true;
+                // While an edit builds (and the view rests), the frame on screen stays and the
+                // cores go to the build: refining the old state would be thrown away.
+                const bool waitForEdit = session.busy() && !input.changed;
                 if (input.changed) {
                     input.changed = false;
                     idleFrames = 0;
@@ -511,18 +547,21 @@ int runViewCommand(int argc, char** argv) {
                 if (fw <= 0 || fh <= 0) continue;
                 const uint32_t width = uint32_t(fw), height = uint32_t(fh);
                 PanelActions actions;
-                if (refined) {
-                    if ((input.redraw || input.panel) && !shown.pixels.empty())
-                        actions = drawer.present(shown, info, input.panel);
+                if (refined || waitForEdit) {
+                    // The panel's own frames: at rest about 10 a second, while a build only on input.
+                    const bool draw = !shown.pixels.empty() &&
+                                      (input.redraw || (input.panel && !waitForEdit));
+                    if (draw) actions = drawer.present(shown, info, input.panel);
+                    else if (waitForEdit) std::this_thread::sleep_for(std::chrono::milliseconds(5));
                     input.redraw = false;
                 } else if (idleFrames < kIdleFramesBeforeRefine) {
                     input.redraw = false;
-                    uint32_t w = std::max(1u, width / kPreviewDivisor);
-                    uint32_t h = std::max(1u, height / kPreviewDivisor);
+                    uint32_t w = previewScale.of(width), h = previewScale.of(height);
                     auto t0 = std::chrono::steady_clock::now();
                     Rendering r = session.render(camera.basis(w, h));
                     info.stats = r.stats;
                     info.frameMs = msSince(t0);
+                    previewScale.update(info.frameMs);
                     info.width = w;
                     info.height = h;
                     info.state = cat("preview ", w, "x", h);
