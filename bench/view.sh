@@ -14,10 +14,22 @@ mkdir -p docs/view out/view
   echo "# vmls view: frame rates and edit latency"
   echo
   echo "Measured by \`bash bench/view.sh\` with \`vmls view SCENE --measure\` under Xvfb, 512x512 window,"
-  echo "on $(nproc) cores, $(date -u +%Y-%m-%d). Progressive: the 128x128 preview the window shows while"
-  echo "the view moves (scaled to the window). Full quality: a whole 512x512 frame per step. Edit: the"
-  echo "middle control point's extinction and colour changed through the transfer-function editor, to the"
-  echo "first full-quality frame with the new tables (previews are shown while the tables build)."
+  echo "on $(nproc) cores, $(date -u +%Y-%m-%d). Progressive: orbiting 2 degrees a frame with the previews the"
+  echo "window shows while the view moves (1/4 resolution per axis, coarser when a preview would take"
+  echo "over 100 ms), scaled to the window. Full quality: a whole 512x512 frame per step. Edit: the"
+  echo "middle control point's extinction and colour changed through the transfer-function editor; the"
+  echo "window keeps its frame while the tables build, then shows two previews and the full frame."
+  echo
+  echo "## Preintegration tables of every scene (512^2, all levels, CPU, $(nproc) threads)"
+  echo
+  echo "| scene | levels | build |"
+  echo "|---|---|---|"
+  for f in scenes/*.toml; do
+    line=$("$vmls" render "$f" --set camera.width=8 --set camera.height=8 -o "out/view/tables.exr" 2>/dev/null | tail -1) || continue
+    levels=$("$vmls" info "$f" 2>/dev/null | sed -n 's/.*x \([0-9]*\) lengths.*/\1/p')
+    ms=$(sed -n 's/.*tables \([0-9.]*\) ms.*/\1/p' <<<"$line")
+    echo "| $(basename "$f" .toml) | $levels | $ms ms |"
+  done
   echo
   for scene in marschner_lobb torso; do
     echo "## $scene"
@@ -30,9 +42,10 @@ mkdir -p docs/view out/view
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 cat "$out"
-# The window with the panel open, as it shows on screen (the window's own frame, read back).
+# The window with the panel open, every section unfolded, as it shows on screen (the window's
+# own frame, read back).
 for scene in marschner_lobb torso; do
-  xvfb-run -a "$vmls" view "scenes/$scene.toml" --frames 3 --panel --set camera.width=860 \
-    --set camera.height=720 --window-shot "docs/view/${scene}_panel.png" > /dev/null
+  xvfb-run -a "$vmls" view "scenes/$scene.toml" --frames 3 --panel --set camera.width=900 \
+    --set camera.height=1000 --window-shot "docs/view/${scene}_panel.png" > /dev/null
   echo "docs/view/${scene}_panel.png"
 done

@@ -476,6 +476,7 @@ int runViewCommand(int argc, char** argv) {
         Panel panel(session, ctx->deviceName());
         FrameDrawer drawer(presenter, panel);
         FrameInfo info;
+        if (args.frames && args.panel) panel.openAll();
 
         if (args.measure) {
             measure(session, drawer, camera, sceneCamera.width, sceneCamera.height,

@@ -114,11 +114,15 @@ PanelActions Panel::draw(const FrameInfo& frame) {
         ImGui::PopTextWrapPos();
     }
     bool changed = false;
-    if (ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen))
-        changed |= transferEditor();
-    if (ImGui::CollapsingHeader("Integration")) changed |= integration();
-    if (ImGui::CollapsingHeader("Reconstruction")) changed |= reconstruction();
-    if (ImGui::CollapsingHeader("Lighting")) changed |= lighting();
+    auto header = [&](const char* name, ImGuiTreeNodeFlags flags = 0) {
+        if (m_openAll) ImGui::SetNextItemOpen(true);
+        return ImGui::CollapsingHeader(name, flags);
+    };
+    if (header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) changed |= transferEditor();
+    if (header("Integration")) changed |= integration();
+    if (header("Reconstruction")) changed |= reconstruction();
+    if (header("Lighting")) changed |= lighting();
+    m_openAll = false;
     actions.changed = changed;
 
     ImGui::Separator();
@@ -243,8 +247,12 @@ bool Panel::transferEditor() {
     }
 
     // Isosurfaces: narrow peaks of the transfer function.
+    const size_t isoCount = m_editor.desc().isos.size();
+    const bool showIsos =
+        isoCount > 0 && ImGui::TreeNodeEx("isos", isoCount <= 1 ? ImGuiTreeNodeFlags_DefaultOpen : 0,
+                                          "Isosurfaces (%zu)", isoCount);
     ImGui::PushID("isos");
-    for (size_t i = 0; i < m_editor.desc().isos.size(); ++i) {
+    for (size_t i = 0; showIsos && i < m_editor.desc().isos.size(); ++i) {
         ImGui::PushID(int(i));
         IsoPeak iso = m_editor.desc().isos[i];
         bool edit = false;
@@ -271,6 +279,7 @@ bool Panel::transferEditor() {
         ImGui::PopID();
     }
     ImGui::PopID();
+    if (showIsos) ImGui::TreePop();
     if (ImGui::Button("Add isosurface")) {
         double value = m_selected ? m_editor.point(*m_selected).s : 0.5 * (range.x + range.y);
         m_editor.addIso(value, dvec3(1.0, 0.85, 0.6), 4.0);

@@ -39,6 +39,8 @@ public:
     PanelActions draw(const FrameInfo& frame);
     /// A message shown under the buttons (where a screenshot or the scene went).
     void setMessage(std::string message) { m_message = std::move(message); }
+    /// Opens every section on the next frame (a scripted session's screenshot shows them all).
+    void openAll() { m_openAll = true; }
 
 private:
     bool transferEditor();
@@ -61,6 +63,7 @@ private:
     std::array<char, 512> m_shotPath{};
     int m_shots = 0;
     std::string m_message;
+    bool m_openAll = false;
 };
 
 }  // namespace vmls
