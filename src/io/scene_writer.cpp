@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/quoted.h"
 
 namespace vmls {
 namespace {
@@ -23,31 +24,6 @@ std::string_view toString(SupportShape shape) {
     return shape == SupportShape::Ellipsoid ? "ellipsoid" : "ball";
 }
 
-/// A TOML basic string: quotes, backslashes and control characters escaped, the rest (UTF-8)
-/// as is.
-std::string quoted(std::string_view text) {
-    std::string s = "\"";
-    for (const char c : text) {
-        switch (c) {
-            case '"': s += "\\\""; break;
-            case '\\': s += "\\\\"; break;
-            case '\b': s += "\\b"; break;
-            case '\t': s += "\\t"; break;
-            case '\n': s += "\\n"; break;
-            case '\f': s += "\\f"; break;
-            case '\r': s += "\\r"; break;
-            default:
-                if (const auto u = static_cast<unsigned char>(c); u < 0x20 || u == 0x7f) {
-                    char buffer[8];
-                    std::snprintf(buffer, sizeof buffer, "\\u%04x", unsigned(u));
-                    s += buffer;
-                } else {
-                    s += c;
-                }
-        }
-    }
-    return s + "\"";
-}
 
 /// The lines of one TOML document, table by table. `m_what` names the current table in messages
 /// ("[camera]", "[[transfer.iso]]").
@@ -64,7 +40,7 @@ public:
     void number(std::string_view key, double v) { line(key, format(key, v)); }
     void integer(std::string_view key, uint64_t v) { line(key, cat(v)); }
     void boolean(std::string_view key, bool v) { line(key, v ? "true" : "false"); }
-    void string(std::string_view key, std::string_view v) { line(key, quoted(v)); }
+    void string(std::string_view key, std::string_view v) { line(key, quotedString(v)); }
     void vector(std::string_view key, const dvec3& v) { line(key, format(key, &v.x, 3)); }
     void vector(std::string_view key, const dvec2& v) { line(key, format(key, &v.x, 2)); }
     void vector(std::string_view key, const uvec3& v) {

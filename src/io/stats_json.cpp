@@ -1,6 +1,8 @@
 // JSON text for stats: values are kept pre-formatted, numbers in shortest round-trip form.
 #include "io/stats_json.h"
 
+#include "core/quoted.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -21,30 +23,7 @@ std::string toChars(T value) {
 
 }  // namespace
 
-std::string jsonString(std::string_view text) {
-    std::string out = "\"";
-    for (char ch : text) {
-        const auto c = static_cast<unsigned char>(ch);
-        switch (ch) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\b': out += "\\b"; break;
-            case '\f': out += "\\f"; break;
-            case '\n': out += "\\n"; break;
-            case '\r': out += "\\r"; break;
-            case '\t': out += "\\t"; break;
-            default:
-                if (c < 0x20 || c == 0x7f) {
-                    char buffer[8];
-                    std::snprintf(buffer, sizeof buffer, "\\u%04x", unsigned(c));
-                    out += buffer;
-                } else {
-                    out += ch;
-                }
-        }
-    }
-    return out + "\"";
-}
+std::string jsonString(std::string_view text) { return quotedString(text); }
 
 void JsonObject::setRaw(std::string_view key, std::string json) {
     for (auto& [k, v] : m_entries)
