@@ -36,7 +36,8 @@ namespace fs = std::filesystem;
 namespace vmls {
 
 const char* const kViewUsage = R"(  vmls view SCENE [--set TABLE.KEY=VALUE ...] [--device N] [--validate]
-            [--frames N [--orbit DEG] [--screenshot FILE.exr] [--panel] [--window-shot FILE.png]]
+            [--frames N [--orbit DEG] [--screenshot FILE.exr] [--panel] [--window-shot FILE.png]
+            [--save-scene FILE.toml]]
             [--measure [--frames N]]
       Opens a window on SCENE with a panel (F1 hides it): the transfer-function editor,
       integration, reconstruction and lighting, statistics, screenshot and save. Left drag
@@ -44,7 +45,8 @@ const char* const kViewUsage = R"(  vmls view SCENE [--set TABLE.KEY=VALUE ...] 
       the view or a parameter changes it renders at 1/4 resolution, then refines to full quality.
       --frames renders N full-resolution frames orbiting DEG degrees in total about the up axis,
       writes the last to FILE.exr and .png (the rendering) and, with --window-shot, the window as
-      shown (with --panel, the panel open), and exits. --measure prints frames per second while
+      shown (with --panel, the panel open), with --save-scene the scene with the last frame's
+      camera (what the panel's Save writes), and exits. --measure prints frames per second while
       orbiting (progressive) and at full quality, and the latency of transfer-function edits.
 )";
 
@@ -91,6 +93,7 @@ struct ViewArgs {
     double orbitDeg = 0.0;
     std::optional<fs::path> screenshot;
     std::optional<fs::path> windowShot;
+    std::optional<fs::path> saveScene;
     bool panel = false;
     bool measure = false;
 };
@@ -123,6 +126,8 @@ ViewArgs parseViewArgs(int argc, char** argv) {
             a.screenshot = value("an EXR path");
         } else if (s == "--window-shot") {
             a.windowShot = value("a PNG path");
+        } else if (s == "--save-scene") {
+            a.saveScene = value("a TOML path");
         } else if (s == "--panel") {
             a.panel = true;
         } else if (s == "--measure") {
@@ -143,6 +148,7 @@ ViewArgs parseViewArgs(int argc, char** argv) {
     a.scene = inputs[0];
     if (a.screenshot && !a.frames) fail("--screenshot needs --frames N (a scripted session)");
     if (a.windowShot && !a.frames) fail("--window-shot needs --frames N (a scripted session)");
+    if (a.saveScene && !a.frames) fail("--save-scene needs --frames N (a scripted session); the panel saves");
     if (a.panel && !a.frames) fail("--panel is for scripted sessions (--frames N); the window shows it anyway");
     if (a.measure && (a.screenshot || a.windowShot || a.orbitDeg != 0.0))
         fail("--measure runs its own session; it takes --frames N only");
@@ -485,9 +491,10 @@ int runViewCommand(int argc, char** argv) {
             // Scripted: full resolution at the scene's size, so that frame N equals vmls render.
             Image last;
             std::vector<uint8_t> shot;
+            OrbitCamera c = camera;
             for (int i = 0; i < *args.frames; ++i) {
                 glfwPollEvents();
-                OrbitCamera c = camera;
+                c = camera;
                 c.orbit(glm::radians(args.orbitDeg) * double(i + 1) / double(*args.frames), 0.0);
                 auto t0 = std::chrono::steady_clock::now();
                 Rendering r = session.render(c.basis(sceneCamera.width, sceneCamera.height));
@@ -514,6 +521,10 @@ int runViewCommand(int argc, char** argv) {
                 writePng(png, last);
                 std::cout << args.screenshot->string() << ": " << last.width << "x" << last.height
                           << " after " << *args.frames << " frames\n";
+            }
+            if (args.saveScene) {
+                saveScene(*args.saveScene, sceneToSave(session, c));
+                std::cout << args.saveScene->string() << ": the scene with the last frame's camera\n";
             }
             if (args.windowShot) {
                 writePngRgba8(*args.windowShot, presenter.captureWidth(), presenter.captureHeight(), shot);

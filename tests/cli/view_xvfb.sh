@@ -2,7 +2,8 @@
 # vmls view under Xvfb with scripted sessions (validation layer on, any message fails):
 # 1. the screenshot of the rendering matches vmls render of the same scene and camera
 #    (RMSE <= 1e-3), and the window, panel hidden, shows exactly that image;
-# 2. with the panel open, the window differs from the rendering where the panel is drawn.
+# 2. orbiting, the last frame equals vmls render of the scene the session saves with its camera;
+# 3. with the panel open, the window differs from the rendering where the panel is drawn.
 # Exits 77 (a CTest skip) when xvfb-run is not installed.
 # usage: view_xvfb.sh VMLS SCENE OUTDIR
 set -euo pipefail
@@ -19,6 +20,19 @@ report=$("$vmls" compare "$out/view.exr" "$out/render.exr" --diff "$out/diff.png
 echo "$report"
 rmse=$(awk '$1 == "rmse" { print $2 }' <<<"$report")
 awk -v r="$rmse" 'BEGIN { exit !(r <= 1e-3) }' || { echo "RMSE $rmse exceeds 1e-3"; exit 1; }
+
+# Orbiting: the last frame equals vmls render of the scene the session saves (its camera moved).
+xvfb-run -a "$vmls" view "$scene" --validate --frames 3 --orbit 40 --screenshot "$out/orbit.exr" \
+  --save-scene "$out/orbit.toml"
+grep -q "^eye = " "$out/orbit.toml" || { echo "the saved scene has no camera eye"; exit 1; }
+"$vmls" render "$out/orbit.toml" --validate -o "$out/orbit_render.exr"
+report=$("$vmls" compare "$out/orbit.exr" "$out/orbit_render.exr")
+echo "orbit 40 degrees: $report" | head -1
+rmse=$(awk '$1 == "rmse" { print $2 }' <<<"$report")
+awk -v r="$rmse" 'BEGIN { exit !(r <= 1e-3) }' || { echo "orbit RMSE $rmse exceeds 1e-3"; exit 1; }
+report=$("$vmls" compare "$out/orbit.exr" "$out/view.exr")
+rmse=$(awk '$1 == "rmse" { print $2 }' <<<"$report")
+awk -v r="$rmse" 'BEGIN { exit !(r > 1e-3) }' || { echo "the orbit did not move the camera"; exit 1; }
 
 xvfb-run -a "$vmls" view "$scene" --validate --frames 3 --panel --window-shot "$out/window_panel.png"
 # The window's pixels against the rendering's PNG (8-bit sRGB both): equal without the panel
