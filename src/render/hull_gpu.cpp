@@ -83,14 +83,19 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     GpuBuffer outBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRayIntervals),
                         vk::BufferUsageFlagBits::eStorageBuffer);
     const uint32_t wx = cam ? kWorkgroup : kRayWorkgroup, wy = cam ? kWorkgroup : 1u;
-    ComputeKernel kernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
-                         {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
-                          {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
-                          {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
-                          {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
-                         {{VMLS_SC_WORKGROUP_X, wx}, {VMLS_SC_WORKGROUP_Y, wy}},
-                         sizeof(shared::HullPush));
+    // The pipeline of each dispatch shape is compiled once (per frame it cost lavapipe more than a
+    // small frame's hull pass).
+    std::unique_ptr<ComputeKernel>& cached = m_kernels[cam ? 1 : 0];
+    if (!cached)
+        cached.reset(new ComputeKernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
+                                       {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                                        {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
+                                        {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
+                                        {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
+                                        {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
+                                       {{VMLS_SC_WORKGROUP_X, wx}, {VMLS_SC_WORKGROUP_Y, wy}},
+                                       sizeof(shared::HullPush)));
+    ComputeKernel& kernel = *cached;
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindTexelView(VMLS_BINDING_HULL_NODES, *m_nodeView);
     kernel.bindTexelView(VMLS_BINDING_HULL_TRIANGLES, *m_triangleView);

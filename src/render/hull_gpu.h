@@ -3,6 +3,7 @@
 // back. The renderer of irregular data binds the same views (VMLS_BINDING_HULL_*).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "gpu/compute_kernel.h"
@@ -54,6 +55,7 @@ private:
     vk::raii::BufferView m_nodeView{nullptr};
     vk::raii::BufferView m_triangleView{nullptr};
     size_t m_bytes = 0;
+    std::unique_ptr<ComputeKernel> m_kernels[2];  // rays given, rays of a camera
     dvec3 m_origin{0.0};
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 1u << 17;
