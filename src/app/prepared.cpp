@@ -207,6 +207,11 @@ SceneRenderer::SceneRenderer(const GpuContext& ctx, const Prepared& p, const Pre
 
 SceneRenderer::~SceneRenderer() = default;
 
+void SceneRenderer::prepareKernels() {
+    m_renderer->prepareKernel(m_hull != nullptr);  // rays get spans exactly when there is a hull
+    if (m_hull) m_hull->prepareKernel(true);
+}
+
 Rendering SceneRenderer::render(const CameraBasis& camera) {
     m_hullMs = 0.0;
     if (m_hull) {

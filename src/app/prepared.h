@@ -86,6 +86,9 @@ public:
     Renderer& renderer() { return *m_renderer; }
     /// See Renderer::reloadTables.
     void reloadTables() { m_renderer->reloadTables(); }
+    /// Compiles the pipelines the first render would (the window builds an edited scene's
+    /// renderer on a worker thread, so that the frame loop does not wait for the compile).
+    void prepareKernels();
 
 private:
     const Prepared& m_prepared;

@@ -45,6 +45,24 @@ HullGpu::HullGpu(const GpuContext& ctx, const Hull& hull, const dvec3& origin)
     m_bytes = data.bytes();
 }
 
+ComputeKernel& HullGpu::prepareKernel(bool camera) {
+    using T = vk::DescriptorType;
+    const uint32_t wx = camera ? kWorkgroup : kRayWorkgroup, wy = camera ? kWorkgroup : 1u;
+    // The pipeline of each dispatch shape is compiled once (per frame it cost lavapipe more than a
+    // small frame's hull pass).
+    std::unique_ptr<ComputeKernel>& cached = m_kernels[camera ? 1 : 0];
+    if (!cached)
+        cached.reset(new ComputeKernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
+                                       {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                                        {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
+                                        {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
+                                        {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
+                                        {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
+                                       {{VMLS_SC_WORKGROUP_X, wx}, {VMLS_SC_WORKGROUP_Y, wy}},
+                                       sizeof(shared::HullPush)));
+    return *cached;
+}
+
 HullGpuResult HullGpu::intervals(const CameraBasis& camera, bool echo) {
     return run(VMLS_HULL_MODE_CAMERA, &camera, nullptr, echo);
 }
@@ -82,20 +100,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
                         vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer outBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRayIntervals),
                         vk::BufferUsageFlagBits::eStorageBuffer);
-    const uint32_t wx = cam ? kWorkgroup : kRayWorkgroup, wy = cam ? kWorkgroup : 1u;
-    // The pipeline of each dispatch shape is compiled once (per frame it cost lavapipe more than a
-    // small frame's hull pass).
-    std::unique_ptr<ComputeKernel>& cached = m_kernels[cam ? 1 : 0];
-    if (!cached)
-        cached.reset(new ComputeKernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
-                                       {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
-                                        {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
-                                        {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
-                                        {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
-                                        {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
-                                       {{VMLS_SC_WORKGROUP_X, wx}, {VMLS_SC_WORKGROUP_Y, wy}},
-                                       sizeof(shared::HullPush)));
-    ComputeKernel& kernel = *cached;
+    ComputeKernel& kernel = prepareKernel(cam);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindTexelView(VMLS_BINDING_HULL_NODES, *m_nodeView);
     kernel.bindTexelView(VMLS_BINDING_HULL_TRIANGLES, *m_triangleView);

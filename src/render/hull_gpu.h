@@ -38,6 +38,9 @@ public:
 
     /// Loop-trip budget of one invocation (below lavapipe's 65,535); tests may lower it.
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
+    /// Compiles the pipeline for a camera's rays (or given rays) if not yet done; the passes call
+    /// it, a caller may call it early to take the compile out of the first frame.
+    ComputeKernel& prepareKernel(bool camera);
     /// Rays per tile (output buffers are allocated for one tile).
     void setTileRays(uint32_t rays) { m_tileRays = rays; }
 

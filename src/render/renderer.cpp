@@ -256,6 +256,32 @@ void Renderer::reloadTables() {
     m_tableBuffer.upload(std::span<const vec4>(m_tables.texels));
 }
 
+ComputeKernel& Renderer::prepareKernel(bool domain) {
+    // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
+    // small frame's rays): only whether the rays have spans changes between frames.
+    const bool adaptive = m_settings.scheme == Scheme::Adaptive;
+    if (!m_kernel || m_kernelDomain != domain) {
+        // new, not make_unique: the specialization list is a braced initializer.
+        m_kernel.reset(new ComputeKernel(m_ctx,
+                             shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
+                             raycastBindings(),
+                             {{VMLS_SC_WORKGROUP_X, kWorkgroup},
+                              {VMLS_SC_WORKGROUP_Y, kWorkgroup},
+                              {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
+                              {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
+                              {VMLS_SC_METHOD, uint32_t(m_mls.method)},
+                              {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
+                              {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
+                              {VMLS_SC_DOMAIN, domain ? 1u : 0u},
+                              {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
+                              {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
+                              {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
+                             sizeof(shared::BandPush)));
+        m_kernelDomain = domain;
+    }
+    return *m_kernel;
+}
+
 Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
     const bool adaptive = m_settings.scheme == Scheme::Adaptive;
@@ -293,7 +319,11 @@ Rendering Renderer::render(const CameraBasis& camera) {
     if (!m_spans.empty()) maxPasses += 2 * VMLS_MAX_SPANS;
 
     const uint32_t width = camera.width;
-    const uint32_t tileRows = std::max(kWorkgroup, m_tileRays / std::max(width, 1u) / kWorkgroup * kWorkgroup);
+    // No more rows than the image has (rounded to whole workgroups): the ray states are
+    // allocated and cleared per render, which for a small preview cost more than its rays.
+    const uint32_t tileRows =
+        std::min(std::max(kWorkgroup, m_tileRays / std::max(width, 1u) / kWorkgroup * kWorkgroup),
+                 (camera.height + kWorkgroup - 1) / kWorkgroup * kWorkgroup);
     const size_t tileRays = size_t(tileRows) * width;
     if (tileRays * stateBytes > m_ctx.limits().maxStorageBufferRange)
         fail("an image row of ", width, " pixels needs more ray state than one storage buffer holds");
@@ -302,29 +332,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     GpuBuffer rays(m_ctx, tileRays * stateBytes, vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer counters(m_ctx, sizeof(shared::PassCounters), vk::BufferUsageFlagBits::eStorageBuffer);
-    // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
-    // small frame's rays): only whether the rays have spans changes between frames.
-    const bool domain = !m_spans.empty();
-    if (!m_kernel || m_kernelDomain != domain) {
-        // new, not make_unique: the specialization list is a braced initializer.
-        m_kernel.reset(new ComputeKernel(m_ctx,
-                             shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
-                             raycastBindings(),
-                             {{VMLS_SC_WORKGROUP_X, kWorkgroup},
-                              {VMLS_SC_WORKGROUP_Y, kWorkgroup},
-                              {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
-                              {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
-                              {VMLS_SC_METHOD, uint32_t(m_mls.method)},
-                              {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
-                              {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
-                              {VMLS_SC_DOMAIN, domain ? 1u : 0u},
-                              {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
-                              {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
-                              {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
-                             sizeof(shared::BandPush)));
-        m_kernelDomain = domain;
-    }
-    ComputeKernel& kernel = *m_kernel;
+    ComputeKernel& kernel = prepareKernel(!m_spans.empty());
     if (!m_spans.empty() && m_spans.size() != size_t(camera.width) * camera.height)
         fail("internal: ", m_spans.size(), " ray spans for a ", camera.width, "x", camera.height,
              " image");

@@ -97,6 +97,11 @@ public:
     /// size, lengths and weighting): uploads them again for the next render.
     void reloadTables();
 
+    /// Compiles the ray caster's pipeline for rays with spans (setSpans) or without, if not yet
+    /// done; render() calls it, a caller may call it early (on another thread) to take the
+    /// compile out of the first frame.
+    ComputeKernel& prepareKernel(bool spans);
+
     /// Loop-trip budget of one invocation in one pass (below lavapipe's 65,535); tests may change it.
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
     /// Rays per tile (ray states are allocated for one tile); tests may lower it.

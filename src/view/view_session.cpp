@@ -58,7 +58,12 @@ void ViewSession::start() {
     m_pending = false;
     Scene scene = m_edited;
     dvec2 range = m_prepared->range;
-    m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range]() {
+    // A settings edit keeps the samples: the worker gets a copy of the shown preparation.
+    std::shared_ptr<Prepared> base;
+    if ((changes & unsigned(Change::Settings)) && !(changes & unsigned(Change::Volume)))
+        base = std::make_shared<Prepared>(*m_prepared);
+    const GpuContext* ctx = &m_ctx;
+    m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range, base, ctx]() {
         Built b;
         b.changes = changes;
         try {
@@ -72,10 +77,21 @@ void ViewSession::start() {
                 b.tables = std::make_unique<PreintTables>(
                     buildTables(b.prepared->scene, b.prepared->range, b.tableMs, true));
             } else {
-                // What refreshSettings will compute, so that an invalid value fails here.
-                integratorSettings(b.scene.integration);
-                reconstructionParams(b.scene.reconstruction);
+                if (base) {
+                    b.prepared = std::make_unique<Prepared>(std::move(*base));
+                    b.prepared->scene.transfer = b.scene.transfer;
+                    b.prepared->scene.integration = b.scene.integration;
+                    b.prepared->scene.reconstruction = b.scene.reconstruction;
+                    b.prepared->scene.lighting = b.scene.lighting;
+                    refreshSettings(*b.prepared);
+                }
                 b.tables = std::make_unique<PreintTables>(buildTables(b.scene, range, b.tableMs, true));
+            }
+            if (b.prepared) {
+                // Buffers are created and filled through their mappings, pipelines compiled:
+                // nothing here submits to the queue the frame loop uses.
+                b.renderer = std::make_unique<SceneRenderer>(*ctx, *b.prepared, *b.tables);
+                b.renderer->prepareKernels();
             }
         } catch (const std::exception& e) {
             b.error = e.what();
@@ -90,22 +106,11 @@ void ViewSession::apply(Built b) {
         return;
     }
     auto tables = std::move(b.tables);
-    if (b.changes & unsigned(Change::Volume)) {
-        auto prepared = std::move(b.prepared);
-        auto renderer = std::make_unique<SceneRenderer>(m_ctx, *prepared, *tables);
-        m_renderer = std::move(renderer);
-        m_prepared = std::move(prepared);
-        m_tables = std::move(tables);
-    } else if (b.changes & unsigned(Change::Settings)) {
-        auto prepared = std::make_unique<Prepared>(*m_prepared);
-        prepared->scene.transfer = b.scene.transfer;
-        prepared->scene.integration = b.scene.integration;
-        prepared->scene.reconstruction = b.scene.reconstruction;
-        prepared->scene.lighting = b.scene.lighting;
-        refreshSettings(*prepared);
-        auto renderer = std::make_unique<SceneRenderer>(m_ctx, *prepared, *tables);
-        m_renderer = std::move(renderer);
-        m_prepared = std::move(prepared);
+    if (b.renderer) {
+        // Settings or volume: the worker built it all; the old renderer goes first, then what it
+        // referred to.
+        m_renderer = std::move(b.renderer);
+        m_prepared = std::move(b.prepared);
         m_tables = std::move(tables);
     } else {
         // Same lengths and weighting: the renderer keeps its pipeline and uploads the texels.

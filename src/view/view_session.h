@@ -26,7 +26,8 @@ public:
     dvec2 range() const { return m_prepared->range; }
 
     /// The panel's edits. Each takes the whole section; the previous state stays on screen until
-    /// the new one is built (update). A transfer-function edit rebuilds only the tables; the other
+    /// the new one is built (update), on a worker thread that only creates Vulkan objects (the
+    /// frame loop's thread alone submits work). A transfer-function edit rebuilds only the tables; the other
     /// sections also rebuild the renderer, and a reconstruction edit of scattered samples (a mesh,
     /// points, a grid through the octree) prepares the volume again (supports and octree).
     void setTransfer(const TransferDesc& transfer);
@@ -59,6 +60,7 @@ private:
         Scene scene;                         // the edited scene, as the reader checked it
         std::unique_ptr<Prepared> prepared;  // Change::Volume
         std::unique_ptr<PreintTables> tables;
+        std::unique_ptr<SceneRenderer> renderer;  // Settings and Volume: built, pipelines compiled
         double tableMs = 0.0;
         std::string error;
     };

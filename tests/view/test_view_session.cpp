@@ -85,7 +85,18 @@ TEST_F(ViewSessionTest, IntegrationReconstructionAndLightingEditsReachTheNextFra
     ViewSession session(ctx(), std::move(p));
     Image last = session.render(camera).image;
     auto check = [&](const char* what) {
-        ASSERT_TRUE(session.update(true)) << what;
+        // Frames go on (the old state) while the worker builds the new renderer: under the
+        // validation layer, which reports any unsynchronized use of a Vulkan object.
+        bool applied = false;
+        int framesMeanwhile = 0;
+        while (!applied && session.busy()) {
+            session.render(camera);
+            ++framesMeanwhile;
+            applied = session.update();
+        }
+        if (!applied) applied = session.update(true);
+        ASSERT_TRUE(applied) << what;
+        std::printf("%s: %d frames rendered while it was built\n", what, framesMeanwhile);
         ASSERT_TRUE(session.error().empty()) << what << ": " << session.error();
         Image next = session.render(camera).image;
         ImageDiff changed = compareImages(last, next);
