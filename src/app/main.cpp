@@ -40,8 +40,9 @@ constexpr const char* kUsage = R"(usage:
       integrates with the scene's truth_step (ground truth); --heatmap writes MLS evaluations
       per pixel as a colour-mapped PNG. --set overrides a scene key, e.g.
       --set integration.scheme=standard --set camera.width=256 (repeatable).
-  vmls view SCENE [--set TABLE.KEY=VALUE ...] [--frames N --orbit DEG --screenshot FILE.exr]
-      Opens SCENE in a window (mouse orbit, pan, zoom; R resets); 'vmls view' prints the options.
+  vmls view SCENE [--set TABLE.KEY=VALUE ...] [--frames N ...] [--measure]
+      Opens SCENE in a window with a panel (transfer-function editor, integration,
+      reconstruction, lighting, statistics, screenshot, save); 'vmls view' prints the options.
   vmls compare A.exr B.exr [--diff FILE.png] [--gain G]
       RMSE over premultiplied RGB, max abs error and the share of pixels differing by more than
       1/255; --diff writes |A - B| * G (default 10) as a PNG.

@@ -19,8 +19,8 @@
 
 #include "app/prepared.h"
 #include "core/error.h"
-#include "io/image_io.h"
 #include "core/progress.h"
+#include "io/image_io.h"
 #include "view/orbit_camera.h"
 #include "view/panel.h"
 #include "view/presenter.h"
@@ -42,7 +42,8 @@ const char* const kViewUsage = R"(  vmls view SCENE [--set TABLE.KEY=VALUE ...] 
       Opens a window on SCENE with a panel (F1 hides it): the transfer-function editor,
       integration, reconstruction and lighting, statistics, screenshot and save. Left drag
       orbits, right or middle drag pans, the wheel zooms, R resets the camera, Esc closes. While
-      the view or a parameter changes it renders at 1/4 resolution, then refines to full quality.
+      the view or a parameter changes it renders previews (1/4 resolution per axis, coarser when
+      a preview would take over 100 ms), then refines to full quality in bands of about 100 ms.
       --frames renders N full-resolution frames orbiting DEG degrees in total about the up axis,
       writes the last to FILE.exr and .png (the rendering) and, with --window-shot, the window as
       shown (with --panel, the panel open), with --save-scene the scene with the last frame's
@@ -56,7 +57,7 @@ constexpr const char* kUseRender = "use 'vmls render SCENE' to render to a file 
 constexpr double kPreviewDivisor = 4.0;      // reduced resolution while the view moves, per axis
 constexpr double kMaxPreviewDivisor = 16.0;  // ... and at most this much reduced
 constexpr int kIdleFramesBeforeRefine = 2;
-constexpr double kFrameBudgetMs = 100.0;  // a refinement band's target render time
+constexpr double kFrameBudgetMs = 100.0;  // target render time of a preview or a refinement band
 
 // The rows [row0, row0 + rows) of `full`'s image as a camera of their own: the same rays (the
 // vertical extent and centre of the image plane shift; forward need not be unit length, the ray
@@ -118,7 +119,8 @@ ViewArgs parseViewArgs(int argc, char** argv) {
             a.overrides.push_back(value("TABLE.KEY=VALUE"));
         } else if (s == "--frames") {
             double n = number("a frame count");
-            if (n < 1 || n != std::floor(n)) fail("--frames needs a whole number >= 1");
+            if (n < 1 || n > 1e6 || n != std::floor(n))
+                fail("--frames needs a whole number from 1 to 1000000, got ", n);
             a.frames = int(n);
         } else if (s == "--orbit") {
             a.orbitDeg = number("an angle in degrees");
@@ -273,10 +275,6 @@ private:
     double m_divisor = kPreviewDivisor;
 };
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // Frames per second over the last second of presents.
 class FpsCounter {
 public:
@@ -397,10 +395,12 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
         editor.setColor(i, glm::clamp(p.color * 0.95 + 0.05 * dvec3(e % 2, 0.5, 1 - e % 2), 0.0, 1.0));
         double t0 = nowMs();
         session.setTransfer(editor.desc());
-        while (!session.update()) {
+        while (session.busy()) {
             glfwPollEvents();
             std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            session.update();
         }
+        if (!session.error().empty()) fail("the measured edit failed: ", session.error());
         applied.push_back(nowMs() - t0);
         for (int k = 0; k < kIdleFramesBeforeRefine; ++k) {
             drawer.present(session.render(start.basis(scale.of(width), scale.of(height))).image, info,
@@ -411,7 +411,6 @@ void measure(ViewSession& session, FrameDrawer& drawer, const OrbitCamera& start
         drawer.present(r.image, info, false);
         latency.push_back(nowMs() - t0);
         tables.push_back(session.tableMs());
-        if (!session.error().empty()) fail("the measured edit failed: ", session.error());
     }
     auto mean = [](const std::vector<double>& v) {
         double s = 0.0;
@@ -496,9 +495,9 @@ int runViewCommand(int argc, char** argv) {
                 glfwPollEvents();
                 c = camera;
                 c.orbit(glm::radians(args.orbitDeg) * double(i + 1) / double(*args.frames), 0.0);
-                auto t0 = std::chrono::steady_clock::now();
+                double t0 = nowMs();
                 Rendering r = session.render(c.basis(sceneCamera.width, sceneCamera.height));
-                double renderMs = msSince(t0);
+                double renderMs = nowMs() - t0;
                 info.stats = r.stats;
                 info.frameMs = renderMs;
                 info.refineMs = renderMs;
@@ -509,7 +508,7 @@ int runViewCommand(int argc, char** argv) {
                 const bool lastFrame = i + 1 == *args.frames;
                 drawer.present(r.image, info, args.panel, lastFrame && args.windowShot ? &shot : nullptr);
                 std::cout << "frame " << i + 1 << ": " << r.image.width << "x" << r.image.height
-                          << " in " << msSince(t0) << " ms (render " << renderMs << " ms";
+                          << " in " << nowMs() - t0 << " ms (render " << renderMs << " ms";
                 // (lavapipe's timestamps miss compute work after the panel's graphics pass)
                 if (!args.panel) std::cout << ", GPU " << r.stats.renderMs << " ms";
                 std::cout << ")\n";
@@ -539,7 +538,7 @@ int runViewCommand(int argc, char** argv) {
             Image shown;               // what the window shows
             uint32_t bandRow = 0;      // refinement: the next full-resolution row to render
             uint32_t bandRows = 0;     // rows per band, sized to kFrameBudgetMs
-            auto refineStart = std::chrono::steady_clock::now();
+            double refineStart = nowMs();
             while (!glfwWindowShouldClose(window)) {
                 // At rest, wake for input, for a finished edit and for the panel's hover.
                 if (refined && !session.busy()) glfwWaitEventsTimeout(0.1);
@@ -569,10 +568,10 @@ int runViewCommand(int argc, char** argv) {
                 } else if (idleFrames < kIdleFramesBeforeRefine) {
                     input.redraw = false;
                     uint32_t w = previewScale.of(width), h = previewScale.of(height);
-                    auto t0 = std::chrono::steady_clock::now();
+                    double t0 = nowMs();
                     Rendering r = session.render(camera.basis(w, h));
                     info.stats = r.stats;
-                    info.frameMs = msSince(t0);
+                    info.frameMs = nowMs() - t0;
                     previewScale.update(info.frameMs);
                     info.width = w;
                     info.height = h;
@@ -582,7 +581,7 @@ int runViewCommand(int argc, char** argv) {
                         shown = upscaled(r.image, width, height);
                         bandRow = 0;
                         bandRows = std::max(1u, height / 16);
-                        refineStart = std::chrono::steady_clock::now();
+                        refineStart = nowMs();
                         info.stats = RenderStats{};
                     }
                     actions = drawer.present(r.image, info, input.panel);
@@ -592,9 +591,9 @@ int runViewCommand(int argc, char** argv) {
                 } else {
                     input.redraw = false;
                     uint32_t rows = std::min(bandRows, height - bandRow);
-                    auto t0 = std::chrono::steady_clock::now();
+                    double t0 = nowMs();
                     Rendering r = session.render(bandCamera(camera.basis(width, height), bandRow, rows));
-                    double ms = msSince(t0);
+                    double ms = nowMs() - t0;
                     std::copy(r.image.pixels.begin(), r.image.pixels.end(),
                               shown.pixels.begin() + ptrdiff_t(size_t(bandRow) * width));
                     bandRow += rows;
@@ -607,7 +606,7 @@ int runViewCommand(int argc, char** argv) {
                     info.state = cat("refining ", int(100.0 * bandRow / height), "%");
                     if (bandRow >= height) {
                         refined = true;
-                        info.refineMs = msSince(refineStart);
+                        info.refineMs = nowMs() - refineStart;
                         info.state = "full quality";
                         glfwSetWindowTitle(window, cat(title, " - ", width, "x", height, " in ",
                                                        int(info.refineMs), " ms").c_str());

@@ -41,13 +41,13 @@ void createParent(const std::filesystem::path& path) {
 
 constexpr const char* kChannels[4] = {"R", "G", "B", "A"};
 
-uint8_t toSrgb8(float linear) {
+}  // namespace
+
+uint8_t toByte(float linear, bool srgb) {
     double c = std::isnan(linear) ? 0.0 : std::clamp(double(linear), 0.0, 1.0);
-    c = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+    if (srgb) c = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
     return uint8_t(std::lround(c * 255.0));
 }
-
-}  // namespace
 
 void writeExr(const std::filesystem::path& path, const Image& image) {
     checkImage(path, image);
@@ -123,7 +123,7 @@ void writePng(const std::filesystem::path& path, const Image& image) {
     checkImage(path, image);
     std::vector<uint8_t> rgb(image.pixels.size() * 3);
     for (size_t n = 0; n < image.pixels.size(); ++n)
-        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toSrgb8(image.pixels[n][c]);
+        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toByte(image.pixels[n][c]);
     writePngRgb(path, image.width, image.height, rgb);
 }
 

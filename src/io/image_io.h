@@ -25,6 +25,10 @@ struct Image {
 void writeExr(const std::filesystem::path& path, const Image& image);
 /// Writes a preview: the image over black, clamped to [0, 1], sRGB-encoded 8-bit RGB.
 void writePng(const std::filesystem::path& path, const Image& image);
+/// A linear value as 8 bits, clamped to [0, 1] (NaN as 0), sRGB-encoded unless `srgb` is false
+/// (for a target that encodes itself): what the PNG preview and the window show.
+uint8_t toByte(float linear, bool srgb = true);
+
 /// An 8-bit sRGB RGBA image (alpha dropped), as a window shows it.
 void writePngRgba8(const std::filesystem::path& path, uint32_t width, uint32_t height,
                    const std::vector<uint8_t>& rgba);

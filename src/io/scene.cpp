@@ -716,6 +716,14 @@ std::string_view toString(Gradient gradient) {
     return gradient == Gradient::Analytic ? "analytic" : "approximate";
 }
 
+std::string_view toString(NeighbourSearch search) {
+    return search == NeighbourSearch::Octree ? "octree" : "grid";
+}
+
+std::string_view toString(SupportShape shape) {
+    return shape == SupportShape::Ellipsoid ? "ellipsoid" : "ball";
+}
+
 std::string_view toString(Scheme scheme) {
     switch (scheme) {
         case Scheme::Standard: return "standard";

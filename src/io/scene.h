@@ -194,6 +194,8 @@ std::string_view toString(Basis basis);
 std::string_view toString(Weight weight);
 std::string_view toString(Method method);
 std::string_view toString(Gradient gradient);
+std::string_view toString(NeighbourSearch search);
+std::string_view toString(SupportShape shape);
 std::string_view toString(Scheme scheme);
 std::string_view toString(VolumeSource source);
 

@@ -16,14 +16,6 @@
 namespace vmls {
 namespace {
 
-std::string_view toString(NeighbourSearch search) {
-    return search == NeighbourSearch::Octree ? "octree" : "grid";
-}
-
-std::string_view toString(SupportShape shape) {
-    return shape == SupportShape::Ellipsoid ? "ellipsoid" : "ball";
-}
-
 
 /// The lines of one TOML document, table by table. `m_what` names the current table in messages
 /// ("[camera]", "[[transfer.iso]]").

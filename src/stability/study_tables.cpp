@@ -109,7 +109,7 @@ StudyResult studyTables(const StudyContext& c) {
             }
         }
 
-        // Findings: the size at the default step, then what the step changes.
+        // Findings: the size at the reference step, then what the step changes.
         std::string sizeText;
         for (double n : sizes) {
             const Measured& q = m.at({n, defaultFraction});
@@ -126,7 +126,7 @@ StudyResult studyTables(const StudyContext& c) {
         result.findings.push_back(cat(
             name, " (l_max ", fmt(plain.settings.adaptive.lMax), ", l_min ",
             fmt(plain.settings.adaptive.lMin), ", epsilon ", fmt(plain.settings.adaptive.epsilon),
-            "), table size at the default step (", fmt(defaultFraction), " x the shortest length ",
+            "), table size at the reference step (", fmt(defaultFraction), " x the shortest length ",
             fmt(shortest), "): ", sizeText, ". The smallest size within 5% of the RMSE at ",
             fmt(sizes.back()), " is ", fmt(enough), "."));
         double stepRmse = 0.0, stepEvals = 0.0, stepTexels = 0.0;
@@ -143,7 +143,7 @@ StudyResult studyTables(const StudyContext& c) {
             name, ", quadrature step from ", fmt(fractions.front()), " to ", fmt(fractions.back()),
             " x the shortest length: RMSE within ", fmt(100.0 * stepRmse),
             "% and evaluations within ", fmt(100.0 * stepEvals),
-            "% of the default step's at every size; texels differ by at most ", fmt(stepTexels),
+            "% of the reference step's at every size; texels differ by at most ", fmt(stepTexels),
             " from the finest step's; the build takes ",
             fmt(m.at({sizes.back(), fractions.front()}).tableMs), " ms at ", fmt(sizes.back()),
             " and the finest step, ", fmt(m.at({sizes.back(), fractions.back()}).tableMs),

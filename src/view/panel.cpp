@@ -16,20 +16,26 @@
 namespace vmls {
 namespace {
 
-std::string_view toString(SupportShape s) { return s == SupportShape::Ellipsoid ? "ellipsoid" : "ball"; }
-
 ImU32 rgba(const dvec3& c, double alpha) {
     auto b = [](double x) { return int(std::lround(std::clamp(x, 0.0, 1.0) * 255.0)); };
     return IM_COL32(b(c.x), b(c.y), b(c.z), b(alpha));
 }
 
-// Drag widgets for doubles, applied when the widget is let go (a table build per step of a drag
-// would queue behind itself): returns true then.
+// Drag widgets for doubles that the panel keeps between frames (integration, reconstruction,
+// lighting), applied when the widget is let go, since each edit rebuilds a renderer: returns true
+// then.
 bool dragDouble(const char* label, double& value, float speed, double lo, double hi,
                 const char* format = "%.4g") {
     ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &lo, &hi, format,
                       ImGuiSliderFlags_AlwaysClamp);
     return ImGui::IsItemDeactivatedAfterEdit();
+}
+
+// The same for a value read from the transfer-function editor each frame: applied at every step
+// of the drag (the session coalesces the table builds), else the drag would restart each frame.
+bool dragLive(const char* label, double& value, float speed, double lo, double hi) {
+    return ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &lo, &hi, "%.4g",
+                             ImGuiSliderFlags_AlwaysClamp);
 }
 
 template <class E, size_t N>
@@ -113,17 +119,16 @@ PanelActions Panel::draw(const FrameInfo& frame) {
         ImGui::TextColored(ImVec4(1, 0.45f, 0.35f, 1), "%s", m_session.error().c_str());
         ImGui::PopTextWrapPos();
     }
-    bool changed = false;
+    // Each section hands its edits to the session; the frame loop refines once they are built.
     auto header = [&](const char* name, ImGuiTreeNodeFlags flags = 0) {
         if (m_openAll) ImGui::SetNextItemOpen(true);
         return ImGui::CollapsingHeader(name, flags);
     };
-    if (header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) changed |= transferEditor();
-    if (header("Integration")) changed |= integration();
-    if (header("Reconstruction")) changed |= reconstruction();
-    if (header("Lighting")) changed |= lighting();
+    if (header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) transferEditor();
+    if (header("Integration")) integration();
+    if (header("Reconstruction")) reconstruction();
+    if (header("Lighting")) lighting();
     m_openAll = false;
-    actions.changed = changed;
 
     ImGui::Separator();
     if (ImGui::Button("Reset camera (R)")) actions.resetCamera = true;
@@ -147,7 +152,7 @@ PanelActions Panel::draw(const FrameInfo& frame) {
     return actions;
 }
 
-bool Panel::transferEditor() {
+void Panel::transferEditor() {
     bool changed = false;
     const dvec2 range = m_editor.range();
     const double width = range.y - range.x;
@@ -215,10 +220,11 @@ bool Panel::transferEditor() {
     }
     if (m_dragging && m_selected) {
         if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-            const TransferPoint& p = m_editor.point(*m_selected);
             if (ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f) {
+                const TransferPoint before = m_editor.point(*m_selected);
                 m_editor.movePoint(*m_selected, sMouse, std::max(0.0, tauMouse));
-                changed = changed || p.s != sMouse || p.tau != tauMouse;
+                const TransferPoint& after = m_editor.point(*m_selected);
+                changed = changed || after.s != before.s || after.tau != before.tau;  // not clamped still
             }
         } else {
             m_dragging = false;
@@ -237,8 +243,8 @@ bool Panel::transferEditor() {
             changed = true;
         }
         double s = p.s, tau = p.tau;
-        if (dragDouble("value", s, float(width / 500.0), range.x - width, range.y + width) |
-            dragDouble("tau", tau, 0.005f * m_tauScale, 0.0, 1e6)) {
+        if (dragLive("value", s, float(width / 500.0), range.x - width, range.y + width) |
+            dragLive("tau", tau, 0.005f * m_tauScale, 0.0, 1e6)) {
             m_editor.movePoint(i, s, tau);
             changed = true;
         }
@@ -264,14 +270,14 @@ bool Panel::transferEditor() {
             ImGui::PopID();
             break;
         }
-        edit |= dragDouble("isovalue", iso.value, float(width / 500.0), range.x, range.y);
+        edit |= dragLive("isovalue", iso.value, float(width / 500.0), range.x, range.y);
         float color[3] = {float(iso.color.x), float(iso.color.y), float(iso.color.z)};
         if (ImGui::ColorEdit3("iso colour", color, ImGuiColorEditFlags_Float)) {
             iso.color = dvec3(color[0], color[1], color[2]);
             edit = true;
         }
-        edit |= dragDouble("iso tau", iso.tau, 0.05f, 0.0, 1e6);
-        edit |= dragDouble("half-width", iso.width, float(width / 5000.0), 1e-6 * width, 0.25 * width);
+        edit |= dragLive("iso tau", iso.tau, 0.05f, 0.0, 1e6);
+        edit |= dragLive("half-width", iso.width, float(width / 5000.0), 1e-6 * width, 0.25 * width);
         if (edit) {
             m_editor.setIso(i, iso);
             changed = true;
@@ -286,10 +292,9 @@ bool Panel::transferEditor() {
         changed = true;
     }
     if (changed) m_session.setTransfer(m_editor.desc());
-    return changed;
 }
 
-bool Panel::integration() {
+void Panel::integration() {
     IntegrationDesc& d = m_integration;
     bool edit = combo("scheme", d.scheme, std::array<Scheme, 2>{Scheme::Standard, Scheme::Adaptive});
     if (d.scheme == Scheme::Standard) {
@@ -312,10 +317,9 @@ bool Panel::integration() {
         ImGui::EndCombo();
     }
     if (edit) m_session.setIntegration(d);
-    return edit;
 }
 
-bool Panel::reconstruction() {
+void Panel::reconstruction() {
     ReconstructionDesc& d = m_reconstruction;
     const Prepared& p = m_session.prepared();
     const bool irregular = p.irregular && !p.irregular->fromGrid;
@@ -356,10 +360,9 @@ bool Panel::reconstruction() {
         }
     }
     if (edit) m_session.setReconstruction(d);
-    return edit;
 }
 
-bool Panel::lighting() {
+void Panel::lighting() {
     LightingDesc& d = m_lighting;
     bool edit = ImGui::Checkbox("shading (preintegrated Blinn-Phong)", &d.enabled);
     if (d.enabled) {
@@ -386,7 +389,6 @@ bool Panel::lighting() {
         }
     }
     if (edit) m_session.setLighting(d);
-    return edit;
 }
 
 }  // namespace vmls

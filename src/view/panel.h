@@ -28,7 +28,6 @@ struct PanelActions {
     bool resetCamera = false;
     std::optional<std::string> screenshot;  // path stem: .exr and .png are written
     std::optional<std::string> saveScene;   // TOML path
-    bool changed = false;                   // an edit was made: preview and refine again
 };
 
 class Panel {
@@ -43,10 +42,11 @@ public:
     void openAll() { m_openAll = true; }
 
 private:
-    bool transferEditor();
-    bool integration();
-    bool reconstruction();
-    bool lighting();
+    // The sections; each hands its edits to the session.
+    void transferEditor();
+    void integration();
+    void reconstruction();
+    void lighting();
     void syncFromSession();
 
     ViewSession& m_session;

@@ -16,17 +16,24 @@
 namespace vmls {
 namespace {
 
-uint8_t encode8(float linear, bool srgb) {
-    double c = std::isnan(linear) ? 0.0 : std::clamp(double(linear), 0.0, 1.0);
-    if (srgb) c = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-    return uint8_t(std::lround(c * 255.0));
-}
-
 // The window's framebuffer size in pixels (0 x 0 while minimized).
 vk::Extent2D framebufferExtent(GLFWwindow* window) {
     int w = 0, h = 0;
     glfwGetFramebufferSize(window, &w, &h);
     return vk::Extent2D(uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0)));
+}
+
+// A 2D image of `size` in device-local memory.
+void makeImage(const GpuContext& ctx, vk::Extent2D size, vk::Format format, vk::ImageUsageFlags usage,
+               vk::raii::Image& image, vk::raii::DeviceMemory& memory) {
+    image = vk::raii::Image(
+        ctx.device(), vk::ImageCreateInfo({}, vk::ImageType::e2D, format,
+                                          vk::Extent3D(size.width, size.height, 1), 1, 1,
+                                          vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage));
+    auto req = image.getMemoryRequirements();
+    uint32_t type = ctx.memoryType(req.memoryTypeBits, {}, vk::MemoryPropertyFlagBits::eDeviceLocal);
+    memory = vk::raii::DeviceMemory(ctx.device(), vk::MemoryAllocateInfo(req.size, type));
+    image.bindMemory(*memory, 0);
 }
 
 void barrier(const vk::raii::CommandBuffer& cmd, vk::Image image, vk::ImageLayout from,
@@ -39,18 +46,6 @@ void barrier(const vk::raii::CommandBuffer& cmd, vk::Image image, vk::ImageLayou
 }
 
 }  // namespace
-
-std::vector<uint8_t> toSrgbRgba8(const Image& image) {
-    std::vector<uint8_t> out(image.pixels.size() * 4);
-    for (size_t i = 0; i < image.pixels.size(); ++i) {
-        const vec4& p = image.pixels[i];
-        out[4 * i + 0] = encode8(p.x, true);
-        out[4 * i + 1] = encode8(p.y, true);
-        out[4 * i + 2] = encode8(p.z, true);
-        out[4 * i + 3] = 255;  // premultiplied over black: opaque
-    }
-    return out;
-}
 
 void checkUi(VkResult r) {
     if (r < 0) fail("the panel's Vulkan backend (Dear ImGui) failed: ", vk::to_string(vk::Result(r)));
@@ -193,16 +188,10 @@ void Presenter::recreateSwapchain() {
     m_compositeView = nullptr;
     m_composite = nullptr;
     m_compositeMemory = nullptr;
-    vk::ImageCreateInfo image({}, vk::ImageType::e2D, m_compositeFormat,
-                              vk::Extent3D(size.width, size.height, 1), 1, 1,
-                              vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
-                              vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc |
-                                  vk::ImageUsageFlagBits::eColorAttachment);
-    m_composite = vk::raii::Image(m_ctx.device(), image);
-    auto req = m_composite.getMemoryRequirements();
-    uint32_t type = m_ctx.memoryType(req.memoryTypeBits, {}, vk::MemoryPropertyFlagBits::eDeviceLocal);
-    m_compositeMemory = vk::raii::DeviceMemory(m_ctx.device(), vk::MemoryAllocateInfo(req.size, type));
-    m_composite.bindMemory(*m_compositeMemory, 0);
+    makeImage(m_ctx, size, m_compositeFormat,
+              vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc |
+                  vk::ImageUsageFlagBits::eColorAttachment,
+              m_composite, m_compositeMemory);
     m_compositeView = vk::raii::ImageView(
         m_ctx.device(),
         vk::ImageViewCreateInfo({}, *m_composite, vk::ImageViewType::e2D, m_compositeFormat, {},
@@ -217,15 +206,9 @@ void Presenter::prepareSource(uint32_t width, uint32_t height) {
     m_ctx.device().waitIdle();
     m_staging = std::make_unique<GpuBuffer>(m_ctx, vk::DeviceSize(width) * height * 4,
                                             vk::BufferUsageFlagBits::eTransferSrc);
-    vk::ImageCreateInfo info({}, vk::ImageType::e2D, vk::Format::eR8G8B8A8Unorm,
-                             vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
-                             vk::ImageTiling::eOptimal,
-                             vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc);
-    m_source = vk::raii::Image(m_ctx.device(), info);
-    auto req = m_source.getMemoryRequirements();
-    uint32_t type = m_ctx.memoryType(req.memoryTypeBits, {}, vk::MemoryPropertyFlagBits::eDeviceLocal);
-    m_sourceMemory = vk::raii::DeviceMemory(m_ctx.device(), vk::MemoryAllocateInfo(req.size, type));
-    m_source.bindMemory(*m_sourceMemory, 0);
+    makeImage(m_ctx, vk::Extent2D(width, height), vk::Format::eR8G8B8A8Unorm,
+              vk::ImageUsageFlagBits::eTransferDst | vk::ImageUsageFlagBits::eTransferSrc, m_source,
+              m_sourceMemory);
     m_sourceWidth = width;
     m_sourceHeight = height;
 }
@@ -249,18 +232,14 @@ void Presenter::present(const Image& image, ImDrawData* ui, std::vector<uint8_t>
     m_ctx.device().resetFences(*m_frameDone);
 
     prepareSource(image.width, image.height);
-    if (m_srgbTarget) {
-        auto* dst = static_cast<uint8_t*>(m_staging->mapped());
-        for (size_t i = 0; i < image.pixels.size(); ++i) {
-            const vec4& p = image.pixels[i];
-            dst[4 * i + 0] = encode8(p.x, false);
-            dst[4 * i + 1] = encode8(p.y, false);
-            dst[4 * i + 2] = encode8(p.z, false);
-            dst[4 * i + 3] = 255;
-        }
-    } else {
-        auto bytes = toSrgbRgba8(image);
-        m_staging->upload(std::span<const uint8_t>(bytes));
+    // sRGB-encoded as the PNG preview is, unless the swapchain encodes by itself.
+    auto* dst = static_cast<uint8_t*>(m_staging->mapped());
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const vec4& p = image.pixels[i];
+        dst[4 * i + 0] = toByte(p.x, !m_srgbTarget);
+        dst[4 * i + 1] = toByte(p.y, !m_srgbTarget);
+        dst[4 * i + 2] = toByte(p.z, !m_srgbTarget);
+        dst[4 * i + 3] = 255;  // premultiplied over black: opaque
     }
 
     using A = vk::AccessFlagBits;
@@ -335,7 +314,7 @@ void Presenter::present(const Image& image, ImDrawData* ui, std::vector<uint8_t>
         capture->assign(src, src + bytes);
         if (m_srgbTarget)  // the composite holds linear values then: encode as the window does
             for (size_t i = 0; i < bytes; ++i)
-                if (i % 4 != 3) (*capture)[i] = encode8(float((*capture)[i]) / 255.0f, true);
+                if (i % 4 != 3) (*capture)[i] = toByte(float((*capture)[i]) / 255.0f);
     }
     try {
         auto result = m_ctx.queue().presentKHR(vk::PresentInfoKHR(done, swapchain, index));

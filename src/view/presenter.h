@@ -17,9 +17,6 @@ struct ImDrawData;
 
 namespace vmls {
 
-/// 8-bit sRGB-encoded RGBA of a premultiplied image over black, as the PNG preview encodes it.
-std::vector<uint8_t> toSrgbRgba8(const Image& image);
-
 class Presenter {
 public:
     /// The context must have been made with GpuOptions::canPresent for this window's display.

@@ -1,9 +1,9 @@
-// Edits are built on a worker thread from a copy of the edited scene (tables, and for scattered
-// samples a new preparation); the frame loop takes a finished build into use between frames.
+// Edits are built on a worker thread from a copy of the edited scene (the tables; for other
+// sections the renderer too, and for scattered samples a new preparation); the frame loop takes a
+// finished build into use between frames.
 #include "view/view_session.h"
 
 #include <chrono>
-#include <thread>
 #include <utility>
 
 #include "core/error.h"
@@ -45,9 +45,8 @@ void ViewSession::setReconstruction(const ReconstructionDesc& reconstruction) {
 }
 
 void ViewSession::request(Change change) {
-    if (!m_pending && !m_job.valid()) m_requestedAt = nowMs();
+    if (!busy()) m_requestedAt = nowMs();
     m_pendingChanges |= unsigned(change);
-    m_pending = true;
     if (!m_job.valid()) start();
 }
 
@@ -55,7 +54,6 @@ void ViewSession::start() {
     // The worker gets copies only: the scene as edited, the value range.
     unsigned changes = m_pendingChanges;
     m_pendingChanges = 0;
-    m_pending = false;
     Scene scene = m_edited;
     dvec2 range = m_prepared->range;
     // A settings edit keeps the samples: the worker gets a copy of the shown preparation.
@@ -65,7 +63,6 @@ void ViewSession::start() {
     const GpuContext* ctx = &m_ctx;
     m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range, base, ctx]() {
         Built b;
-        b.changes = changes;
         try {
             // The reader's checks of every value, through the text the panel would save.
             // (Messages name the scene file "as edited": their line numbers are the saved text's.)
@@ -131,10 +128,10 @@ bool ViewSession::update(bool wait) {
         try {
             apply(m_job.get());
         } catch (const std::exception& e) {
-            m_error = e.what();  // the renderer of the edit failed; the previous one stays
+            m_error = e.what();  // taking the build into use failed; the previous state stays
         }
         changed = changed || m_applied != before;
-        if (m_pending) {
+        if (m_pendingChanges != 0) {
             start();
         } else {
             m_editMs = nowMs() - m_requestedAt;

@@ -39,7 +39,7 @@ public:
     /// edit is pending. Returns true when the frames changed (the view should refine again).
     bool update(bool wait = false);
     /// An edit is being built or waits to be.
-    bool busy() const { return m_job.valid() || m_pending; }
+    bool busy() const { return m_job.valid() || m_pendingChanges != 0; }
 
     Rendering render(const CameraBasis& camera);
 
@@ -56,7 +56,6 @@ private:
     enum class Change { Transfer = 1, Settings = 2, Volume = 4 };
     // What the worker built for one or more edits.
     struct Built {
-        unsigned changes = 0;
         Scene scene;                         // the edited scene, as the reader checked it
         std::unique_ptr<Prepared> prepared;  // Change::Volume
         std::unique_ptr<PreintTables> tables;
@@ -75,7 +74,6 @@ private:
     std::unique_ptr<SceneRenderer> m_renderer;
     Scene m_edited;
     unsigned m_pendingChanges = 0;
-    bool m_pending = false;
     double m_requestedAt = 0.0;  // ms, of the oldest edit not yet applied
     std::future<Built> m_job;
     std::string m_error;
