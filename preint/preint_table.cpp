@@ -527,4 +527,10 @@ std::vector<double> standardLengths(double step) {
     return lengths;
 }
 
+std::vector<double> tableLengths(const IntegrationParams& integration) {
+    if (integration.scheme == Scheme::Adaptive)
+        return adaptiveLengths(integration.lMax, integration.lMin);
+    return standardLengths(integration.standardStep());
+}
+
 }  // namespace vmls

@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "base/integration_params.h"
 #include "core/math.h"
 #include "preint/transfer_function.h"
 
@@ -98,5 +99,9 @@ constexpr int kClipLevels = 7;
 /// Lengths the adaptive subdivision can use (Sec. 5): l_max * 2^-j for every j with
 /// l_max * 2^-j >= l_min (so at least one, at most 13 for l_max/l_min <= 2^12).
 std::vector<double> adaptiveLengths(double lMax, double lMin);
+
+/// The preintegration lengths a scheme can use (and nothing more): adaptiveLengths(l_max, l_min)
+/// for the adaptive scheme, standardLengths of its step for the standard and truth schemes.
+std::vector<double> tableLengths(const IntegrationParams& integration);
 
 }  // namespace vmls

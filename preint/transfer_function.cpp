@@ -152,4 +152,9 @@ std::vector<TransferPoint> mergeIsoPeaks(const std::vector<TransferPoint>& point
     return result;
 }
 
+std::vector<TransferPoint> transferPoints(const TransferParams& params, dvec2 range) {
+    if (!params.points.empty()) return params.points;
+    return {TransferPoint{range.x, dvec3(1.0), 0.0}, TransferPoint{range.y, dvec3(1.0), 1.0}};
+}
+
 }  // namespace vmls

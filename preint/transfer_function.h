@@ -4,8 +4,8 @@
 
 #include <vector>
 
+#include "base/transfer_params.h"
 #include "core/math.h"
-#include "io/scene.h"
 
 namespace vmls {
 
@@ -36,6 +36,10 @@ private:
 /// tau 0 everywhere), so a scene with only isosurfaces shows only isosurfaces. Windows that only
 /// touch share their edge point, and an edge that falls on a base point reuses it, so the result
 /// is sorted, never empty, and a valid TransferFunction over `range`.
+/// The transfer function to use over scalar range [range.x, range.y]: params.points, or when empty
+/// the default ramp from (colour 1, tau 0) at range.x to (colour 1, tau 1) at range.y.
+std::vector<TransferPoint> transferPoints(const TransferParams& params, dvec2 range);
+
 std::vector<TransferPoint> mergeIsoPeaks(const std::vector<TransferPoint>& points,
                                          const std::vector<IsoPeak>& isos, dvec2 range);
 

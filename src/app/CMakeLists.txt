@@ -1,11 +1,5 @@
-# The scene-level pieces (preparation of grids and meshes, the scene renderer) as a library the
-# tests share, and the vmls command.
-add_library(vmls_prepared STATIC prepared.cpp)
-target_include_directories(vmls_prepared PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(vmls_prepared PUBLIC vmls_render vmls_hull vmls_mesh vmls_scene vmls_volume
-                      PRIVATE vmls_warnings)
-
+# The vmls command: argument parsing and calls into the libraries, one file per subcommand.
 add_executable(vmls main.cpp bench.cpp mesh_command.cpp study_command.cpp view_command.cpp)
 target_compile_definitions(vmls PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(vmls PRIVATE vmls_prepared vmls_view vmls_imgui_backends vmls_stability vmls_io
+target_link_libraries(vmls PRIVATE vmls_scene vmls_view vmls_imgui_backends vmls_studies
                       vmls_warnings)

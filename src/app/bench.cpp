@@ -14,13 +14,15 @@
 #include <random>
 #include <sstream>
 
-#include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "io/bench_file.h"
 #include "io/image_compare.h"
 #include "io/image_io.h"
-#include "render/renderer.h"
+#include "render/scene_renderer.h"
+#include "scene/prepared_scene.h"
+#include "scene/grid_loading.h"
+#include "scene/tables.h"
 
 namespace fs = std::filesystem;
 
@@ -116,7 +118,7 @@ private:
         Measured m;
         PreintTables tables = buildTables(p, m.tableMs);
         CameraBasis camera = makeCameraBasis(p.scene.camera);
-        SceneRenderer renderer(m_ctx, p, tables);
+        SceneRenderer renderer(m_ctx, p.renderInputs(), tables);
         // The ground truth is rendered once: it is not timed.
         const uint32_t warmup = truth ? 0 : m_bench.warmup;
         const uint32_t repeats = truth ? 1 : m_bench.repeats;
@@ -151,13 +153,14 @@ private:
             r.dims = cat(p.grid.dims.x, "x", p.grid.dims.y, "x", p.grid.dims.z);
         }
         r.reconstruction = reconstruction;
-        r.scheme = std::string(toString(p.settings.scheme));
-        if (p.settings.scheme == Scheme::Adaptive) {
-            r.lMin = p.settings.adaptive.lMin;
-            r.lMax = p.settings.adaptive.lMax;
-            r.epsilon = p.settings.adaptive.epsilon;
+        const IntegrationParams& integration = p.scene.integration;
+        r.scheme = std::string(toString(integration.scheme));
+        if (integration.scheme == Scheme::Adaptive) {
+            r.lMin = integration.lMin;
+            r.lMax = integration.lMax;
+            r.epsilon = integration.epsilon;
         } else {
-            r.step = p.settings.standard.step;
+            r.step = integration.standardStep();
         }
         r.evaluations = m.stats.mlsEvaluations;
         r.fallbacks = m.stats.fallbacks;
@@ -352,7 +355,7 @@ private:
     /// function at random points of the 41^3 grid's box (CPU, double precision).
     void runQuality() const {
         const BenchQuality& q = m_bench.quality;
-        VolumeDesc desc;  // the default volume: Marschner-Lobb 41^3 on [-1, 1]^3
+        VolumeParams desc;  // the default volume: Marschner-Lobb 41^3 on [-1, 1]^3
         RegularGrid grid = loadRegularGrid(desc, m_bench.file);
         std::mt19937 rng(q.seed);
         std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -12,20 +12,19 @@
 #include "app/bench.h"
 #include "app/mesh_command.h"
 #include "app/view_command.h"
-#include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/vulkan_context.h"
-#include "io/heatmap.h"
 #include "io/image_compare.h"
 #include "io/image_io.h"
-#include "io/scene.h"
-#include "io/stats_json.h"
 #include "io/study_file.h"
 #include "preint/preint_table.h"
 #include "reference/reference_renderer.h"
-#include "render/renderer.h"
-#include "volume/regular_grid.h"
+#include "render/scene_renderer.h"
+#include "scene/outputs.h"
+#include "scene/prepared_scene.h"
+#include "scene/stability_warnings.h"
+#include "scene/tables.h"
 
 namespace fs = std::filesystem;
 using namespace vmls;
@@ -155,17 +154,15 @@ int cmdDevices() {
 }
 
 std::string describeIntegration(const Prepared& p) {
-    const auto& s = p.settings;
+    const IntegrationParams& s = p.scene.integration;
     std::vector<double> lengths = tableLengths(s);
-    std::string tables = cat("tables ", p.scene.integration.tableSize, "^2 x ", lengths.size(),
-                             " lengths ", lengths.front(), " .. ", lengths.back(),
-                             ", quadrature step ",
-                             tableQuadratureStep(p.scene.integration, lengths));
+    std::string tables = cat("tables ", s.tableSize, "^2 x ", lengths.size(), " lengths ",
+                             lengths.front(), " .. ", lengths.back(), ", quadrature step ",
+                             tableQuadratureStep(s, lengths));
     if (s.scheme == Scheme::Adaptive)
-        return cat("adaptive, l_min ", s.adaptive.lMin, ", l_max ", s.adaptive.lMax, ", epsilon ",
-                   s.adaptive.epsilon, ", extrema test ", s.adaptive.extrema ? "on" : "off", ", ",
-                   tables);
-    return cat(toString(s.scheme), ", step ", s.standard.step, " units, ", tables);
+        return cat("adaptive, l_min ", s.lMin, ", l_max ", s.lMax, ", epsilon ", s.epsilon,
+                   ", extrema test ", s.extrema ? "on" : "off", ", ", tables);
+    return cat(toString(s.scheme), ", step ", s.standardStep(), " units, ", tables);
 }
 
 /// The volume lines of vmls info: the grid, or the mesh / points with supports, octree and hull.
@@ -182,7 +179,7 @@ void describeVolume(const Prepared& p) {
     }
     const IrregularVolume& v = *p.irregular;
     const OctreeStats& o = v.octree.stats;
-    const ReconstructionDesc& rec = p.scene.reconstruction;
+    const ReconstructionParams& rec = p.scene.reconstruction;
     if (v.fromGrid) {
         const auto& g = p.grid;
         std::cout << "volume:       " << g.dims.x << " x " << g.dims.y << " x " << g.dims.z
@@ -209,7 +206,7 @@ void describeVolume(const Prepared& p) {
                   << c.weldedPoints << " coincident points welded, " << c.droppedTets
                   << " degenerate tets dropped, " << c.blankedPoints << " points blanked\n";
     }
-    const double c = rec.supportGiven ? rec.support : kMeshSupport;
+    const double c = rec.meshSupport();
     std::cout << "box:          [" << v.box.lo.x << ", " << v.box.lo.y << ", " << v.box.lo.z
               << "] .. [" << v.box.hi.x << ", " << v.box.hi.y << ", " << v.box.hi.z << "]\n"
               << "length unit:  " << v.points.unit
@@ -244,22 +241,23 @@ void printWarnings(const Prepared& p) {
 
 int cmdInfo(const Args& args) {
     Prepared p = prepare(args);
+    const ReconstructionParams& mls = p.scene.reconstruction;
+    const LightingParams& lighting = p.scene.lighting;
     printWarnings(p);
     std::cout << "scene:        " << p.scene.file.string() << "\n";
     describeVolume(p);
     std::cout << "tf range:     " << p.range.x << " .. " << p.range.y << "\n"
-              << "reconstruct:  " << describe(p.mls, p.irregular && !p.irregular->fromGrid)
-              << (p.mls.method != Method::Mls ? ""
+              << "reconstruct:  " << describe(mls, p.irregular && !p.irregular->fromGrid)
+              << (mls.method != Method::Mls ? ""
                   : p.irregular               ? ", neighbours by the redundant octree"
                                               : ", neighbours by index window")
               << "\n"
               << "lighting:     "
-              << (p.settings.lighting.enabled
-                      ? cat("Blinn-Phong, ambient ", p.settings.lighting.ambient, ", diffuse ",
-                            p.settings.lighting.diffuse, ", specular ", p.settings.lighting.specular,
-                            ", shininess ", p.settings.lighting.shininess,
-                            p.settings.lighting.headlight ? ", headlight" : "", ", ",
-                            p.settings.lighting.lights.size(), " directional lights")
+              << (lighting.enabled
+                      ? cat("Blinn-Phong, ambient ", lighting.ambient, ", diffuse ",
+                            lighting.diffuse, ", specular ", lighting.specular, ", shininess ",
+                            lighting.shininess, lighting.headlight ? ", headlight" : "", ", ",
+                            lighting.lights.size(), " directional lights")
                       : std::string("off"))
               << "\n"
               << "integration:  " << describeIntegration(p) << "\n"
@@ -267,8 +265,8 @@ int cmdInfo(const Args& args) {
               << ", " << p.scene.camera.eye->z << "), " << p.scene.camera.width << " x "
               << p.scene.camera.height << "\n"
               << "pass budget:  "
-              << (p.irregular ? loopTripsPerEvaluation(p.mls, p.irregular->octree)
-                              : loopTripsPerEvaluation(p.mls))
+              << (p.irregular ? loopTripsPerEvaluation(mls, p.irregular->octree)
+                              : loopTripsPerEvaluation(mls))
               << " loop trips per evaluation\n";
     return 0;
 }
@@ -298,10 +296,10 @@ int cmdRender(const Args& args) {
     CameraBasis camera = makeCameraBasis(p.scene.camera);
     Rendering rendering;
     if (args.reference) {
-        rendering = renderReference(p.field(), tables, p.settings, camera);
+        rendering = renderReference(p.field(), tables, p.settings(), camera);
     } else {
         GpuContext ctx(args.gpu);
-        SceneRenderer renderer(ctx, p, tables);
+        SceneRenderer renderer(ctx, p.renderInputs(), tables);
         rendering = renderer.render(camera);
         const RenderStats& stats = rendering.stats;
         if (ctx.validation().errors + ctx.validation().warnings > 0)
@@ -311,55 +309,9 @@ int cmdRender(const Args& args) {
             fail(stats.unfinishedRays, " rays did not finish within ", stats.passes,
                  " passes; this is a bug, please report it");
     }
-    Image& image = rendering.image;
     RenderStats& stats = rendering.stats;
     stats.tableMs = tableMs;
-    for (size_t i = 0; i < image.pixels.size(); ++i) {
-        const vec4& v = image.pixels[i];
-        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || !std::isfinite(v.w))
-            fail(p.scene.file.string(), ": pixel (", i % image.width, ", ", i / image.width,
-                 ") is not finite; this is a bug, please report it");
-    }
-
-    fs::path png = fs::path(out).replace_extension(".png");
-    fs::path json = fs::path(out).replace_extension(".json");
-    writeExr(out, image);
-    writePng(png, image);
-    if (args.heatmap)
-        writeHeatmapPng(*args.heatmap, image.width, image.height, rendering.evaluations,
-                        "MLS evaluations per pixel");
-    JsonObject j;
-    j.set("scene", p.scene.file.string());
-    j.set("renderer", std::string(args.reference ? "cpu-reference" : "gpu"));
-    j.set("scheme", std::string(toString(p.settings.scheme)));
-    j.set("gradient", std::string(p.mls.gradient == Gradient::Analytic ? "analytic" : "approximate"));
-    j.set("lighting", p.settings.lighting.enabled);
-    if (p.settings.scheme == Scheme::Adaptive) {
-        j.set("l_min", p.settings.adaptive.lMin);
-        j.set("l_max", p.settings.adaptive.lMax);
-        j.set("epsilon", p.settings.adaptive.epsilon);
-        j.set("extrema", p.settings.adaptive.extrema);
-    } else {
-        j.set("step", p.settings.standard.step);
-    }
-    j.set("width", uint64_t(stats.width));
-    j.set("height", uint64_t(stats.height));
-    j.set("rays", stats.rays);
-    j.set("mls_evaluations", stats.mlsEvaluations);
-    j.set("evaluations_per_ray", stats.rays ? double(stats.mlsEvaluations) / double(stats.rays) : 0.0);
-    j.set("evaluations_per_ray_max", uint64_t(stats.evaluationsMaxPerRay));
-    j.set("fallbacks", stats.fallbacks);
-    j.set("table_ms", stats.tableMs);
-    j.set("render_ms", stats.renderMs);
-    j.set("evaluations_per_second",
-          stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
-    j.set("lane_occupancy", stats.laneOccupancy);
-    j.set("passes", uint64_t(stats.passes));
-    j.set("tiles", uint64_t(stats.tiles));
-    j.set("steps_per_pass", uint64_t(stats.stepsPerPass));
-    j.set("unfinished_rays", stats.unfinishedRays);
-    j.set("device", stats.device);
-    j.write(json);
+    writeRenderOutputs(out, p, rendering, args.reference ? "cpu-reference" : "gpu", args.heatmap);
     std::cout << out.string() << ": " << stats.width << "x" << stats.height << ", "
               << stats.mlsEvaluations << " evaluations, " << stats.fallbacks << " fallbacks, "
               << "tables " << stats.tableMs << " ms, render " << stats.renderMs << " ms on "

@@ -11,10 +11,11 @@
 
 #include "core/error.h"
 #include "core/progress.h"
-#include "io/scene.h"
+#include "io/scene_file.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesher.h"
 #include "reference/reconstruction.h"
+#include "scene/grid_loading.h"
 #include "volume/regular_grid.h"
 
 namespace fs = std::filesystem;
@@ -203,7 +204,7 @@ int runMeshCommand(int argc, char** argv) {
         std::cout << "volume:        " << grid.dims.x << " x " << grid.dims.y << " x "
                   << grid.dims.z
                   << " from " << a.inputs[0] << "\n";
-        TetMesh mesh = meshBox(grid, a.meshing, base);
+        TetMesh mesh = meshBox(grid.box(), a.meshing, base, trilinearValue(grid), "trilinear");
         mesh.file = fs::path(base).concat(".ele");
         double ms = nowMs() - t0;
         write(mesh, base);

@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/vulkan_context.h"
-#include "stability/study.h"
+#include "studies/study.h"
 
 namespace fs = std::filesystem;
 

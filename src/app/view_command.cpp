@@ -17,10 +17,14 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
-#include "app/prepared.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "io/image_io.h"
+#include "io/scene_file.h"
+#include "scene/outputs.h"
+#include "scene/prepared_scene.h"
+#include "scene/scene_edit.h"
+#include "scene/stability_warnings.h"
 #include "view/orbit_camera.h"
 #include "view/panel.h"
 #include "view/presenter.h"
@@ -334,7 +338,7 @@ private:
 // The scene as the window has it: edited, with the window's camera.
 Scene sceneToSave(const ViewSession& session, const OrbitCamera& camera) {
     Scene s = session.scene();
-    CameraDesc c = camera.desc();
+    CameraParams c = camera.desc();
     c.width = s.camera.width;
     c.height = s.camera.height;
     s.camera = c;
@@ -446,7 +450,7 @@ int runViewCommand(int argc, char** argv) {
         fail("no Vulkan device can show a window on this display (", e.what(), "); ", kUseRender);
     }
 
-    const CameraDesc sceneCamera = p.scene.camera;
+    const CameraParams sceneCamera = p.scene.camera;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     std::string title = "vmls view " + p.scene.file.filename().string();
     // A scripted session's window is the scene's image; an interactive one has room for the panel.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.h"
+#include "io/scene_file.h"
 
 namespace vmls {
 

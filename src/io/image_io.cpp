@@ -43,12 +43,6 @@ constexpr const char* kChannels[4] = {"R", "G", "B", "A"};
 
 }  // namespace
 
-uint8_t toByte(float linear, bool srgb) {
-    double c = std::isnan(linear) ? 0.0 : std::clamp(double(linear), 0.0, 1.0);
-    if (srgb) c = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
-    return uint8_t(std::lround(c * 255.0));
-}
-
 void writeExr(const std::filesystem::path& path, const Image& image) {
     checkImage(path, image);
     createParent(path);

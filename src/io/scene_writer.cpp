@@ -1,6 +1,6 @@
 // Scene writing, the inverse of scene.cpp: parseScene(sceneToToml(s)) == s for every scene the
 // reader can produce, so that a scene edited in vmls view can be saved and rendered again.
-#include "io/scene.h"
+#include "io/scene_file.h"
 
 #include <array>
 #include <cerrno>
@@ -88,7 +88,7 @@ private:
     std::string m_what;
 };
 
-void writeCamera(TomlWriter& w, const CameraDesc& camera) {
+void writeCamera(TomlWriter& w, const CameraParams& camera) {
     w.table("[camera]");
     // Unset, they are derived from the volume box when it is known (resolveCamera).
     if (camera.eye) w.vector("eye", *camera.eye);
@@ -101,7 +101,7 @@ void writeCamera(TomlWriter& w, const CameraDesc& camera) {
 
 // Keys the reader rejects for the volume's source (they would go unused) are left out, so that
 // the file loads: file with marschner_lobb, solution but with plot3d, the raw keys but with raw.
-void writeVolume(TomlWriter& w, const VolumeDesc& volume) {
+void writeVolume(TomlWriter& w, const VolumeParams& volume) {
     w.table("[volume]");
     w.string("source", toString(volume.source));
     w.vector("dims", volume.dims);
@@ -126,7 +126,7 @@ void writeVolume(TomlWriter& w, const VolumeDesc& volume) {
     }
 }
 
-void writeReconstruction(TomlWriter& w, const ReconstructionDesc& rec, VolumeSource source) {
+void writeReconstruction(TomlWriter& w, const ReconstructionParams& rec, VolumeSource source) {
     w.table("[reconstruction]");
     w.string("method", toString(rec.method));
     w.string("basis", toString(rec.basis));
@@ -135,7 +135,7 @@ void writeReconstruction(TomlWriter& w, const ReconstructionDesc& rec, VolumeSou
     // grid default 2.4 would replace. Grids use the value either way (supportGiven only concerns
     // irregular data), so one that differs from the default is written even when not given.
     const bool irregular = source == VolumeSource::Mesh || source == VolumeSource::Plot3d;
-    if (rec.supportGiven || (!irregular && rec.support != ReconstructionDesc{}.support))
+    if (rec.supportGiven || (!irregular && rec.support != ReconstructionParams{}.support))
         w.number("support", rec.support);
     w.integer("neighbours", rec.neighbours);
     w.string("neighbour_search", toString(rec.neighbourSearch));
@@ -146,7 +146,7 @@ void writeReconstruction(TomlWriter& w, const ReconstructionDesc& rec, VolumeSou
     w.string("gpu_frame", rec.gpuWorldFrame ? "world" : "centred");
 }
 
-void writeTransfer(TomlWriter& w, const TransferDesc& transfer) {
+void writeTransfer(TomlWriter& w, const TransferParams& transfer) {
     w.table("[transfer]");
     // No points is the default ramp (or the transparent base of isos); the reader rejects [].
     if (!transfer.points.empty()) w.points(transfer.points);
@@ -160,7 +160,7 @@ void writeTransfer(TomlWriter& w, const TransferDesc& transfer) {
     }
 }
 
-void writeIntegration(TomlWriter& w, const IntegrationDesc& integration) {
+void writeIntegration(TomlWriter& w, const IntegrationParams& integration) {
     w.table("[integration]");
     w.string("scheme", toString(integration.scheme));
     w.number("step", integration.step);
@@ -175,7 +175,7 @@ void writeIntegration(TomlWriter& w, const IntegrationDesc& integration) {
     if (integration.tableStep) w.number("table_step", *integration.tableStep);
 }
 
-void writeLighting(TomlWriter& w, const LightingDesc& lighting) {
+void writeLighting(TomlWriter& w, const LightingParams& lighting) {
     w.table("[lighting]");
     w.boolean("enabled", lighting.enabled);
     w.number("ambient", lighting.ambient);

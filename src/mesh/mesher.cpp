@@ -17,7 +17,6 @@
 
 #include "core/error.h"
 #include "core/progress.h"
-#include "reference/reconstruction.h"
 
 namespace fs = std::filesystem;
 
@@ -122,8 +121,8 @@ std::string tetgenSwitches(const MeshingOptions& o, double domainVolume) {
     return s;
 }
 
-TetMesh meshBox(const RegularGrid& grid, const MeshingOptions& options, const fs::path& name) {
-    Box b = grid.box();
+TetMesh meshBox(const Box& b, const MeshingOptions& options, const fs::path& name,
+                const std::function<double(const dvec3&)>& value, const std::string& valueName) {
     tetgenio in;
     std::vector<dvec3> corners;
     for (int k = 0; k < 2; ++k)
@@ -157,8 +156,8 @@ TetMesh meshBox(const RegularGrid& grid, const MeshingOptions& options, const fs
     TetMesh mesh = runTetgen(in, options.seedPoints > 0 ? &addin : nullptr, switches, name.string(),
                              options.verbose);
     for (size_t i = 0; i < mesh.points.size(); ++i)
-        mesh.values[i] = trilinearGrid(grid, glm::clamp(mesh.points[i], b.lo, b.hi)).value;
-    mesh.valueName = "trilinear";
+        mesh.values[i] = value(glm::clamp(mesh.points[i], b.lo, b.hi));
+    mesh.valueName = valueName;
     validate(mesh, true);
     return mesh;
 }

@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "mesh/tet_mesh.h"
-#include "volume/regular_grid.h"
 
 namespace vmls {
 
@@ -37,9 +36,10 @@ std::string tetgenSwitches(const MeshingOptions& options, double domainVolume);
 /// refinement (calibrated on boxes: tets come out smaller than the bound).
 double maxVolumeForTets(double domainVolume, size_t tets);
 
-/// Tetrahedralizes grid.box() and samples the grid trilinearly at every vertex.
-TetMesh meshBox(const RegularGrid& grid, const MeshingOptions& options,
-                const std::filesystem::path& name);
+/// Tetrahedralizes `box`; every vertex gets value(x) at its position x clamped to the box, and
+/// the values are named `valueName` (vmls mesh box samples a grid trilinearly).
+TetMesh meshBox(const Box& box, const MeshingOptions& options, const std::filesystem::path& name,
+                const std::function<double(const dvec3&)>& value, const std::string& valueName);
 
 /// TetGen's Delaunay tetrahedralization of `points` (their convex hull; no refinement, so no
 /// point is added and the indices are those of `points`); values zero. Throws Error naming

@@ -39,8 +39,8 @@ End lerpEnd(const End& a, const End& b, double u) {
 }  // namespace
 
 RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
-                            const AdaptiveSettings& settings, const Lighting& lighting,
-                            const dvec3& eye, const dvec3& dir) {
+                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir) {
+    const IntegrationParams& adaptive = settings.integration;
     RayResult out;
     const double unit = field.unit;
     const uint32_t finest = tables.levels() - 1;  // J
@@ -53,18 +53,18 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         return End{m.value, glm::dot(m.gradient, dir) * unit, 0,
-                   shadeFactors(lighting, m.gradient, dir)};
+                   shadeFactors(settings, m.gradient, dir)};
     };
     // Colour and opacity of a table-length interval of level j from a to b.
     auto interval = [&](uint32_t j, const End& from, const End& to) {
-        if (!lighting.enabled) return tables.lookup(j, from.s, to.s);
-        return shade(tables.lookupWeighted(j, from.s, to.s), intervalShading(lighting, from.k, to.k));
+        if (!settings.lighting.enabled) return tables.lookup(j, from.s, to.s);
+        return shade(tables.lookupWeighted(j, from.s, to.s), intervalShading(settings, from.k, to.k));
     };
 
     dvec4 acc(0.0);
     // Each span inside the domain on its own, from its entry point, with the opacity carried on.
     for (const dvec2& span : field.spans(eye, dir)) {
-    if (acc.w >= settings.opacityCutoff) break;
+    if (acc.w >= adaptive.opacityCutoff) break;
     const double tEnter = span.x, tExit = span.y;
     End a = evaluate(tEnter);  // start of the current interval
     End stack[VMLS_MAX_LEVELS];
@@ -80,7 +80,7 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
     while (true) {
         if (n == 0) {
             double remaining = (tExit - tTop) / unit;
-            if (remaining <= 1e-5 || acc.w >= settings.opacityCutoff) break;
+            if (remaining <= 1e-5 || acc.w >= adaptive.opacityCutoff) break;
             offset = 0;
             if (!clipped && remaining >= lMax * (1.0 - 1e-4)) {
                 toExit = remaining <= lMax * (1.0 + 1e-4);
@@ -132,8 +132,8 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
                 dvec4 c2 = compose(interval(j + 1, a, mid), interval(j + 1, mid, top));
                 double diff = glm::length(dvec3(c) - dvec3(c2));
                 double norm = glm::length(dvec3(c));
-                bool split = diff > 0.0 && (1.0 - acc.w) * diff >= settings.epsilon * norm;
-                split = split || (settings.extrema && a.d * top.d < 0.0);
+                bool split = diff > 0.0 && (1.0 - acc.w) * diff >= adaptive.epsilon * norm;
+                split = split || (adaptive.extrema && a.d * top.d < 0.0);
                 if (split && n == 1 && virtualEnd) {
                     // Make the interpolated end of this piece real before splitting it.
                     End b = evaluate(tTop + tables.lengths[piece] * unit);
@@ -158,7 +158,7 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
         a = top;
         --n;
         if (n == 0) tTop = toExit ? tExit : tTop + tables.lengths[piece] * unit;
-        if (acc.w >= settings.opacityCutoff) break;
+        if (acc.w >= adaptive.opacityCutoff) break;
     }
     }
     out.color = acc;

@@ -196,7 +196,7 @@ FieldSample mlsFitBasis(const ReconstructionParams& params, Enumerate&& enumerat
 
 // One default pivot threshold for the scene key, the CPU reference and the shaders.
 static_assert(ReconstructionParams{}.pivot == VMLS_PIVOT_RELATIVE);
-static_assert(ReconstructionDesc{}.pivot == VMLS_PIVOT_RELATIVE);
+static_assert(ReconstructionParams{}.pivot == VMLS_PIVOT_RELATIVE);
 
 FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
     // Grid coordinates: d in spacings, so the support is per axis.

@@ -35,18 +35,6 @@ void cellOf(const RegularGrid& grid, const dvec3& x, ivec3& cell, dvec3& t) {
 
 }  // namespace
 
-ReconstructionParams reconstructionParams(const ReconstructionDesc& desc) {
-    ReconstructionParams p;
-    p.method = desc.method;
-    p.basis = desc.basis;
-    p.weight = desc.weight;
-    p.support = desc.support;
-    p.gradient = desc.gradient;
-    p.gpuWorldFrame = desc.gpuWorldFrame;
-    p.pivot = desc.pivot;
-    return p;
-}
-
 FieldSample trilinearGrid(const RegularGrid& grid, const dvec3& x) {
     ivec3 c;
     dvec3 t;

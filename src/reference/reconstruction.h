@@ -2,8 +2,10 @@
 // or the reference methods it is compared with (trilinear, cubic B-spline). CPU, double precision.
 #pragma once
 
+#include <string>
+
 #include "core/math.h"
-#include "io/scene.h"
+#include "base/reconstruction_params.h"
 #include "volume/regular_grid.h"
 
 namespace vmls {
@@ -18,27 +20,17 @@ struct FieldSample {
     bool fallback = false;  // MLS: the basis was undetermined and a smaller one was used
 };
 
-/// Parameters of the reconstruction of a regular grid.
-struct ReconstructionParams {
-    Basis basis = Basis::Linear;
-    double support = 2.4;  // MLS: radius in grid spacings, per axis
-    Gradient gradient = Gradient::Approximate;
-    Method method = Method::Mls;
-    Weight weight = Weight::Wendland;
-    bool gpuWorldFrame = false;  // GPU positions in world coordinates (see renderOrigin)
-    double pivot = 1e-2;  // relative LDL^T pivot threshold: D_k <= pivot A_kk is undetermined
-                          // (VMLS_PIVOT_RELATIVE; docs/stability.md justifies it)
-};
-
-/// The parameters of a scene's [reconstruction] table.
-ReconstructionParams reconstructionParams(const ReconstructionDesc& desc);
-
 /// f(x) and its gradient at world position x with params.method.
 FieldSample reconstruct(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x);
 
 /// Trilinear interpolation of the samples and of their central-difference gradients (one-sided
 /// on the faces, by the linear extension of the grid).
 FieldSample trilinearGrid(const RegularGrid& grid, const dvec3& x);
+
+/// The trilinear value at a point, as a function (to sample a grid at new points: vmls mesh box).
+inline auto trilinearValue(const RegularGrid& grid) {
+    return [&grid](const dvec3& x) { return trilinearGrid(grid, x).value; };
+}
 
 /// Cubic B-spline convolution sum_ijk f_ijk B(x-i) B(y-j) B(z-k) and its exact gradient, with the
 /// grid extended linearly by one sample beyond each face (so linear fields are reproduced).

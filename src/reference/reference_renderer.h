@@ -4,19 +4,11 @@
 
 #include <vector>
 
-#include "core/render_stats.h"
-#include "io/image_io.h"
-#include "reference/camera.h"
+#include "base/camera.h"
+#include "base/rendering.h"
 #include "reference/integrator.h"
 
 namespace vmls {
-
-/// An image with what it cost: MLS evaluations per pixel (row-major like the image) and totals.
-struct Rendering {
-    Image image;
-    std::vector<uint32_t> evaluations;
-    RenderStats stats;
-};
 
 /// Renders every pixel with integrateRay; stats.renderMs is host wall time.
 Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& mls,
@@ -26,10 +18,5 @@ Rendering renderReference(const RegularGrid& grid, const ReconstructionParams& m
 /// The same for any field (scattered samples, several spans per ray).
 Rendering renderReference(const Field& field, const PreintTables& tables,
                           const IntegratorSettings& settings, const CameraBasis& camera);
-
-/// Fills the totals of stats (rays, evaluations, mean/max per ray, lane occupancy for groups of
-/// 8 horizontally neighbouring pixels, as a GPU subgroup of 8 sees them) from per-pixel counts.
-void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,
-                          RenderStats& stats);
 
 }  // namespace vmls

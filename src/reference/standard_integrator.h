@@ -11,16 +11,10 @@
 
 namespace vmls {
 
-/// Settings of a standard-scheme ray.
-struct StandardSettings {
-    double step = 0.5;            // units
-    double opacityCutoff = 0.99;  // early termination
-};
-
 /// Shading factors of an interval from those at its ends: interpolated along it (preintegrated
 /// lighting), or the back end's for both without preintegration (one normal per interval).
-inline ShadeEnds intervalShading(const Lighting& lighting, dvec2 front, dvec2 back) {
-    if (!lighting.preintegrated) front = back;
+inline ShadeEnds intervalShading(const IntegratorSettings& settings, dvec2 front, dvec2 back) {
+    if (!settings.preintegratedLighting) front = back;
     return {front.x, back.x, front.y, back.y};
 }
 
@@ -33,10 +27,10 @@ struct RayResult {
 
 /// Integrates one ray through each span of the field's domain: samples at k*step (units) from the eye, clipped first
 /// and last intervals through PreintTables::lookupLength, front-to-back compositing (Eq. 14, 15).
-/// tables.lengths must be standardLengths(settings.step). `dir` is normalized.
-/// With lighting enabled the tables must be weighted (front/back parts, Lum et al.).
+/// The step is settings.integration.standardStep(); tables.lengths must be standardLengths of it.
+/// `dir` is normalized. With lighting enabled the tables must be weighted (front/back parts, Lum
+/// et al.).
 RayResult integrateStandard(const Field& field, const PreintTables& tables,
-                            const StandardSettings& settings, const Lighting& lighting,
-                            const dvec3& eye, const dvec3& dir);
+                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir);
 
 }  // namespace vmls

@@ -9,7 +9,7 @@
 #include "gpu/compute_kernel.h"
 #include "gpu/gpu_buffer.h"
 #include "hull/hull.h"
-#include "reference/camera.h"
+#include "base/camera.h"
 #include "shared/hull_layout.h"
 
 namespace vmls {

@@ -181,25 +181,25 @@ shared::RenderParams makeRenderParams(const RegularGrid& grid, const Reconstruct
     p.gridOrigin = vec4(vec3(grid.origin - origin), float(mls.support));
     p.gridInvSpacing = vec4(vec3(1.0 / grid.spacing), 0.0f);
     p.gridDims = glm::uvec4(grid.dims, 0u);
+    const IntegrationParams& integration = settings.integration;
     if (tables) {
         p.tableRange = vec4(float(tables->range.x), float(tables->range.y),
-                            float(tables->lengths[0]), float(settings.standard.opacityCutoff));
+                            float(tables->lengths[0]), float(integration.opacityCutoff));
         p.tableInfo = glm::uvec4(tables->size, tables->levels(), 1u, 0u);
     }
-    if (settings.scheme == Scheme::Adaptive) {
-        p.tableRange.w = float(settings.adaptive.opacityCutoff);
-        p.adaptive = vec4(float(settings.adaptive.lMin), float(settings.adaptive.epsilon),
-                          settings.adaptive.extrema ? 1.0f : 0.0f, 0.0f);
-    }
-    const Lighting& l = settings.lighting;
+    if (integration.scheme == Scheme::Adaptive)
+        p.adaptive = vec4(float(integration.lMin), float(integration.epsilon),
+                          integration.extrema ? 1.0f : 0.0f, 0.0f);
+    const LightingParams& l = settings.lighting;
     if (l.lights.size() > VMLS_MAX_LIGHTS)
         fail("[[lighting.lights]]: ", l.lights.size(), " lights, at most ", VMLS_MAX_LIGHTS,
              " directional lights besides the headlight are supported");
     p.material = vec4(float(l.ambient), float(l.diffuse), float(l.specular), float(l.shininess));
     p.lightInfo = glm::uvec4(l.headlight ? 1u : 0u, uint32_t(l.lights.size()),
-                             l.preintegrated ? 1u : 0u, 0u);
-    for (size_t i = 0; i < l.lights.size(); ++i) p.lights[i] = vec4(l.lights[i]);
-    p.shadingMisc = vec4(float(l.gradientFloor), 0.0f, 0.0f, 0.0f);
+                             settings.preintegratedLighting ? 1u : 0u, 0u);
+    for (size_t i = 0; i < l.lights.size(); ++i)
+        p.lights[i] = vec4(dvec4(l.lights[i].towards(), l.lights[i].intensity));
+    p.shadingMisc = vec4(float(settings.gradientFloor), 0.0f, 0.0f, 0.0f);
     p.image = glm::uvec4(camera.width, camera.height, 0u, 0u);
     return p;
 }
@@ -236,7 +236,7 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
     if (points && mls.method != Method::Mls && mls.method != Method::TetLinear)
         fail("scattered samples and meshes are reconstructed by MLS: [reconstruction] method = \"",
              toString(mls.method), "\" needs a regular grid");
-    std::vector<double> expected = tableLengths(settings);
+    std::vector<double> expected = tableLengths(settings.integration);
     if (tables.lengths.size() != expected.size() ||
         std::abs(tables.lengths[0] - expected[0]) > 1e-12 * expected[0])
         fail("internal: the preintegration tables do not have the lengths the scheme uses");
@@ -259,7 +259,7 @@ void Renderer::reloadTables() {
 ComputeKernel& Renderer::prepareKernel(bool domain) {
     // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
     // small frame's rays): only whether the rays have spans changes between frames.
-    const bool adaptive = m_settings.scheme == Scheme::Adaptive;
+    const bool adaptive = m_settings.integration.scheme == Scheme::Adaptive;
     if (!m_kernel || m_kernelDomain != domain) {
         // new, not make_unique: the specialization list is a braced initializer.
         m_kernel.reset(new ComputeKernel(m_ctx,
@@ -284,7 +284,7 @@ ComputeKernel& Renderer::prepareKernel(bool domain) {
 
 Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
-    const bool adaptive = m_settings.scheme == Scheme::Adaptive;
+    const bool adaptive = m_settings.integration.scheme == Scheme::Adaptive;
     const size_t stateBytes = adaptive ? sizeof(shared::AdaptiveRayState) : sizeof(shared::RayState);
     shared::RenderParams params =
         makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera, m_origin);

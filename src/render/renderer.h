@@ -7,17 +7,17 @@
 #include <memory>
 #include <vector>
 
-#include "core/render_stats.h"
+#include "base/camera.h"
+#include "base/integrator_settings.h"
+#include "base/reconstruction_params.h"
+#include "base/rendering.h"
 #include "gpu/compute_kernel.h"
 #include "gpu/gpu_buffer.h"
-#include "io/image_io.h"
-#include "preint/preint_table.h"
-#include "reference/camera.h"
-#include "reference/integrator.h"
-#include "reference/reference_renderer.h"
 #include "points/octree.h"
 #include "points/point_set.h"
+#include "preint/preint_table.h"
 #include "shared/raycast_layout.h"
+#include "volume/regular_grid.h"
 
 namespace vmls {
 

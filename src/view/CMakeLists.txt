@@ -2,8 +2,7 @@
 # its tables and renderer, the transfer-function editor), with no window, for tests. vmls_view:
 # the GLFW window's swapchain and the Dear ImGui panel.
 add_library(vmls_view_session STATIC view_session.cpp transfer_editor.cpp)
-target_include_directories(vmls_view_session PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(vmls_view_session PUBLIC vmls_prepared PRIVATE vmls_warnings)
+target_link_libraries(vmls_view_session PUBLIC vmls_scene PRIVATE vmls_warnings)
 
 # Dear ImGui from Debian's libimgui-dev: the library, and its GLFW and Vulkan backends compiled
 # from the sources the package installs (they are not part of the project).
@@ -22,6 +21,5 @@ target_include_directories(vmls_imgui_backends PUBLIC ${IMGUI_INCLUDE_DIRS}
 target_link_libraries(vmls_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
 
 add_library(vmls_view STATIC presenter.cpp panel.cpp)
-target_include_directories(vmls_view PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(vmls_view PUBLIC vmls_view_session vmls_gpu vmls_io glfw
+target_link_libraries(vmls_view PUBLIC vmls_view_session vmls_gpu glfw
                       PRIVATE vmls_imgui_backends vmls_warnings)

@@ -5,19 +5,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/scene.h"
-#include "reference/camera.h"
+#include "base/camera.h"
 
 namespace vmls {
 
 class OrbitCamera {
 public:
     /// `initial` must have its eye and target resolved (see resolveCamera).
-    explicit OrbitCamera(const CameraDesc& initial) : m_initial(initial), m_desc(initial) {}
+    explicit OrbitCamera(const CameraParams& initial) : m_initial(initial), m_desc(initial) {}
 
     void reset() { m_desc = m_initial; }
     /// The camera as a scene's [camera] (what vmls view saves).
-    const CameraDesc& desc() const { return m_desc; }
+    const CameraParams& desc() const { return m_desc; }
 
     /// Rotates the eye about the world up axis through the target by `yaw` and about the camera's
     /// right axis by `pitch` (radians), keeping the eye off the up axis.
@@ -50,7 +49,7 @@ public:
 
     /// The camera at a width x height image; the vertical field of view stays.
     CameraBasis basis(uint32_t width, uint32_t height) const {
-        CameraDesc d = m_desc;
+        CameraParams d = m_desc;
         d.width = width;
         d.height = height;
         return makeCameraBasis(d);
@@ -62,8 +61,8 @@ private:
         return v * std::cos(a) + glm::cross(k, v) * std::sin(a) + k * glm::dot(k, v) * (1.0 - std::cos(a));
     }
 
-    CameraDesc m_initial;
-    CameraDesc m_desc;
+    CameraParams m_initial;
+    CameraParams m_desc;
 };
 
 }  // namespace vmls

@@ -295,7 +295,7 @@ void Panel::transferEditor() {
 }
 
 void Panel::integration() {
-    IntegrationDesc& d = m_integration;
+    IntegrationParams& d = m_integration;
     bool edit = combo("scheme", d.scheme, std::array<Scheme, 2>{Scheme::Standard, Scheme::Adaptive});
     if (d.scheme == Scheme::Standard) {
         edit |= dragDouble("step", d.step, 0.01f, 0.01, 8.0);
@@ -320,7 +320,7 @@ void Panel::integration() {
 }
 
 void Panel::reconstruction() {
-    ReconstructionDesc& d = m_reconstruction;
+    ReconstructionParams& d = m_reconstruction;
     const Prepared& p = m_session.prepared();
     const bool irregular = p.irregular && !p.irregular->fromGrid;
     bool edit = false;
@@ -363,7 +363,7 @@ void Panel::reconstruction() {
 }
 
 void Panel::lighting() {
-    LightingDesc& d = m_lighting;
+    LightingParams& d = m_lighting;
     bool edit = ImGui::Checkbox("shading (preintegrated Blinn-Phong)", &d.enabled);
     if (d.enabled) {
         edit |= dragDouble("ambient", d.ambient, 0.01f, 0.0, 4.0);

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "core/render_stats.h"
+#include "base/rendering.h"
 #include "view/transfer_editor.h"
 #include "view/view_session.h"
 
@@ -52,9 +52,9 @@ private:
     ViewSession& m_session;
     std::string m_device;
     TransferEditor m_editor;
-    IntegrationDesc m_integration;
-    ReconstructionDesc m_reconstruction;
-    LightingDesc m_lighting;
+    IntegrationParams m_integration;
+    ReconstructionParams m_reconstruction;
+    LightingParams m_lighting;
     std::optional<size_t> m_selected;  // control point
     bool m_dragging = false;
     float m_tauScale = 1.0f;  // the editor plot's top, extinction per unit

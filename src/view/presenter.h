@@ -8,9 +8,9 @@
 
 #include <vulkan/vulkan_raii.hpp>
 
+#include "base/image.h"
 #include "gpu/gpu_buffer.h"
 #include "gpu/vulkan_context.h"
-#include "io/image_io.h"
 
 struct GLFWwindow;
 struct ImDrawData;

@@ -11,7 +11,7 @@
 
 namespace vmls {
 
-TransferEditor::TransferEditor(const TransferDesc& desc, dvec2 range) : m_desc(desc), m_range(range) {
+TransferEditor::TransferEditor(const TransferParams& desc, dvec2 range) : m_desc(desc), m_range(range) {
     if (!(range.y > range.x)) fail("the transfer function's range is empty (", range.x, " .. ", range.y, ")");
     m_desc.points = transferPoints(desc, range);
     if (m_desc.points.size() < 2) {

@@ -6,16 +6,17 @@
 #include <cstddef>
 #include <optional>
 
-#include "io/scene.h"
+#include "base/transfer_params.h"
+#include "core/math.h"
 
 namespace vmls {
 
 class TransferEditor {
 public:
     /// `desc` over the scalar `range`; empty points become the default ramp, made explicit.
-    TransferEditor(const TransferDesc& desc, dvec2 range);
+    TransferEditor(const TransferParams& desc, dvec2 range);
 
-    const TransferDesc& desc() const { return m_desc; }
+    const TransferParams& desc() const { return m_desc; }
     dvec2 range() const { return m_range; }
     size_t points() const { return m_desc.points.size(); }
     const TransferPoint& point(size_t i) const { return m_desc.points.at(i); }
@@ -41,7 +42,7 @@ public:
     std::optional<size_t> pick(double s, double tau, double tauScale, double radius) const;
 
 private:
-    TransferDesc m_desc;
+    TransferParams m_desc;
     dvec2 m_range;
 };
 

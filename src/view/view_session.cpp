@@ -8,6 +8,8 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "scene/scene_edit.h"
+#include "scene/tables.h"
 
 namespace vmls {
 
@@ -15,29 +17,29 @@ ViewSession::ViewSession(const GpuContext& ctx, Prepared prepared)
     : m_ctx(ctx), m_prepared(std::make_unique<Prepared>(std::move(prepared))) {
     m_edited = m_prepared->scene;
     m_tables = std::make_unique<PreintTables>(buildTables(*m_prepared, m_tableMs));
-    m_renderer = std::make_unique<SceneRenderer>(ctx, *m_prepared, *m_tables);
+    m_renderer = std::make_unique<SceneRenderer>(ctx, m_prepared->renderInputs(), *m_tables);
 }
 
 ViewSession::~ViewSession() {
     if (m_job.valid()) m_job.wait();
 }
 
-void ViewSession::setTransfer(const TransferDesc& transfer) {
+void ViewSession::setTransfer(const TransferParams& transfer) {
     m_edited.transfer = transfer;
     request(Change::Transfer);
 }
 
-void ViewSession::setIntegration(const IntegrationDesc& integration) {
+void ViewSession::setIntegration(const IntegrationParams& integration) {
     m_edited.integration = integration;
     request(Change::Settings);
 }
 
-void ViewSession::setLighting(const LightingDesc& lighting) {
+void ViewSession::setLighting(const LightingParams& lighting) {
     m_edited.lighting = lighting;
     request(Change::Settings);
 }
 
-void ViewSession::setReconstruction(const ReconstructionDesc& reconstruction) {
+void ViewSession::setReconstruction(const ReconstructionParams& reconstruction) {
     m_edited.reconstruction = reconstruction;
     // A grid's MLS parameters are uniforms and specialization constants; scattered samples carry
     // supports (and an octree over them) that follow from the reconstruction.
@@ -66,9 +68,7 @@ void ViewSession::start() {
         try {
             // The reader's checks of every value, through the text the panel would save.
             // (Messages name the scene file "as edited": their line numbers are the saved text's.)
-            b.scene = parseScene(sceneToToml(scene), scene.file.string() + " (as edited)");
-            b.scene.file = scene.file;
-            b.scene.camera = scene.camera;
+            b.scene = checkedEdit(scene);
             if (changes & unsigned(Change::Volume)) {
                 b.prepared = std::make_unique<Prepared>(prepareScene(b.scene));
                 b.tables = std::make_unique<PreintTables>(
@@ -80,14 +80,13 @@ void ViewSession::start() {
                     b.prepared->scene.integration = b.scene.integration;
                     b.prepared->scene.reconstruction = b.scene.reconstruction;
                     b.prepared->scene.lighting = b.scene.lighting;
-                    refreshSettings(*b.prepared);
                 }
                 b.tables = std::make_unique<PreintTables>(buildTables(b.scene, range, b.tableMs, true));
             }
             if (b.prepared) {
                 // Buffers are created and filled through their mappings, pipelines compiled:
                 // nothing here submits to the queue the frame loop uses.
-                b.renderer = std::make_unique<SceneRenderer>(*ctx, *b.prepared, *b.tables);
+                b.renderer = std::make_unique<SceneRenderer>(*ctx, b.prepared->renderInputs(), *b.tables);
                 b.renderer->prepareKernels();
             }
         } catch (const std::exception& e) {

@@ -9,7 +9,12 @@
 #include <optional>
 #include <string>
 
-#include "app/prepared.h"
+#include "base/rendering.h"
+#include "base/scene.h"
+#include "gpu/vulkan_context.h"
+#include "preint/preint_table.h"
+#include "render/scene_renderer.h"
+#include "scene/prepared_scene.h"
 
 namespace vmls {
 
@@ -30,10 +35,10 @@ public:
     /// frame loop's thread alone submits work). A transfer-function edit rebuilds only the tables; the other
     /// sections also rebuild the renderer, and a reconstruction edit of scattered samples (a mesh,
     /// points, a grid through the octree) prepares the volume again (supports and octree).
-    void setTransfer(const TransferDesc& transfer);
-    void setIntegration(const IntegrationDesc& integration);
-    void setReconstruction(const ReconstructionDesc& reconstruction);
-    void setLighting(const LightingDesc& lighting);
+    void setTransfer(const TransferParams& transfer);
+    void setIntegration(const IntegrationParams& integration);
+    void setReconstruction(const ReconstructionParams& reconstruction);
+    void setLighting(const LightingParams& lighting);
 
     /// Takes a finished build into use and starts the next pending one; `wait` blocks until no
     /// edit is pending. Returns true when the frames changed (the view should refine again).

@@ -1,4 +1,4 @@
-// Regular grids of scalar samples: the analytic Marschner-Lobb volume and raw files.
+// Regular grids of scalar samples, and the analytic Marschner-Lobb volume.
 #pragma once
 
 #include <algorithm>
@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/math.h"
-#include "io/scene.h"
 
 namespace vmls {
 
@@ -19,6 +18,9 @@ struct RegularGrid {
     std::vector<float> values;
     double minValue = 0.0;  // data min
     double maxValue = 0.0;  // data max
+
+    /// Sets minValue and maxValue from the values (which must not be empty).
+    void updateValueRange();
 
     size_t index(uint32_t i, uint32_t j, uint32_t k) const {
         return size_t(i) + size_t(dims.x) * (size_t(j) + size_t(dims.y) * size_t(k));
@@ -37,19 +39,7 @@ double marschnerLobb(const dvec3& p);
 /// Its analytic gradient (world units).
 dvec3 marschnerLobbGradient(const dvec3& p);
 
-/// Builds the grid a scene describes (samples Marschner-Lobb or reads the raw file).
-/// Throws Error naming the file on a missing/short/long file and on NaN or infinite samples.
-RegularGrid loadRegularGrid(const VolumeDesc& desc, const std::filesystem::path& sceneFile);
-
-/// The scalar range the transfer function is defined over: desc.range or data min..max
-/// (widened by 0.5 on each side when the data is constant).
-dvec2 transferRange(const VolumeDesc& desc, const RegularGrid& grid);
-
-/// Fills a missing camera target with the box centre and a missing eye with
-/// target + d * normalize(1, -1.6, 0.8), d = 1.1 * (half box diagonal) / sin(fov/2);
-/// throws Error when eye == target or up is parallel to the view direction.
-void resolveCamera(CameraDesc& camera, const RegularGrid& grid);
-/// The same around any box (irregular data: the points' bounding box).
-void resolveCamera(CameraDesc& camera, const Box& box);
+/// The grid of `dims` samples at origin + (i,j,k)*spacing holding the Marschner-Lobb function.
+RegularGrid sampleMarschnerLobb(const uvec3& dims, const dvec3& origin, const dvec3& spacing);
 
 }  // namespace vmls

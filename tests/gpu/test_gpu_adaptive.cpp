@@ -4,10 +4,15 @@
 
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
+#include "io/scene_file.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
+#include "scene/camera_resolution.h"
+#include "scene/grid_loading.h"
+#include "support/test_settings.h"
 
 using namespace vmls;
+using vmls::testing::adaptiveSettings;
 using vmls::testing::GpuTest;
 
 namespace {
@@ -26,18 +31,21 @@ struct DefaultScene {
         scene = loadScene(VMLS_SOURCE_DIR "/scenes/marschner_lobb.toml");
         grid = loadRegularGrid(scene.volume, scene.file);
         scene.camera.width = scene.camera.height = size;
-        resolveCamera(scene.camera, grid);
+        resolveCamera(scene.camera, grid.box());
         camera = makeCameraBasis(scene.camera);
         mls = {scene.reconstruction.basis, scene.reconstruction.support};
-        tf = TransferFunction(scene.transfer.points, transferRange(scene.volume, grid));
+        tf = TransferFunction(scene.transfer.points,
+                              transferRange(scene.volume, grid.minValue, grid.maxValue));
     }
     IntegratorSettings settings(Scheme scheme) const {
-        IntegrationDesc d = scene.integration;
-        d.scheme = scheme;
-        return integratorSettings(d);
+        IntegratorSettings s;
+        s.integration = scene.integration;
+        s.integration.scheme = scheme;
+        return s;
     }
     PreintTables tables(const IntegratorSettings& s) const {
-        return buildPreintTables(tf, scene.integration.tableSize, tableLengths(s), tableLengths(s).back() / 4);
+        const std::vector<double> lengths = tableLengths(s.integration);
+        return buildPreintTables(tf, scene.integration.tableSize, lengths, lengths.back() / 4);
     }
 };
 
@@ -71,11 +79,9 @@ TEST_F(GpuAdaptive, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
         for (uint32_t j = 0; j < 9; ++j)
             for (uint32_t i = 0; i < 21; ++i) g.values.push_back(float(0.2 + 0.03 * i + 0.01 * j));
     TransferFunction tf({{0.0, dvec3(0.8, 0.6, 0.4), 0.05}, {1.0, dvec3(0.8, 0.6, 0.4), 0.05}}, {0.0, 1.0});
-    IntegratorSettings s;
-    s.scheme = Scheme::Adaptive;
-    s.adaptive = {0.16, 2.6, 0.03, 1.0, true};
-    PreintTables tables = buildPreintTables(tf, 64, tableLengths(s), 0.01);
-    CameraDesc cam;
+    IntegratorSettings s = adaptiveSettings(0.16, 2.6, 0.03, 1.0, true);
+    PreintTables tables = buildPreintTables(tf, 64, tableLengths(s.integration), 0.01);
+    CameraParams cam;
     cam.eye = dvec3(-6.0, 4.0, 4.0);
     cam.target = dvec3(10.0, 4.0, 4.0);
     cam.fov = 40.0;
@@ -106,7 +112,7 @@ TEST_F(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     TransferFunction tf({{0.0, dvec3(0.0), 0.0}, {0.40, dvec3(0.0), 0.0}, {0.45, dvec3(1.0), 8.0},
                          {0.50, dvec3(0.0), 0.0}, {1.0, dvec3(0.0), 0.0}},
                         {0.0, 1.0});
-    CameraDesc cam;
+    CameraParams cam;
     cam.eye = dvec3(-8.0, 6.0, 6.0);
     cam.target = dvec3(0.0, 6.0, 6.0);
     cam.fov = 1e-3;
@@ -114,10 +120,8 @@ TEST_F(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     CameraBasis camera = makeCameraBasis(cam);
     float alpha[2];
     for (int extrema = 0; extrema < 2; ++extrema) {
-        IntegratorSettings s;
-        s.scheme = Scheme::Adaptive;
-        s.adaptive = {0.25, 16.0, 0.03, 0.99, extrema == 1};
-        PreintTables tables = buildPreintTables(tf, 256, tableLengths(s), 0.01);
+        IntegratorSettings s = adaptiveSettings(0.25, 16.0, 0.03, 0.99, extrema == 1);
+        PreintTables tables = buildPreintTables(tf, 256, tableLengths(s.integration), 0.01);
         Renderer renderer(ctx(), g, {Basis::Linear, 2.4}, tables, s);
         alpha[extrema] = renderer.render(camera).image.pixels[0].w;
     }
@@ -132,10 +136,10 @@ TEST_F(GpuAdaptive, MarschnerLobbAtThePapersParametersIsWithinThePapersRmse) {
     DefaultScene d(64);
     IntegratorSettings adaptive = d.settings(Scheme::Adaptive);
     IntegratorSettings truth = d.settings(Scheme::Truth);
-    ASSERT_DOUBLE_EQ(adaptive.adaptive.lMin, 0.16);
-    ASSERT_DOUBLE_EQ(adaptive.adaptive.lMax, 2.6);
-    ASSERT_DOUBLE_EQ(adaptive.adaptive.epsilon, 0.03);
-    ASSERT_DOUBLE_EQ(truth.standard.step, 0.01);
+    ASSERT_DOUBLE_EQ(adaptive.integration.lMin, 0.16);
+    ASSERT_DOUBLE_EQ(adaptive.integration.lMax, 2.6);
+    ASSERT_DOUBLE_EQ(adaptive.integration.epsilon, 0.03);
+    ASSERT_DOUBLE_EQ(truth.integration.standardStep(), 0.01);
     PreintTables ta = d.tables(adaptive), tt = d.tables(truth);
     Rendering a = Renderer(ctx(), d.grid, d.mls, ta, adaptive).render(d.camera);
     Rendering t = Renderer(ctx(), d.grid, d.mls, tt, truth).render(d.camera);
@@ -152,11 +156,12 @@ TEST_F(GpuAdaptive, DeepSubdivisionAcrossPassesAndTilesMatchesReference) {
     // resume from the stack in the ray state; tiny tiles exercise the tile loop too.
     DefaultScene d(16);
     IntegratorSettings s = d.settings(Scheme::Adaptive);
-    s.adaptive.lMax = 2.0;
-    s.adaptive.lMin = 2.0 / 256.0;
-    s.adaptive.epsilon = 1e-9;
-    s.adaptive.opacityCutoff = 1.0;
-    PreintTables tables = buildPreintTables(d.tf, 128, tableLengths(s), tableLengths(s).back() / 4);
+    s.integration.lMax = 2.0;
+    s.integration.lMin = 2.0 / 256.0;
+    s.integration.epsilon = 1e-9;
+    s.integration.opacityCutoff = 1.0;
+    const std::vector<double> lengths = tableLengths(s.integration);
+    PreintTables tables = buildPreintTables(d.tf, 128, lengths, lengths.back() / 4);
     Renderer renderer(ctx(), d.grid, d.mls, tables, s);
     renderer.setTileRays(16 * 8);  // tiles of 8 rows
     Rendering gpu = renderer.render(d.camera);

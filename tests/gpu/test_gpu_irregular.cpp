@@ -6,13 +6,17 @@
 #include <fstream>
 #include <random>
 
-#include "app/prepared.h"
-#include "common/test_grids.h"
+#include "io/scene_file.h"
+#include "reference/reconstruction.h"
+#include "scene/grid_loading.h"
+#include "scene/prepared_scene.h"
+#include "scene/tables.h"
+#include "support/test_grids.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesher.h"
-#include "mesh/tet_linear.h"
+#include "reference/tet_linear.h"
 #include "reference/mls_reference.h"
 #include "reference/reference_renderer.h"
 #include "render/hull_gpu.h"
@@ -39,7 +43,7 @@ TetMesh buckyMesh(size_t tets) {
     RegularGrid grid = loadRegularGrid(scene.volume, scene.file);
     MeshingOptions o;
     o.targetTets = tets;
-    return meshBox(grid, o, scene.file);
+    return meshBox(grid.box(), o, scene.file, trilinearValue(grid), "trilinear");
 }
 
 TetMesh torusMesh(size_t tets) {
@@ -67,8 +71,8 @@ RenderPair renderBoth(const GpuContext& ctx, const Prepared& p) {
     double ms = 0.0;
     PreintTables tables = buildTables(p, ms);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
-    SceneRenderer renderer(ctx, p, tables);
-    RenderPair r{renderer.render(camera), renderReference(p.field(), tables, p.settings, camera), {}};
+    SceneRenderer renderer(ctx, p.renderInputs(), tables);
+    RenderPair r{renderer.render(camera), renderReference(p.field(), tables, p.settings(), camera), {}};
     r.diff = compareImages(r.gpu.image, r.cpu.image);
     return r;
 }
@@ -230,9 +234,9 @@ TEST_F(GpuIrregular, NonconvexTorusMesh) {
     EXPECT_EQ(throughHole, 16u);
     double ms = 0.0;
     PreintTables tables = buildTables(p, ms);
-    SceneRenderer renderer(ctx(), p, tables);
+    SceneRenderer renderer(ctx(), p.renderInputs(), tables);
     Rendering gpu = renderer.render(camera);
-    Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+    Rendering cpu = renderReference(p.field(), tables, p.settings(), camera);
     ImageDiff d = compareImages(gpu.image, cpu.image);
     std::printf("torus mesh render 128x128: GPU vs CPU RMSE %.3g\n", d.rmse);
     EXPECT_LE(d.rmse, 1e-3);
@@ -320,9 +324,9 @@ TEST_F(GpuIrregular, OctreeOverGridSamplesEqualsTheIndexWindow) {
     double ms = 0.0;
     PreintTables tables = buildTables(grid, ms);
     CameraBasis camera = makeCameraBasis(grid.scene.camera);
-    SceneRenderer a(ctx(), grid, tables), b(ctx(), points, tables);
+    SceneRenderer a(ctx(), grid.renderInputs(), tables), b(ctx(), points.renderInputs(), tables);
     Rendering ga = a.render(camera), gb = b.render(camera);
-    Rendering cb = renderReference(points.field(), tables, points.settings, camera);
+    Rendering cb = renderReference(points.field(), tables, points.settings(), camera);
     const double gpu = compareImages(ga.image, gb.image).rmse;
     const double cpu = compareImages(gb.image, cb.image).rmse;
     std::printf("Marschner-Lobb 48x48: index window vs octree on the GPU RMSE %.3g (%.1f vs %.1f "
@@ -357,9 +361,9 @@ TEST_F(GpuIrregular, ScatteredPointsRenderMatchesCpu) {
     double ms = 0.0;
     PreintTables tables = buildTables(p, ms);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
-    SceneRenderer renderer(ctx(), p, tables);
+    SceneRenderer renderer(ctx(), p.renderInputs(), tables);
     Rendering gpu = renderer.render(camera);
-    Rendering cpu = renderReference(p.field(), tables, p.settings, camera);
+    Rendering cpu = renderReference(p.field(), tables, p.settings(), camera);
     ImageDiff d = compareImages(gpu.image, cpu.image);
     std::printf("torso vertices as scattered points, 48x48 adaptive: GPU vs CPU RMSE %.3g, "
                 "evaluations %llu vs %llu, fallbacks %llu\n", d.rmse,
@@ -382,7 +386,7 @@ TEST_F(GpuIrregular, BluntFinEllipsoidMlsMatchesCpu) {
         ASSERT_EQ(v.points.ellipsoidal(), std::string(shape) == "ellipsoid");
         std::vector<dvec3> queries = pointsInTets(v.mesh, 10000, 41);
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
-            ReconstructionParams params = p.mls;
+            ReconstructionParams params = p.scene.reconstruction;
             params.gradient = gradient;
             auto gpu = probeMlsPoints(ctx(), v.points, v.octree, params, queries);
             const double range = p.grid.maxValue - p.grid.minValue;

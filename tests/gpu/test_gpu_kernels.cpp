@@ -3,8 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_grids.h"
-#include "common/test_scenes.h"
+#include "support/test_grids.h"
+#include "support/test_scenes.h"
+#include "support/test_settings.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
 #include "reference/reconstruction.h"
@@ -51,8 +52,7 @@ TEST_F(GpuKernels, ReproduceLinearFields) {
 }
 
 TEST_F(GpuKernels, MatchCpuReferenceOnMarschnerLobb) {
-    VolumeDesc desc;
-    RegularGrid g = loadRegularGrid(desc, "marschner_lobb.toml");
+    RegularGrid g = vmls::testing::marschnerLobbGrid();
     auto pts = randomPoints(g.box(), 10000, 8);
     for (Method m : {Method::Trilinear, Method::Bspline}) {
         auto res = probeMls(ctx(), g, method(m), pts);
@@ -73,15 +73,13 @@ TEST_F(GpuKernels, MatchCpuReferenceOnMarschnerLobb) {
 }
 
 TEST_F(GpuKernels, RendersMatchCpuReference) {
-    VolumeDesc desc;
-    RegularGrid g = loadRegularGrid(desc, "marschner_lobb.toml");
+    RegularGrid g = vmls::testing::marschnerLobbGrid();
     TransferFunction tf = vmls::testing::marschnerLobbTf();
     CameraBasis camera = vmls::testing::marschnerLobbCamera(48, 48);
     for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
-        IntegrationDesc integration;
-        integration.scheme = scheme;
-        IntegratorSettings settings = integratorSettings(integration);
-        std::vector<double> lengths = tableLengths(settings);
+        IntegratorSettings settings;
+        settings.integration.scheme = scheme;
+        std::vector<double> lengths = tableLengths(settings.integration);
         PreintTables tables = buildPreintTables(tf, 128, lengths, lengths.back() / 4);
         for (Method m : {Method::Trilinear, Method::Bspline}) {
             Renderer renderer(ctx(), g, method(m), tables, settings);

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_grids.h"
+#include "support/test_grids.h"
 #include "gpu_fixture.h"
 #include "reference/mls_reference.h"
 #include "render/renderer.h"
@@ -17,11 +17,7 @@ using vmls::testing::randomPoints;
 namespace {
 
 RegularGrid marschnerLobbGrid(uint32_t n = 41) {
-    VolumeDesc desc;
-    desc.dims = uvec3(n);
-    desc.origin = dvec3(-1.0);
-    desc.spacing = dvec3(2.0 / (n - 1));
-    return loadRegularGrid(desc, "marschner_lobb.toml");
+    return sampleMarschnerLobb(uvec3(n), dvec3(-1.0), dvec3(2.0 / (n - 1)));
 }
 
 dvec3 gradientOf(const shared::ProbeResult& r) {

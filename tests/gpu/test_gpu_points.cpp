@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/test_grids.h"
-#include "common/test_points.h"
+#include "support/test_grids.h"
+#include "support/test_points.h"
 #include "gpu_fixture.h"
 #include "points/ellipsoid_supports.h"
 #include "reference/mls_reference.h"

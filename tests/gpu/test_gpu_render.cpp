@@ -3,8 +3,12 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_scenes.h"
+#include "support/test_scenes.h"
 #include "gpu_fixture.h"
+#include "io/scene_file.h"
+#include "scene/camera_resolution.h"
+#include "scene/grid_loading.h"
+#include "support/test_settings.h"
 #include "io/image_compare.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
@@ -25,9 +29,9 @@ struct RenderCase {
 // Marschner-Lobb with a TF that has a narrow peak (an isosurface-like spike) and a faint ramp.
 RenderCase marschnerLobb(uint32_t size, double step) {
     RenderCase s;
-    VolumeDesc desc;
-    s.grid = loadRegularGrid(desc, "marschner_lobb.toml");
-    s.settings.standard = {step, 0.99};
+    s.grid = vmls::testing::marschnerLobbGrid();
+    s.settings.integration.step = step;
+    s.settings.integration.opacityCutoff = 0.99;
     TransferFunction tf = vmls::testing::marschnerLobbTf();
     s.tables = buildPreintTables(tf, 128, standardLengths(step), standardLengths(step).back() / 4);
     s.camera = vmls::testing::marschnerLobbCamera(size, size);
@@ -73,11 +77,11 @@ TEST_F(GpuRender, MatchesCpuReferenceOnBuckyBall) {
     s.grid = loadRegularGrid(sc.volume, sc.file);
     sc.camera.width = 48;
     sc.camera.height = 48;
-    resolveCamera(sc.camera, s.grid);
+    resolveCamera(sc.camera, s.grid.box());
     s.camera = makeCameraBasis(sc.camera);
-    s.settings = integratorSettings(sc.integration);
-    TransferFunction tf(sc.transfer.points, transferRange(sc.volume, s.grid));
-    s.tables = buildPreintTables(tf, 256, tableLengths(s.settings), tableLengths(s.settings).back() / 4);
+    s.settings.integration = sc.integration;
+    TransferFunction tf(sc.transfer.points, transferRange(sc.volume, s.grid.minValue, s.grid.maxValue));
+    s.tables = buildPreintTables(tf, 256, tableLengths(s.settings.integration), tableLengths(s.settings.integration).back() / 4);
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
     Rendering g = renderer.render(s.camera);
     Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
@@ -94,7 +98,7 @@ TEST_F(GpuRender, RaysFarBeyondTheLoopCapFinishAndMatch) {
     // step 0.02 units: ~3,500 evaluations of ~150 loop trips each on the longest rays, i.e.
     // ~500,000 trips per ray, far beyond the 65,535 one lavapipe invocation may take.
     RenderCase s = marschnerLobb(16, 0.02);
-    s.settings.standard.opacityCutoff = 1.0;  // no early termination: rays run to the far side
+    s.settings.integration.opacityCutoff = 1.0;  // no early termination: rays run to the far side
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
     Rendering g = renderer.render(s.camera);
     Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);
@@ -135,11 +139,12 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
     s.grid.origin = dvec3(0.0);
     s.grid.spacing = dvec3(0.5);
     s.grid.values.assign(9 * 7 * 6, 0.5f);
-    s.settings.standard = {0.7, 1.0};
+    s.settings.integration.step = 0.7;
+    s.settings.integration.opacityCutoff = 1.0;
     TransferFunction tf({{0.0, dvec3(1.0, 0.5, 0.25), tau}, {1.0, dvec3(1.0, 0.5, 0.25), tau}},
                         {0.0, 1.0});
     s.tables = buildPreintTables(tf, 16, standardLengths(0.7), 0.01);
-    CameraDesc cam;
+    CameraParams cam;
     cam.eye = dvec3(-3.0, -2.5, 5.0);
     cam.target = dvec3(2.0, 1.5, 1.2);
     cam.fov = 40.0;
@@ -196,7 +201,7 @@ TEST_F(GpuRender, QuadraticRaysBeyondTheLoopCapFinishAndMatch) {
     // left by the compiler (~1,000 trips per evaluation) would cut rays short here.
     RenderCase s = marschnerLobb(16, 0.02);
     s.mls = {Basis::Quadratic, 2.4, Gradient::Analytic};
-    s.settings.standard.opacityCutoff = 1.0;
+    s.settings.integration.opacityCutoff = 1.0;
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
     Rendering g = renderer.render(s.camera);
     Rendering c = renderReference(s.grid, s.mls, s.tables, s.settings, s.camera);

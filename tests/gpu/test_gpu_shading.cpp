@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpu_fixture.h"
+#include "support/test_settings.h"
 #include "io/image_compare.h"
 #include "reference/reference_renderer.h"
 #include "render/renderer.h"
@@ -18,15 +19,14 @@ struct ShadedCase {
     RegularGrid grid;
     TransferFunction tf{{}, {0.0, 1.0}};
     CameraBasis camera;
-    LightingDesc light;
+    LightingParams light;
     explicit ShadedCase(uint32_t size) {
-        VolumeDesc desc;
-        grid = loadRegularGrid(desc, "ml.toml");
+        grid = vmls::testing::marschnerLobbGrid();
         tf = TransferFunction({{0.0, dvec3(0.2, 0.3, 0.8), 0.0}, {0.47, dvec3(0.3, 0.4, 0.9), 0.01},
                                {0.5, dvec3(1.0, 0.85, 0.5), 6.0}, {0.53, dvec3(0.3, 0.4, 0.9), 0.01},
                                {1.0, dvec3(0.8, 0.3, 0.2), 0.05}},
                               {0.0, 1.0});
-        CameraDesc cam;
+        CameraParams cam;
         cam.eye = dvec3(2.6, -3.9, 2.2);
         cam.target = dvec3(0.0);
         cam.fov = 32.0;
@@ -40,14 +40,18 @@ struct ShadedCase {
     }
     IntegratorSettings settings(Scheme scheme, double step) const {
         IntegratorSettings s;
-        s.scheme = scheme;
-        s.standard = {step, 0.99};
-        s.adaptive = {0.16, 2.6, 0.03, 0.99, true};
-        s.lighting = makeLighting(light, tf.range(), grid.unit());
+        s.integration.scheme = scheme;
+        s.integration.step = step;
+        s.integration.opacityCutoff = 0.99;
+        s.integration.lMin = 0.16;
+        s.integration.lMax = 2.6;
+        s.integration.epsilon = 0.03;
+        s.integration.extrema = true;
+        s = vmls::testing::lit(s, light, tf.range(), grid.unit());
         return s;
     }
     PreintTables tables(const IntegratorSettings& s) const {
-        return buildPreintTables(tf, 256, tableLengths(s), tableLengths(s).back() / 4, {}, true);
+        return buildPreintTables(tf, 256, tableLengths(s.integration), tableLengths(s.integration).back() / 4, {}, true);
     }
 };
 
@@ -98,14 +102,14 @@ TEST_F(GpuShading, PreintegratedLightingHalvesTheErrorOfOneNormalPerInterval) {
                          {7.3, dvec3(0.4, 0.6, 0.9), 0.02}, {11.7, dvec3(0.4, 0.6, 0.9), 0.02},
                          {12.0, dvec3(0.9, 0.9, 0.6), 1.5}, {12.3, dvec3(0.0), 0.0}, {28.0, dvec3(0.0), 0.0}},
                         {0.0, 28.0});
-    LightingDesc ld;
+    LightingParams ld;
     ld.enabled = true;
     ld.ambient = 0.15;
     ld.diffuse = 0.75;
     ld.specular = 0.5;
     ld.shininess = 24.0;
     ld.lights.push_back({dvec3(1.0, 0.5, -1.0), 0.7});
-    CameraDesc cam;
+    CameraParams cam;
     cam.eye = dvec3(16.0) + dvec3(-34.0, -25.0, 20.0);
     cam.target = dvec3(16.0);
     cam.fov = 32.0;
@@ -113,12 +117,13 @@ TEST_F(GpuShading, PreintegratedLightingHalvesTheErrorOfOneNormalPerInterval) {
     CameraBasis camera = makeCameraBasis(cam);
     auto settings = [&](double step) {
         IntegratorSettings s;
-        s.standard = {step, 0.99};
-        s.lighting = makeLighting(ld, tf.range(), g.unit());
+        s.integration.step = step;
+        s.integration.opacityCutoff = 0.99;
+        s = vmls::testing::lit(s, ld, tf.range(), g.unit());
         return s;
     };
     auto tables = [&](const IntegratorSettings& s) {
-        return buildPreintTables(tf, 512, tableLengths(s), tableLengths(s).back() / 4, {}, true);
+        return buildPreintTables(tf, 512, tableLengths(s.integration), tableLengths(s.integration).back() / 4, {}, true);
     };
     const ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings truth = settings(0.01);
@@ -126,7 +131,7 @@ TEST_F(GpuShading, PreintegratedLightingHalvesTheErrorOfOneNormalPerInterval) {
     IntegratorSettings s = settings(1.0);
     PreintTables ts = tables(s);
     Image preintegrated = Renderer(ctx(), g, mls, ts, s).render(camera).image;
-    s.lighting.preintegrated = false;
+    s.preintegratedLighting = false;
     Image perInterval = Renderer(ctx(), g, mls, ts, s).render(camera).image;
     double ePre = compareImages(preintegrated, reference).rmse;
     double eOne = compareImages(perInterval, reference).rmse;
@@ -149,19 +154,23 @@ TEST_F(GpuShading, NoNaNWhereGradientsVanish) {
         for (uint32_t j = 0; j < 17; ++j)
             for (uint32_t i = 0; i < 17; ++i) dist.values.push_back(float(glm::length(dvec3(i, j, k) - dvec3(8.0))));
     TransferFunction tf({{0.0, dvec3(0.6, 0.4, 0.2), 0.3}, {12.0, dvec3(0.2, 0.4, 0.6), 0.05}}, {0.0, 12.0});
-    LightingDesc ld;
+    LightingParams ld;
     ld.enabled = true;
     ld.lights.push_back({dvec3(0.0, 0.0, -1.0), 0.5});
     for (const RegularGrid* g : {&flat, &dist})
         for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive})
             for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
                 IntegratorSettings s;
-                s.scheme = scheme;
-                s.standard = {0.5, 0.99};
-                s.adaptive = {0.25, 2.0, 0.03, 0.99, true};
-                s.lighting = makeLighting(ld, tf.range(), g->unit());
-                PreintTables tables = buildPreintTables(tf, 64, tableLengths(s), 0.01, {}, true);
-                CameraDesc cam;
+                s.integration.scheme = scheme;
+                s.integration.step = 0.5;
+                s.integration.opacityCutoff = 0.99;
+                s.integration.lMin = 0.25;
+                s.integration.lMax = 2.0;
+                s.integration.epsilon = 0.03;
+                s.integration.extrema = true;
+                s = vmls::testing::lit(s, ld, tf.range(), g->unit());
+                PreintTables tables = buildPreintTables(tf, 64, tableLengths(s.integration), 0.01, {}, true);
+                CameraParams cam;
                 Box box = g->box();
                 cam.target = 0.5 * (box.lo + box.hi);
                 cam.eye = *cam.target + dvec3(0.0, -30.0, 0.0);  // rays through the centre too

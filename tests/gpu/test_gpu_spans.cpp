@@ -2,8 +2,9 @@
 // reference with the same spans, both schemes, shaded and unshaded.
 #include <cmath>
 
-#include "common/test_scenes.h"
+#include "support/test_scenes.h"
 #include "gpu_fixture.h"
+#include "support/test_settings.h"
 #include "io/image_compare.h"
 #include "reference/field.h"
 #include "reference/lighting.h"
@@ -28,8 +29,7 @@ std::vector<dvec2> threeSpans(const Box& box, const dvec3& eye, const dvec3& dir
 class GpuSpans : public GpuTest {};
 
 TEST_F(GpuSpans, SeveralSpansPerRayMatchCpu) {
-    VolumeDesc desc;
-    RegularGrid grid = loadRegularGrid(desc, "marschner_lobb.toml");
+    RegularGrid grid = vmls::testing::marschnerLobbGrid();
     ReconstructionParams mls;
     TransferFunction tf = vmls::testing::marschnerLobbTf();
     CameraBasis camera = vmls::testing::marschnerLobbCamera(48, 40);
@@ -54,14 +54,13 @@ TEST_F(GpuSpans, SeveralSpansPerRayMatchCpu) {
     ASSERT_GT(multi, 500u);
     for (bool lit : {false, true}) {
         for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
-            IntegrationDesc integration;
-            integration.scheme = scheme;
-            integration.step = 0.5;
-            IntegratorSettings settings = integratorSettings(integration);
-            LightingDesc light;
+            IntegratorSettings settings;
+            settings.integration.scheme = scheme;
+            settings.integration.step = 0.5;
+            LightingParams light;
             light.enabled = lit;
-            settings.lighting = makeLighting(light, dvec2(0.0, 1.0), grid.unit());
-            std::vector<double> lengths = tableLengths(settings);
+            settings = vmls::testing::lit(settings, light, dvec2(0.0, 1.0), grid.unit());
+            std::vector<double> lengths = tableLengths(settings.integration);
             PreintTables tables = buildPreintTables(tf, 128, lengths, lengths.back() / 4, {}, lit);
             Renderer renderer(ctx(), grid, mls, tables, settings);
             renderer.setSpans(spans);

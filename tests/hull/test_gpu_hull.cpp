@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "gpu/gpu_fixture.h"
-#include "hull/test_surfaces.h"
+#include "support/test_surfaces.h"
 #include "hull_test_rays.h"
 #include "render/hull_gpu.h"
 
@@ -21,7 +21,7 @@ class GpuHull : public GpuTest {};
 constexpr double kR = 1.0, kr = 0.4;
 
 CameraBasis camera(dvec3 eye, dvec3 target, double fovDeg, uint32_t w, uint32_t h) {
-    CameraDesc c;
+    CameraParams c;
     c.eye = vec3(eye);  // float-exact, as the GPU has it
     c.target = target;
     c.up = dvec3(0.0, 0.0, 1.0);

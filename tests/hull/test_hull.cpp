@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/progress.h"
-#include "hull/test_surfaces.h"
+#include "support/test_surfaces.h"
 #include "hull_test_rays.h"
 #include "shared/hull_layout.h"
 

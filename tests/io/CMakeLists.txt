@@ -1,12 +1,12 @@
 # Tests of scene parsing, regular grids and image/stats output; none needs a Vulkan device.
 add_executable(io_test_scene test_scene.cpp)
-target_link_libraries(io_test_scene PRIVATE vmls_scene GTest::gtest_main vmls_warnings)
+target_link_libraries(io_test_scene PRIVATE vmls_io GTest::gtest_main vmls_warnings)
 # The writer tests read back every scene shipped in scenes/.
 target_compile_definitions(io_test_scene PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(io_test_scene PROPERTIES LABELS cpu)
 
 add_executable(io_test_volume test_volume.cpp)
-target_link_libraries(io_test_volume PRIVATE vmls_volume GTest::gtest_main vmls_warnings)
+target_link_libraries(io_test_volume PRIVATE vmls_scene GTest::gtest_main vmls_warnings)
 gtest_discover_tests(io_test_volume PROPERTIES LABELS cpu)
 
 add_executable(io_test_image_io test_image_io.cpp)

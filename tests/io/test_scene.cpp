@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "io/scene.h"
+#include "io/scene_file.h"
 
 namespace vmls {
 namespace {
@@ -380,20 +380,6 @@ TEST(SceneFile, LoadsAndResolvesRelativeToFile) {
     std::filesystem::remove_all(dir.parent_path());
 }
 
-TEST(Transfer, DefaultRamp) {
-    const auto points = transferPoints(TransferDesc{}, dvec2(-1, 3));
-    ASSERT_EQ(points.size(), 2u);
-    EXPECT_EQ(points[0].s, -1.0);
-    EXPECT_EQ(points[0].color, dvec3(1.0));
-    EXPECT_EQ(points[0].tau, 0.0);
-    EXPECT_EQ(points[1].s, 3.0);
-    EXPECT_EQ(points[1].color, dvec3(1.0));
-    EXPECT_EQ(points[1].tau, 1.0);
-    TransferDesc given;
-    given.points = {TransferPoint{0.5, dvec3(0.2), 4.0}};
-    EXPECT_EQ(transferPoints(given, dvec2(0, 1)).size(), 1u);
-}
-
 TEST(Scene, Gradient) {
     EXPECT_EQ(parseScene("", kPath).reconstruction.gradient, Gradient::Approximate);
     EXPECT_EQ(parseScene("[reconstruction]\ngradient = \"approximate\"\n", kPath)
@@ -547,7 +533,7 @@ void expectSame(const std::optional<T>& a, const std::optional<T>& b, const std:
 void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(a.file, b.file);
 
-    const CameraDesc &ca = a.camera, &cb = b.camera;
+    const CameraParams &ca = a.camera, &cb = b.camera;
     expectSame(ca.eye, cb.eye, "camera.eye");
     expectSame(ca.target, cb.target, "camera.target");
     expectSame(ca.up, cb.up, "camera.up");
@@ -555,7 +541,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(ca.width, cb.width);
     EXPECT_EQ(ca.height, cb.height);
 
-    const VolumeDesc &va = a.volume, &vb = b.volume;
+    const VolumeParams &va = a.volume, &vb = b.volume;
     EXPECT_EQ(va.source, vb.source);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(va.dims[i], vb.dims[i]) << "volume.dims[" << i << "]";
     expectSame(va.origin, vb.origin, "volume.origin");
@@ -569,7 +555,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(va.bigEndian, vb.bigEndian);
     EXPECT_EQ(va.headerBytes, vb.headerBytes);
 
-    const ReconstructionDesc &ra = a.reconstruction, &rb = b.reconstruction;
+    const ReconstructionParams &ra = a.reconstruction, &rb = b.reconstruction;
     EXPECT_EQ(ra.method, rb.method);
     EXPECT_EQ(ra.basis, rb.basis);
     EXPECT_EQ(ra.weight, rb.weight);
@@ -583,7 +569,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(ra.pivot, rb.pivot);
     EXPECT_EQ(ra.gpuWorldFrame, rb.gpuWorldFrame);
 
-    const TransferDesc &ta = a.transfer, &tb = b.transfer;
+    const TransferParams &ta = a.transfer, &tb = b.transfer;
     ASSERT_EQ(ta.points.size(), tb.points.size());
     for (size_t i = 0; i < ta.points.size(); ++i) {
         const std::string what = cat("transfer.points[", i, "]");
@@ -600,7 +586,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
         EXPECT_EQ(ta.isos[i].width, tb.isos[i].width) << what;
     }
 
-    const IntegrationDesc &ia = a.integration, &ib = b.integration;
+    const IntegrationParams &ia = a.integration, &ib = b.integration;
     EXPECT_EQ(ia.scheme, ib.scheme);
     EXPECT_EQ(ia.step, ib.step);
     EXPECT_EQ(ia.opacityCutoff, ib.opacityCutoff);
@@ -612,7 +598,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(ia.extrema, ib.extrema);
     EXPECT_EQ(ia.truthStep, ib.truthStep);
 
-    const LightingDesc &la = a.lighting, &lb = b.lighting;
+    const LightingParams &la = a.lighting, &lb = b.lighting;
     EXPECT_EQ(la.enabled, lb.enabled);
     EXPECT_EQ(la.ambient, lb.ambient);
     EXPECT_EQ(la.diffuse, lb.diffuse);

@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "scene/camera_resolution.h"
+#include "scene/grid_loading.h"
 #include "volume/regular_grid.h"
 
 namespace vmls {
@@ -35,9 +37,9 @@ protected:
         return path;
     }
 
-    static VolumeDesc rawDesc(const std::filesystem::path& file, uvec3 dims, DType dtype,
+    static VolumeParams rawDesc(const std::filesystem::path& file, uvec3 dims, DType dtype,
                               bool bigEndian, uint64_t header = 0) {
-        VolumeDesc d;
+        VolumeParams d;
         d.source = VolumeSource::Raw;
         d.file = file;
         d.dims = dims;
@@ -49,7 +51,7 @@ protected:
         return d;
     }
 
-    std::string errorOf(const VolumeDesc& desc) {
+    std::string errorOf(const VolumeParams& desc) {
         try {
             loadRegularGrid(desc, "scene.toml");
         } catch (const Error& e) {
@@ -115,7 +117,7 @@ TEST(MarschnerLobb, GradientMatchesFiniteDifferences) {
 }
 
 TEST(MarschnerLobb, GridSamplesTheFunction) {
-    VolumeDesc d;
+    VolumeParams d;
     d.dims = uvec3(5, 7, 3);
     d.origin = dvec3(-1, -0.5, 0.2);
     d.spacing = dvec3(0.5, 0.25, 0.1);
@@ -138,12 +140,12 @@ TEST(MarschnerLobb, GridSamplesTheFunction) {
 }
 
 TEST(MarschnerLobb, DefaultGrid) {
-    const RegularGrid g = loadRegularGrid(VolumeDesc{}, "scene.toml");
+    const RegularGrid g = loadRegularGrid(VolumeParams{}, "scene.toml");
     EXPECT_EQ(g.values.size(), 41u * 41u * 41u);
     EXPECT_NEAR(g.values[g.index(20, 20, 20)], 0.6, 1e-6);
     EXPECT_GE(g.minValue, 0.0);
     EXPECT_LE(g.maxValue, 1.0);
-    EXPECT_EQ(transferRange(VolumeDesc{}, g), dvec2(g.minValue, g.maxValue));
+    EXPECT_EQ(transferRange(VolumeParams{}, g.minValue, g.maxValue), dvec2(g.minValue, g.maxValue));
 }
 
 TEST_F(RawFiles, EveryDtypeAndByteOrder) {
@@ -236,7 +238,7 @@ TEST_F(RawFiles, NanSampleNamesIjk) {
 }
 
 TEST_F(RawFiles, ZeroDimsRejected) {
-    VolumeDesc d;
+    VolumeParams d;
     d.dims = uvec3(4, 0, 4);
     EXPECT_NE(errorOf(d).find("at least 2 samples"), std::string::npos);
 }
@@ -245,12 +247,12 @@ TEST(TransferRange, GivenDataAndConstant) {
     RegularGrid g;
     g.minValue = 2.0;
     g.maxValue = 5.0;
-    VolumeDesc d;
-    EXPECT_EQ(transferRange(d, g), dvec2(2, 5));
+    VolumeParams d;
+    EXPECT_EQ(transferRange(d, g.minValue, g.maxValue), dvec2(2, 5));
     d.range = dvec2(-1, 1);
-    EXPECT_EQ(transferRange(d, g), dvec2(-1, 1));
+    EXPECT_EQ(transferRange(d, g.minValue, g.maxValue), dvec2(-1, 1));
     g.maxValue = 2.0;
-    EXPECT_EQ(transferRange(VolumeDesc{}, g), dvec2(1.5, 2.5));
+    EXPECT_EQ(transferRange(VolumeParams{}, g.minValue, g.maxValue), dvec2(1.5, 2.5));
 }
 
 TEST(ResolveCamera, DefaultsFromBox) {
@@ -258,28 +260,28 @@ TEST(ResolveCamera, DefaultsFromBox) {
     g.dims = uvec3(11, 21, 5);
     g.origin = dvec3(0, 0, 0);
     g.spacing = dvec3(0.1, 0.1, 0.5);  // box [0,1] x [0,2] x [0,2]
-    CameraDesc c;
+    CameraParams c;
     c.fov = 40.0;
-    resolveCamera(c, g);
+    resolveCamera(c, g.box());
     ASSERT_TRUE(c.target && c.eye);
     EXPECT_EQ(*c.target, dvec3(0.5, 1, 1));
     const double d = 1.1 * 0.5 * std::sqrt(1.0 + 4.0 + 4.0) / std::sin(20.0 * std::numbers::pi / 180);
     const dvec3 expected = dvec3(0.5, 1, 1) + d * glm::normalize(dvec3(1, -1.6, 0.8));
     EXPECT_NEAR(glm::length(*c.eye - expected), 0.0, 1e-12);
 
-    CameraDesc given;
+    CameraParams given;
     given.eye = dvec3(9, 9, 9);
     given.target = dvec3(1, 1, 1);
-    resolveCamera(given, g);
+    resolveCamera(given, g.box());
     EXPECT_EQ(*given.eye, dvec3(9, 9, 9));
     EXPECT_EQ(*given.target, dvec3(1, 1, 1));
 
-    CameraDesc parallel;
+    CameraParams parallel;
     parallel.up = glm::normalize(dvec3(1, -1.6, 0.8));
-    EXPECT_THROW(resolveCamera(parallel, g), Error);
-    CameraDesc same;
+    EXPECT_THROW(resolveCamera(parallel, g.box()), Error);
+    CameraParams same;
     same.eye = dvec3(0.5, 1, 1);
-    EXPECT_THROW(resolveCamera(same, g), Error);
+    EXPECT_THROW(resolveCamera(same, g.box()), Error);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@ add_executable(test_mesh test_mesh.cpp)
 target_compile_definitions(test_mesh PRIVATE VMLS_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
                            VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            VMLS_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
-target_link_libraries(test_mesh PRIVATE vmls_mesh GTest::gtest_main vmls_warnings)
+target_link_libraries(test_mesh PRIVATE vmls_scene GTest::gtest_main vmls_warnings)
 gtest_discover_tests(test_mesh PROPERTIES LABELS cpu)
 
 # PLOT3D reader/writer and the curvilinear grid as a tet mesh (the blunt fin); `ctest -R plot3d`.
@@ -12,7 +12,7 @@ target_compile_definitions(test_plot3d PRIVATE
                            VMLS_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
                            VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            VMLS_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
-target_link_libraries(test_plot3d PRIVATE vmls_mesh GTest::gtest_main vmls_warnings)
+target_link_libraries(test_plot3d PRIVATE vmls_reference GTest::gtest_main vmls_warnings)
 gtest_discover_tests(test_plot3d TEST_PREFIX "plot3d." PROPERTIES LABELS cpu)
 
 # The command line: `vmls mesh` end to end, with run_vmls.cmake of tests/cli (same checks).

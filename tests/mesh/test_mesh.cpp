@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "core/error.h"
-#include "io/scene.h"
+#include "io/scene_file.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesher.h"
 #include "mesh/tet_mesh.h"
 #include "reference/reconstruction.h"
+#include "scene/grid_loading.h"
 #include "volume/regular_grid.h"
 
 namespace fs = std::filesystem;
@@ -439,7 +440,7 @@ TEST(Mesher, BoxValuesAreTrilinearSamples) {
     MeshingOptions o;
     o.targetTets = 5000;
     o.seedPoints = 50;
-    TetMesh m = meshBox(grid, o, "box");
+    TetMesh m = meshBox(grid.box(), o, "box", trilinearValue(grid), "trilinear");
     EXPECT_GT(m.tets.size(), 500u);
     EXPECT_LT(m.tets.size(), 50000u);
     MeshStats s = computeStats(m);
@@ -463,7 +464,7 @@ TEST(Mesher, TargetTetCountIsTheRightOrder) {
     for (size_t n : {size_t(2000), size_t(20000)}) {
         MeshingOptions o;
         o.targetTets = n;
-        TetMesh m = meshBox(grid, o, "box");
+        TetMesh m = meshBox(grid.box(), o, "box", trilinearValue(grid), "trilinear");
         EXPECT_GT(double(m.tets.size()), 0.5 * double(n)) << n;
         EXPECT_LT(double(m.tets.size()), 2.0 * double(n)) << n;
     }

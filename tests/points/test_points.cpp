@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_grids.h"
-#include "common/test_points.h"
+#include "support/test_grids.h"
+#include "support/test_points.h"
 #include "core/error.h"
 #include "points/ellipsoid_supports.h"
 #include "points/octree.h"

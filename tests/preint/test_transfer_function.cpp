@@ -171,5 +171,19 @@ TEST(IsoPeaks, BadInputThrows) {
               "");
 }
 
+TEST(Transfer, DefaultRamp) {
+    const auto points = transferPoints(TransferParams{}, dvec2(-1, 3));
+    ASSERT_EQ(points.size(), 2u);
+    EXPECT_EQ(points[0].s, -1.0);
+    EXPECT_EQ(points[0].color, dvec3(1.0));
+    EXPECT_EQ(points[0].tau, 0.0);
+    EXPECT_EQ(points[1].s, 3.0);
+    EXPECT_EQ(points[1].color, dvec3(1.0));
+    EXPECT_EQ(points[1].tau, 1.0);
+    TransferParams given;
+    given.points = {TransferPoint{0.5, dvec3(0.2), 4.0}};
+    EXPECT_EQ(transferPoints(given, dvec2(0, 1)).size(), 1u);
+}
+
 }  // namespace
 }  // namespace vmls

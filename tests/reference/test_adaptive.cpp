@@ -3,11 +3,13 @@
 
 #include <cmath>
 
+#include "support/test_settings.h"
 #include "reference/integrator.h"
 #include "core/error.h"
 #include "reference/reference_renderer.h"
 
 using namespace vmls;
+using namespace vmls::testing;
 
 namespace {
 
@@ -25,14 +27,11 @@ RegularGrid gridFrom(uvec3 dims, const std::function<double(const dvec3&)>& f) {
 }
 
 IntegratorSettings adaptive(double lMin, double lMax, double eps, bool extrema = true) {
-    IntegratorSettings s;
-    s.scheme = Scheme::Adaptive;
-    s.adaptive = {lMin, lMax, eps, 0.99, extrema};
-    return s;
+    return adaptiveSettings(lMin, lMax, eps, 0.99, extrema);
 }
 
 PreintTables tablesFor(const TransferFunction& tf, const IntegratorSettings& s, uint32_t n = 256) {
-    return buildPreintTables(tf, n, tableLengths(s), tableLengths(s).back() / 4);
+    return buildPreintTables(tf, n, tableLengths(s.integration), tableLengths(s.integration).back() / 4);
 }
 
 }  // namespace
@@ -52,7 +51,7 @@ TEST(AdaptiveReference, ConstantTransferFunctionOverLinearFieldNeverSubdivides) 
     RegularGrid g = gridFrom({21, 9, 9}, [](const dvec3& p) { return 0.2 + 0.03 * p.x + 0.01 * p.y; });
     TransferFunction tf({{0.0, dvec3(0.8, 0.6, 0.4), 0.05}, {1.0, dvec3(0.8, 0.6, 0.4), 0.05}}, {0.0, 1.0});
     IntegratorSettings s = adaptive(0.16, 2.6, 0.03);
-    s.adaptive.opacityCutoff = 1.0;
+    s.integration.opacityCutoff = 1.0;
     PreintTables tables = tablesFor(tf, s, 64);
     const ReconstructionParams mls{Basis::Linear, 2.4};
     int rays = 0;
@@ -107,20 +106,18 @@ TEST(AdaptiveReference, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
 }
 
 TEST(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
-    VolumeDesc desc;
-    RegularGrid g = loadRegularGrid(desc, "ml.toml");
+    RegularGrid g = marschnerLobbGrid();
     TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0}, {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
                          {0.5, dvec3(1.0, 0.8, 0.3), 2.0}, {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
                          {1.0, dvec3(0.9, 0.2, 0.1), 0.3}},
                         {0.0, 1.0});
-    CameraDesc cam;
+    CameraParams cam;
     cam.eye = dvec3(2.6, -3.9, 2.2);
     cam.target = dvec3(0.0);
     cam.width = cam.height = 24;
     CameraBasis camera = makeCameraBasis(cam);
     const ReconstructionParams mls{Basis::Linear, 2.4};
-    IntegratorSettings standard;
-    standard.standard = {adaptiveLengths(2.6, 0.16).back(), 0.99};
+    IntegratorSettings standard = standardSettings(adaptiveLengths(2.6, 0.16).back(), 0.99);
     Rendering reference =
         renderReference(g, mls, tablesFor(tf, standard), standard, camera);
     double previous = 1e9;
@@ -134,7 +131,7 @@ TEST(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
         }
         double rmse = std::sqrt(sum / double(3 * r.image.pixels.size()));
         std::printf("epsilon %g: RMSE vs standard at step %.4f = %.3g, %llu vs %llu evaluations\n",
-                    eps, standard.standard.step, rmse, (unsigned long long)r.stats.mlsEvaluations,
+                    eps, standard.integration.step, rmse, (unsigned long long)r.stats.mlsEvaluations,
                     (unsigned long long)reference.stats.mlsEvaluations);
         EXPECT_LE(rmse, previous * 1.05);
         previous = rmse;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_grids.h"
+#include "support/test_grids.h"
 #include "reference/reconstruction.h"
 
 using namespace vmls;

@@ -4,13 +4,16 @@
 #include <cmath>
 #include <random>
 
-#include "common/test_grids.h"
+#include "support/test_settings.h"
+#include "support/test_grids.h"
 #include "preint/preint_table.h"
 #include "reference/mls_reference.h"
 #include "reference/standard_integrator.h"
 
 using namespace vmls;
 using vmls::testing::Quadratic;
+using vmls::testing::marschnerLobbGrid;
+using vmls::testing::standardSettings;
 
 namespace {
 
@@ -96,8 +99,8 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
     RegularGrid g = linearGrid({9, 7, 6}, {0.0, 0.0, 0.0}, {0.5, 0.5, 0.5}, {0.0, 0.0, 0.0, 0.5});
     TransferFunction tf({{0.0, dvec3(1.0, 0.5, 0.25), tau}, {1.0, dvec3(1.0, 0.5, 0.25), tau}},
                         {0.0, 1.0});
-    StandardSettings settings{0.7, 1.0};
-    PreintTables tables = buildPreintTables(tf, 16, standardLengths(settings.step), 0.01);
+    IntegratorSettings settings = standardSettings(0.7, 1.0);
+    PreintTables tables = buildPreintTables(tf, 16, standardLengths(settings.integration.step), 0.01);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Box box = g.box();
@@ -110,7 +113,7 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
         double t0, t1;
         if (!intersectBox(box, eye, dir, t0, t1)) continue;
         ++hits;
-        RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, Lighting{}, eye, dir);
+        RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, eye, dir);
         double expected = std::exp(-tau * (t1 - t0) / g.unit());
         worst = std::max(worst, std::abs((1.0 - r.color.w) - expected));
         EXPECT_NEAR(r.color.x, (1.0 - expected) * 1.0, 1e-5);
@@ -124,20 +127,19 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
 TEST(StandardIntegrator, EvaluationsAreDistinctIntervalEnds) {
     RegularGrid g = linearGrid({11, 11, 11}, dvec3(0.0), dvec3(1.0), {0.05, 0.0, 0.0, 0.0});
     TransferFunction tf({{0.0, dvec3(1.0), 0.0}, {1.0, dvec3(1.0), 0.01}}, {0.0, 1.0});
-    StandardSettings settings{0.5, 0.99};
-    PreintTables tables = buildPreintTables(tf, 16, standardLengths(settings.step), 0.01);
+    IntegratorSettings settings = standardSettings(0.5, 0.99);
+    PreintTables tables = buildPreintTables(tf, 16, standardLengths(settings.integration.step), 0.01);
     // Axis-aligned ray from x = -2.25 through the box [0, 10]: it enters at t = 2.25 and leaves
     // at t = 12.25; samples sit at t = k * 0.5, so inside are t = 2.5 ... 12.0 (20 samples), and
     // the entry and exit points end the clipped first and last intervals.
     dvec3 eye(-2.25, 5.0, 5.0);
-    RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, Lighting{},
-                                    eye, {1.0, 0.0, 0.0});
+    RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, eye,
+                                    {1.0, 0.0, 0.0});
     EXPECT_EQ(r.evaluations, 1u + 20u + 1u);
 }
 
 TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
-    VolumeDesc desc;
-    RegularGrid g = loadRegularGrid(desc, "ml.toml");
+    RegularGrid g = marschnerLobbGrid();
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-0.85, 0.85);
     for (Basis basis : {Basis::Linear, Basis::Constant}) {
@@ -359,8 +361,7 @@ TEST(MlsReference, InterpolatingValueConvergesToSampleAndStaysFinite) {
 }
 
 TEST(MlsReference, AnalyticGradientMatchesCentralDifferencesAllBasesAndWeights) {
-    VolumeDesc desc;
-    RegularGrid g = loadRegularGrid(desc, "ml.toml");
+    RegularGrid g = marschnerLobbGrid();
     for (Weight weight : {Weight::Wendland, Weight::Interpolating})
         for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic}) {
             std::mt19937 rng(23);

@@ -4,9 +4,11 @@
 
 #include <cmath>
 
+#include "support/test_settings.h"
 #include "reference/reference_renderer.h"
 
 using namespace vmls;
+using namespace vmls::testing;
 
 namespace {
 
@@ -33,7 +35,7 @@ TEST(Shading, SphereIsosurfaceMatchesAnalyticBlinnPhong) {
     TransferFunction tf({{0.0, dvec3(0.0), 0.0}, {radius - 0.3, colour, 0.0}, {radius, colour, 20.0},
                          {radius + 0.3, colour, 0.0}, {28.0, dvec3(0.0), 0.0}},
                         {0.0, 28.0});
-    LightingDesc ld;
+    LightingParams ld;
     ld.enabled = true;
     ld.ambient = 0.1;
     ld.diffuse = 0.8;
@@ -41,11 +43,10 @@ TEST(Shading, SphereIsosurfaceMatchesAnalyticBlinnPhong) {
     ld.shininess = 16.0;
     ld.headlight = false;
     ld.lights.push_back({dvec3(1.0, 1.0, 2.0), 1.0});  // one light, travelling along +x+y+2z
-    IntegratorSettings s;
-    s.standard = {0.25, 0.99};
-    s.lighting = makeLighting(ld, tf.range(), g.unit());
-    PreintTables tables = buildPreintTables(tf, 512, tableLengths(s), tableLengths(s).back() / 4, {}, true);
-    CameraDesc cam;
+    IntegratorSettings s = lit(standardSettings(0.25, 0.99), ld, tf.range(), g.unit());
+    PreintTables tables = buildPreintTables(tf, 512, tableLengths(s.integration),
+                                            tableLengths(s.integration).back() / 4, {}, true);
+    CameraParams cam;
     cam.eye = centre + dvec3(-30.0, -22.0, -18.0);
     cam.target = centre;
     cam.fov = 30.0;
@@ -92,23 +93,22 @@ TEST(Shading, VanishingGradientIsFiniteAndUnlitByNormal) {
     g.spacing = dvec3(1.0);
     g.values.assign(9 * 9 * 9, 0.5f);
     TransferFunction tf({{0.0, dvec3(0.6, 0.4, 0.2), 0.1}, {1.0, dvec3(0.6, 0.4, 0.2), 0.1}}, {0.0, 1.0});
-    LightingDesc ld;
+    LightingParams ld;
     ld.enabled = true;
     for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
-        IntegratorSettings s;
-        s.scheme = scheme;
-        s.adaptive = {0.25, 2.0, 0.03, 0.99, true};
-        s.lighting = makeLighting(ld, tf.range(), g.unit());
+        IntegratorSettings s = adaptiveSettings(0.25, 2.0, 0.03, 0.99, true);
+        s.integration.scheme = scheme;
+        s = lit(s, ld, tf.range(), g.unit());
         IntegratorSettings unlit = s;
         unlit.lighting.enabled = false;
-        PreintTables lit = buildPreintTables(tf, 32, tableLengths(s), 0.01, {}, true);
-        PreintTables plain = buildPreintTables(tf, 32, tableLengths(s), 0.01);
-        CameraDesc cam;
+        PreintTables litTables = buildPreintTables(tf, 32, tableLengths(s.integration), 0.01, {}, true);
+        PreintTables plain = buildPreintTables(tf, 32, tableLengths(s.integration), 0.01);
+        CameraParams cam;
         cam.eye = dvec3(-10.0, -8.0, 12.0);
         cam.target = dvec3(4.0);
         cam.width = cam.height = 16;
         CameraBasis camera = makeCameraBasis(cam);
-        Rendering a = renderReference(g, {Basis::Linear, 2.4, Gradient::Analytic}, lit, s, camera);
+        Rendering a = renderReference(g, {Basis::Linear, 2.4, Gradient::Analytic}, litTables, s, camera);
         Rendering b = renderReference(g, {Basis::Linear, 2.4}, plain, unlit, camera);
         for (size_t p = 0; p < a.image.pixels.size(); ++p) {
             vec4 v = a.image.pixels[p];

@@ -9,8 +9,8 @@
 namespace vmls {
 namespace {
 
-TransferDesc threePoints() {
-    TransferDesc d;
+TransferParams threePoints() {
+    TransferParams d;
     d.points = {{0.0, dvec3(0.1, 0.2, 0.9), 0.0}, {0.5, dvec3(1.0, 0.8, 0.3), 2.0},
                 {1.0, dvec3(0.9, 0.2, 0.1), 0.3}};
     return d;
@@ -22,7 +22,7 @@ TransferFunction built(const TransferEditor& e) {
 }
 
 TEST(TransferEditor, EmptyPointsBecomeTheDefaultRamp) {
-    TransferEditor e(TransferDesc{}, dvec2(10.0, 20.0));
+    TransferEditor e(TransferParams{}, dvec2(10.0, 20.0));
     ASSERT_EQ(e.points(), 2u);
     EXPECT_EQ(e.point(0).s, 10.0);
     EXPECT_EQ(e.point(1).s, 20.0);

@@ -9,6 +9,7 @@
 #include "gpu/gpu_fixture.h"
 #include "io/image_compare.h"
 #include "view/transfer_editor.h"
+#include "scene/tables.h"
 #include "view/view_session.h"
 
 namespace vmls {
@@ -23,7 +24,7 @@ Image renderFresh(const GpuContext& ctx, const Scene& scene, const CameraBasis& 
     Prepared p = prepareScene(scene);
     double ms = 0.0;
     PreintTables tables = buildTables(p, ms);
-    SceneRenderer renderer(ctx, p, tables);
+    SceneRenderer renderer(ctx, p.renderInputs(), tables);
     return renderer.render(camera).image;
 }
 
@@ -107,20 +108,20 @@ TEST_F(ViewSessionTest, IntegrationReconstructionAndLightingEditsReachTheNextFra
         EXPECT_LE(same.maxAbs, 1e-6) << what;
         last = std::move(next);
     };
-    IntegrationDesc integration = session.scene().integration;
+    IntegrationParams integration = session.scene().integration;
     integration.scheme = Scheme::Standard;
     integration.step = 0.25;
     session.setIntegration(integration);
     check("integration: standard, step 0.25");
 
-    ReconstructionDesc reconstruction = session.scene().reconstruction;
+    ReconstructionParams reconstruction = session.scene().reconstruction;
     reconstruction.basis = Basis::Quadratic;
     reconstruction.support = 2.0;
     reconstruction.supportGiven = true;
     session.setReconstruction(reconstruction);
     check("reconstruction: quadratic, support 2");
 
-    LightingDesc lighting = session.scene().lighting;
+    LightingParams lighting = session.scene().lighting;
     lighting.enabled = true;
     lighting.specular = 0.6;
     session.setLighting(lighting);
@@ -142,7 +143,7 @@ TEST_F(ViewSessionTest, SupportEditOfAMeshPreparesItsSupportsAgain) {
     ViewSession session(ctx(), std::move(p));
     const Image before = session.render(camera).image;
     const double radiusBefore = session.prepared().irregular->points.radii[0];
-    ReconstructionDesc reconstruction = session.scene().reconstruction;
+    ReconstructionParams reconstruction = session.scene().reconstruction;
     reconstruction.support = 2.0;
     reconstruction.supportGiven = true;
     session.setReconstruction(reconstruction);

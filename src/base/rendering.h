@@ -1,0 +1,43 @@
+// What one rendering returns, on the CPU or the GPU: the image, the MLS evaluations per pixel and
+// the statistics that the stats JSON, the benchmark and the window read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/image.h"
+
+namespace vmls {
+
+struct RenderStats {
+    uint32_t width = 0, height = 0;
+    uint64_t rays = 0;
+    uint64_t mlsEvaluations = 0;
+    uint32_t evaluationsMaxPerRay = 0;
+    uint64_t fallbacks = 0;          // evaluations that fell back to a smaller basis (or, for
+                                     // tet_linear, found no tet holding the point)
+    uint64_t unfinishedRays = 0;     // rays still live when the pass limit ran out (must be 0)
+    uint32_t passes = 0;             // dispatches of the ray-casting kernel (all tiles)
+    uint32_t tiles = 0;              // row bands rendered one after the other
+    double laneOccupancy = 1.0;      // sum of evaluations / (8 x the most in each group of 8
+                                     // neighbouring rays): the share of SIMD lanes kept busy
+    uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
+    double tableMs = 0.0;            // preintegration table build, host wall time
+    double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)
+    std::string device;
+};
+
+/// An image with what it cost: MLS evaluations per pixel (row-major like the image) and totals.
+struct Rendering {
+    Image image;
+    std::vector<uint32_t> evaluations;
+    RenderStats stats;
+};
+
+/// Fills the totals of stats (rays, evaluations, mean/max per ray, lane occupancy for groups of
+/// 8 horizontally neighbouring pixels, as a GPU subgroup of 8 sees them) from per-pixel counts.
+void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,
+                          RenderStats& stats);
+
+}  // namespace vmls

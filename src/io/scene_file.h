@@ -1,0 +1,32 @@
+// Scene files (TOML): the reader checks every key for type, length and range, and names the file,
+// the line and the key in every message; the writer is its inverse. scenes/README.md documents
+// every key.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/scene.h"
+
+namespace vmls {
+
+/// Reads and validates a scene file; throws Error naming the file (and line and key) on any problem.
+/// overrides are "table.key=value" strings (vmls --set) applied on top of the file.
+Scene loadScene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+/// Parses scene text; `path` is used for messages and to resolve relative paths.
+Scene parseScene(std::string_view text, const std::filesystem::path& path,
+                 const std::vector<std::string>& overrides = {});
+
+/// The scene as TOML text that parseScene reads back into an equal Scene (scene_writer.cpp): every
+/// table and key in the reader's spelling, optional values only when set, paths absolute, numbers
+/// in their shortest exact form. Throws Error naming the key for a value no scene file can hold
+/// (NaN, infinity).
+std::string sceneToToml(const Scene& scene);
+
+/// Writes sceneToToml(scene) to `path`; throws Error naming the path when it cannot be written.
+void saveScene(const std::filesystem::path& path, const Scene& scene);
+
+}  // namespace vmls

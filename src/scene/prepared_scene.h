@@ -1,0 +1,43 @@
+// A scene resolved into what a render needs: the volume (a grid, or irregular samples with their
+// supports, octree and hull), the transfer range, the camera, and the settings of the integrators.
+// Shared by vmls render, info, bench and view.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/integrator_settings.h"
+#include "base/scene.h"
+#include "reference/field.h"
+#include "render/scene_renderer.h"
+#include "scene/irregular_volume.h"
+#include "volume/regular_grid.h"
+
+namespace vmls {
+
+struct Prepared {
+    Scene scene;       // with the camera resolved (eye and target set)
+    RegularGrid grid;  // irregular data: a placeholder holding the value range
+    std::shared_ptr<IrregularVolume> irregular;
+    dvec2 range;       // the transfer function's scalar range
+
+    /// The length unit along rays, world units.
+    double unit() const { return irregular ? irregular->points.unit : grid.unit(); }
+    /// The scene's [integration] and [lighting] as the integrators take them.
+    IntegratorSettings settings() const;
+    /// What the CPU reference integrates.
+    Field field() const;
+    /// What the GPU renderer draws (pointers into this preparation, which must outlive it).
+    RenderInputs renderInputs() const;
+};
+
+/// Loads the scene with its overrides; `truth` switches to the truth scheme.
+Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
+                 bool truth);
+
+/// The same for a scene already loaded (an edited one: vmls view).
+Prepared prepareScene(Scene scene, bool truth = false);
+
+}  // namespace vmls
