@@ -1,6 +1,6 @@
 # vmls: Volume MLS ray casting (Ledergerber et al. 2008) with Vulkan compute shaders.
 cmake_minimum_required(VERSION 3.25)
-project(vmls LANGUAGES CXX)
+project(vmls VERSION 0.14.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +29,7 @@ find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glfw3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 
 # The libraries from the bottom up; docs/architecture.md draws the graph and the include rules.
 add_subdirectory(shaders)

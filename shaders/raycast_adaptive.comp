@@ -47,7 +47,7 @@ void main() {
     int piece = 0;
     bool toExit = false, virtualEnd = false;
     uint spanIndex = 0u;
-    if (state == 0u) {
+    if (state == VMLS_RAY_START) {
         vec2 span;
         if (!raySpan(pixel, 0u, eye, dir, span)) {
             rays[index].info = uvec4(VMLS_RAY_DONE, 0u, 0u, 0u);
@@ -79,10 +79,10 @@ void main() {
         uint kind = kNone;
         float tEval = segment.x;
         int j = 0;
-        if (state == 0u && it == 0u) kind = kEntry;
+        if (state == VMLS_RAY_START && it == 0u) kind = kEntry;
         // Judge intervals (table lookups only) until one needs an MLS evaluation or the ray ends;
         // each judged interval is accepted, or asks for one evaluation and ends the judging.
-        for (uint judged = 0u; kind == kNone && judged < 2u * uint(VMLS_MAX_LEVELS) + 2u; ++judged) {
+        for (uint judged = 0u; kind == kNone && judged < VMLS_ADAPTIVE_MAX_JUDGED; ++judged) {
             if (n == 0u) {
                 float remaining = (segment.y - segment.x) / unit;
                 if (acc.a >= cutoff) {

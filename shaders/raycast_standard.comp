@@ -38,7 +38,7 @@ void main() {
     vec2 kPrev = ray.shade.xy;  // shading factors at t
     bool done = false;
     uint spanIndex = ray.span.x;
-    if (ray.info.x == 0u) {
+    if (ray.info.x == VMLS_RAY_START) {
         // Entering span spanIndex: evaluate its entry point and finish its first interval, which
         // is clipped by the entry (samples sit at k*step from the eye).
         vec2 span;
@@ -111,7 +111,7 @@ void main() {
     ray.color = acc;
     ray.position = vec4(t, sPrev, tExit, 0.0);
     ray.shade = vec4(kPrev, 0.0, 0.0);
-    ray.info = uvec4(done ? VMLS_RAY_DONE : entering ? 0u : VMLS_RAY_LIVE, k, evaluations, fallbacks);
+    ray.info = uvec4(done ? VMLS_RAY_DONE : entering ? VMLS_RAY_START : VMLS_RAY_LIVE, k, evaluations, fallbacks);
     ray.span = uvec4(spanIndex, 0u, 0u, 0u);
     rays[index] = ray;
     if (!done) atomicAdd(counters.rays.x, 1u);

@@ -12,6 +12,7 @@
 #include "core/progress.h"
 #include "points/ellipsoid_supports.h"
 #include "points/octree.h"
+#include "support/error_measure.h"
 #include "support/stretched_grid.h"
 #include "reference/mls_reference.h"
 #include "studies/study.h"
@@ -51,6 +52,7 @@ ShapeResult measure(const StretchedGrid& grid, const Shape& shape, double c, uin
     r.octree = tree.stats;
     ReconstructionParams params;  // linear basis, Wendland weight, approximate gradient
     double sum2 = 0.0;
+    testing::WorstError maxError;
     size_t fallbacks = 0, neighbours = 0;
     for (const dvec3& x : queries) {
         const FieldSample s = mlsPoints(points, tree, params, x);
@@ -61,11 +63,12 @@ ShapeResult measure(const StretchedGrid& grid, const Shape& shape, double c, uin
         }
         const double e = s.value - field(x);
         sum2 += e * e;
-        r.maxError = std::max(r.maxError, std::abs(e));
+        maxError.add(std::abs(e));
         fallbacks += s.fallback;
         for (uint32_t i : tree.leafList(x)) neighbours += points.supportQ(i, x) < 1.0;
     }
     const double n = double(queries.size());
+    r.maxError = maxError.value();
     r.rms = std::sqrt(sum2 / n);
     r.fallbackShare = double(fallbacks) / n;
     r.meanNeighbours = double(neighbours) / n;

@@ -16,6 +16,7 @@
 #include "reference/mls_reference.h"
 #include "render/renderer.h"
 #include "studies/study.h"
+#include "support/error_measure.h"
 
 namespace vmls {
 
@@ -81,6 +82,7 @@ Errors evaluate(const GpuContext& gpu, const PointSet& p, const std::vector<dvec
     const RedundantOctree tree = RedundantOctree::build(p);
     const auto g = probeMlsPoints(gpu, p, tree, params, queries);
     Errors e;
+    testing::WorstError cpuMax, gpuMax;
     for (size_t i = 0; i < queries.size(); ++i) {
         const FieldSample s = mlsPoints(p, tree, params, queries[i]);
         const double t = truth(queries[i]) + offset;
@@ -90,14 +92,16 @@ Errors evaluate(const GpuContext& gpu, const PointSet& p, const std::vector<dvec
         e.gpuNonFinite += !(std::isfinite(ge) && std::isfinite(glm::length(gg)));
         e.cpuRms += ce * ce;
         e.gpuRms += ge * ge;
-        e.cpuMax = std::max(e.cpuMax, ce);
-        e.gpuMax = std::max(e.gpuMax, ge);
+        cpuMax.add(ce);
+        gpuMax.add(ge);
         e.cpuGradRms += glm::dot(s.gradient - kGradient, s.gradient - kGradient);
         e.gpuGradRms += glm::dot(gg - kGradient, gg - kGradient);
         e.cpuFallbacks += s.fallback;
         e.gpuFallbacks += g[i].flags.x != 0u;
     }
     const double n = double(queries.size());
+    e.cpuMax = cpuMax.value();
+    e.gpuMax = gpuMax.value();
     e.cpuRms = std::sqrt(e.cpuRms / n);
     e.gpuRms = std::sqrt(e.gpuRms / n);
     e.cpuGradRms = std::sqrt(e.cpuGradRms / n);
@@ -127,7 +131,7 @@ StudyTable::Row& addRow(StudyTable& t, const std::string& study, const std::stri
 }
 
 Basis basisOf(const std::string& s) {
-    return s == "constant" ? Basis::Constant : s == "quadratic" ? Basis::Quadratic : Basis::Linear;
+    return optionFromString<Basis>(s).value_or(Basis::Linear);
 }
 
 }  // namespace
@@ -245,14 +249,15 @@ StudyResult studyDegenerate(const StudyContext& c) {
             ReconstructionParams params = fin.scene.reconstruction;
             params.pivot = pivot;
             const auto g = probeMlsPoints(gpu, v.points, v.octree, params, queries);
-            double worst = 0.0, sq = 0.0;
+            testing::WorstError worst;
+            double sq = 0.0;
             size_t fallbacks = 0, nonFinite = 0;
             for (size_t i = 0; i < queries.size(); ++i) {
                 const FieldSample ref = mlsPoints(v.points, v.octree, params, queries[i]);
                 const double d = std::abs(double(g[i].valueGradient.x) - ref.value) / range;
                 nonFinite += !std::isfinite(g[i].valueGradient.x) || !std::isfinite(ref.value);
                 fallbacks += ref.fallback;
-                worst = std::max(worst, d);
+                worst.add(d);
                 sq += d * d;
             }
             StudyTable::Row& row = r.table.add();
@@ -261,7 +266,7 @@ StudyResult studyDegenerate(const StudyContext& c) {
             row.values = {{"x", pivot},
                           {"pivot", pivot},
                           {"cpu_fallback_share", double(fallbacks) / double(queries.size())},
-                          {"gpu_vs_cpu_max", worst},
+                          {"gpu_vs_cpu_max", worst.value()},
                           {"gpu_vs_cpu_rms", std::sqrt(sq / double(queries.size()))},
                           {"cpu_non_finite", double(nonFinite)},
                           {"gpu_non_finite", 0.0}};
@@ -269,7 +274,7 @@ StudyResult studyDegenerate(const StudyContext& c) {
                 r.findings.push_back(cat("blunt fin with balls, pivot ", fmt(pivot), ": ",
                                          fmt(100.0 * double(fallbacks) / double(queries.size())),
                                          "% fall back; GPU (float) vs CPU (double) max ",
-                                         fmt(worst), " of the range (RMS ",
+                                         fmt(worst.value()), " of the range (RMS ",
                                          fmt(std::sqrt(sq / double(queries.size()))), ")."));
         }
         r.charts.push_back({"degenerate_pivot_bluntfin.png",

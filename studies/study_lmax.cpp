@@ -10,6 +10,7 @@
 #include "io/scene_file.h"
 #include "studies/study.h"
 #include "studies/sweep.h"
+#include "support/error_measure.h"
 
 namespace vmls {
 
@@ -178,8 +179,9 @@ StudyResult studyLMax(const StudyContext& c) {
         bool ok = true;
         std::string worst;  // the largest share over the scenes, by l_max
         for (size_t i = 0; i < lMaxes.size(); ++i) {
-            double w = 0.0;
-            for (const std::vector<LMaxPoint>& s : sweeps[g]) w = std::max(w, s[i].missed);
+            testing::WorstError missed;
+            for (const std::vector<LMaxPoint>& s : sweeps[g]) missed.add(s[i].missed);
+            const double w = missed.value();
             worst += cat(worst.empty() ? "" : ", ", fmt(lMaxes[i]), ": ", fmt(100.0 * w), "%");
             ok = ok && w <= maxMissed;
             if (ok) safe = lMaxes[i];

@@ -98,9 +98,7 @@ StudyResult studySupport(const StudyContext& c) {
     const std::vector<dvec3> meshQueries = pointsInTets(mesh, n, 12);
 
     for (const std::string& basisName : bases) {
-        const Basis basis = basisName == "constant" ? Basis::Constant
-                            : basisName == "quadratic" ? Basis::Quadratic
-                                                      : Basis::Linear;
+        const Basis basis = optionFromString<Basis>(basisName).value_or(Basis::Linear);
         std::vector<std::pair<std::string, double>> safe;  // data set, smallest safe support
         for (const bool onMesh : {false, true}) {
             const std::string data = onMesh ? "torso mesh" : "Marschner-Lobb grid";

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "studies/study.h"
 #include "studies/sweep.h"
+#include "support/error_measure.h"
 
 namespace vmls {
 
@@ -17,12 +18,12 @@ namespace {
 /// Largest |a - b| over the texels of two tables of the same size and lengths.
 double maxTexelDifference(const PreintTables& a, const PreintTables& b) {
     if (a.texels.size() != b.texels.size()) fail("maxTexelDifference: tables of different sizes");
-    double m = 0.0;
+    testing::WorstError m;
     for (size_t i = 0; i < a.texels.size(); ++i) {
         const vec4 d = glm::abs(a.texels[i] - b.texels[i]);
-        m = std::max({m, double(d.x), double(d.y), double(d.z), double(d.w)});
+        m.add(testing::worstOf({double(d.x), double(d.y), double(d.z), double(d.w)}));
     }
-    return m;
+    return m.value();
 }
 
 std::string stepLabel(double fraction) { return cat("step ", fmt(fraction), " x shortest"); }
@@ -129,21 +130,21 @@ StudyResult studyTables(const StudyContext& c) {
             "), table size at the reference step (", fmt(defaultFraction), " x the shortest length ",
             fmt(shortest), "): ", sizeText, ". The smallest size within 5% of the RMSE at ",
             fmt(sizes.back()), " is ", fmt(enough), "."));
-        double stepRmse = 0.0, stepEvals = 0.0, stepTexels = 0.0;
+        testing::WorstError stepRmse, stepEvals, stepTexels;
         for (double n : sizes)
             for (double f : fractions) {
                 const Measured& q = m.at({n, f});
                 const Measured& d = m.at({n, defaultFraction});
-                stepRmse = std::max(stepRmse, std::abs(q.rmse - d.rmse) / d.rmse);
-                stepEvals =
-                    std::max(stepEvals, std::abs(q.evaluations - d.evaluations) / d.evaluations);
-                stepTexels = std::max(stepTexels, q.texelError);
+                stepRmse.add(testing::relativeError(q.rmse, d.rmse));
+                stepEvals.add(testing::relativeError(q.evaluations, d.evaluations));
+                stepTexels.add(q.texelError);
             }
         result.findings.push_back(cat(
             name, ", quadrature step from ", fmt(fractions.front()), " to ", fmt(fractions.back()),
-            " x the shortest length: RMSE within ", fmt(100.0 * stepRmse),
-            "% and evaluations within ", fmt(100.0 * stepEvals),
-            "% of the reference step's at every size; texels differ by at most ", fmt(stepTexels),
+            " x the shortest length: RMSE within ", fmt(100.0 * stepRmse.value()),
+            "% and evaluations within ", fmt(100.0 * stepEvals.value()),
+            "% of the reference step's at every size; texels differ by at most ",
+            fmt(stepTexels.value()),
             " from the finest step's; the build takes ",
             fmt(m.at({sizes.back(), fractions.front()}).tableMs), " ms at ", fmt(sizes.back()),
             " and the finest step, ", fmt(m.at({sizes.back(), fractions.back()}).tableMs),

@@ -2,17 +2,18 @@
 #ifndef VMLS_BINDINGS_GLSL
 #define VMLS_BINDINGS_GLSL
 
+#include "shared/options.h"
 #include "shared/raycast_layout.h"
 
 layout(local_size_x_id = VMLS_SC_WORKGROUP_X, local_size_y_id = VMLS_SC_WORKGROUP_Y) in;
-layout(constant_id = VMLS_SC_BASIS) const int kBasis = 1;
-layout(constant_id = VMLS_SC_GRADIENT) const int kGradient = 0;
-layout(constant_id = VMLS_SC_LIGHTING) const int kLighting = 0;
-layout(constant_id = VMLS_SC_METHOD) const int kMethod = 0;
-layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = 0;
-layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = 0;
-layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = 0;
-layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = 0;
+layout(constant_id = VMLS_SC_BASIS) const int kBasis = VMLS_BASIS_LINEAR;
+layout(constant_id = VMLS_SC_GRADIENT) const int kGradient = VMLS_GRADIENT_APPROXIMATE;
+layout(constant_id = VMLS_SC_LIGHTING) const int kLighting = VMLS_LIGHTING_OFF;
+layout(constant_id = VMLS_SC_METHOD) const int kMethod = VMLS_METHOD_MLS;
+layout(constant_id = VMLS_SC_WEIGHT) const int kWeight = VMLS_WEIGHT_WENDLAND;
+layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = VMLS_NEIGHBOURS_GRID;
+layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = VMLS_DOMAIN_BOX;
+layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = VMLS_SUPPORT_BALL;
 layout(constant_id = VMLS_SC_PIVOT) const float kPivot = float(VMLS_PIVOT_RELATIVE);
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };

@@ -21,21 +21,20 @@ vec2 intersectDomain(vec3 origin, vec3 dir) {
     return vec2(tNear, tFar);
 }
 
-// The spans of a ray inside the domain (kDomain 1), written by the hull pass or the host.
+// The spans of a ray inside the domain (VMLS_DOMAIN_SPANS), written by the hull pass or the host.
 layout(std430, set = 0, binding = VMLS_BINDING_SPANS) readonly buffer Spans { RaySpans raySpans[]; };
 
 // The k-th span of the ray of `pixel` inside the domain: the box (one span) or the ray's spans;
 // false when there is no such span.
 bool raySpan(uvec2 pixel, uint k, vec3 eye, vec3 dir, out vec2 span) {
-    if (kDomain == 0) {
+    if (kDomain == VMLS_DOMAIN_BOX) {
         span = intersectDomain(eye, dir);
         return k == 0u && span.x < span.y;
     }
     uint i = pixel.y * params.image.x + pixel.x;
     span = vec2(0.0);
     if (k >= min(raySpans[i].info.x, uint(VMLS_MAX_SPANS))) return false;
-    vec4 pair = raySpans[i].spans[k >> 1u];
-    span = (k & 1u) == 0u ? pair.xy : pair.zw;
+    span = raySpanInPair(raySpans[i].spans[raySpanPair(k)], k);
     return span.x < span.y;
 }
 

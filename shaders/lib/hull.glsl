@@ -11,8 +11,10 @@ layout(set = 0, binding = VMLS_BINDING_HULL_NODES) uniform usamplerBuffer hullNo
 layout(set = 0, binding = VMLS_BINDING_HULL_TRIANGLES) uniform samplerBuffer hullTriangles;
 
 // Loop trips kept free for what follows the traversal (pairing, writing) and for the last
-// traversal step (a leaf of 4 triangles, each inserted with up to VMLS_HULL_MAX_HITS shifts).
-const uint kHullReserve = 4u * (VMLS_HULL_MAX_HITS + 1u) + 2u * VMLS_HULL_MAX_HITS + 16u;
+// traversal step (a leaf of up to VMLS_HULL_LEAF_SIZE triangles, each inserted with up to
+// VMLS_HULL_MAX_HITS shifts).
+const uint kHullReserve =
+    uint(VMLS_HULL_LEAF_SIZE) * (VMLS_HULL_MAX_HITS + 1u) + 2u * VMLS_HULL_MAX_HITS + 16u;
 
 struct HullRaySpace {
     vec3 origin;
@@ -72,7 +74,7 @@ int hullEdgeSign(vec2 p, vec2 q, out float e) {
 
 // The watertight test of triangle `tri` (leaf order); true on a hit with t >= 0.
 bool hullIntersect(HullRaySpace r, uint tri, out float t, out bool entering) {
-    int base = int(3u * tri);
+    int base = int(VMLS_HULL_TRIANGLE_TEXELS * tri);
     vec3 A = hullProject(r, texelFetch(hullTriangles, base).xyz);
     vec3 B = hullProject(r, texelFetch(hullTriangles, base + 1).xyz);
     vec3 C = hullProject(r, texelFetch(hullTriangles, base + 2).xyz);
@@ -138,23 +140,24 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
             hullFlags |= VMLS_HULL_FLAG_TRUNCATED;
             break;
         }
-        uvec4 n0 = texelFetch(hullNodes, int(2u * node));
-        uvec4 n1 = texelFetch(hullNodes, int(2u * node + 1u));
-        if (hullBoxHit(uintBitsToFloat(n0.xyz), uintBitsToFloat(n1.xyz), origin, invDir)) {
-            if (n1.w == 0u) {
+        uvec4 n0 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node));
+        uvec4 n1 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node + 1u));
+        if (hullBoxHit(hullNodeLo(n0), hullNodeHi(n1), origin, invDir)) {
+            uint index = hullNodeIndex(n0), count = hullNodeCount(n1);
+            if (count == 0u) {
                 if (sp == VMLS_HULL_STACK) {
                     hullFlags |= VMLS_HULL_FLAG_STACK_OVERFLOW;
                     break;
                 }
-                stack[sp++] = n0.w;
+                stack[sp++] = index;
                 node++;
                 continue;
             }
-            for (uint i = 0u; i < n1.w; ++i) {
+            for (uint i = 0u; i < count; ++i) {
                 hullTrips++;
                 float t;
                 bool entering;
-                if (hullIntersect(r, n0.w + i, t, entering)) hullInsert(t, entering);
+                if (hullIntersect(r, index + i, t, entering)) hullInsert(t, entering);
             }
         }
         if (sp == 0u) break;

@@ -1,6 +1,6 @@
-// The reference reconstructions of a regular grid (kMethod 1, 2): trilinear interpolation of the
-// samples and of their central-difference gradients, and cubic B-spline convolution with its exact
-// derivative. Both are separable sums over the 4 x 4 x 4 samples around the cell, with per-axis
+// The reference reconstructions of a regular grid (VMLS_METHOD_TRILINEAR, VMLS_METHOD_BSPLINE):
+// trilinear interpolation of the samples and of their central-difference gradients, and cubic
+// B-spline convolution with its exact derivative. Both are separable sums over the 4 x 4 x 4 samples around the cell, with per-axis
 // weights v (value) and e (derivative). The grid is extended linearly by one sample beyond each
 // face; instead of fetching ghosts, the extension f(-1) = 2 f(0) - f(1) is folded into the
 // weights of the samples it is made of. Mirrors src/reference/reconstruction.cpp.
@@ -28,7 +28,7 @@ void foldExtension(int cell, int n, inout vec4 w) {
 // at fraction s within the cell.
 void axisWeights(float s, int cell, int n, out vec4 v, out vec4 e) {
     float u = 1.0 - s;
-    if (kMethod == 1) {
+    if (kMethod == VMLS_METHOD_TRILINEAR) {
         v = vec4(0.0, u, s, 0.0);
         e = 0.5 * vec4(-u, -s, u, s);  // central differences at cell and cell + 1, lerped
     } else {
@@ -63,13 +63,13 @@ MlsResult kernelGrid(vec3 xWorld) {
             // Trilinear: of the 64, only samples with at most one index outside the cell's
             // 2 x 2 x 2 carry weight (the central differences along one axis).
             bool jOut = j == 0 || j == 3, kOut = k == 0 || k == 3;
-            if (kMethod == 1 && jOut && kOut) continue;
+            if (kMethod == VMLS_METHOD_TRILINEAR && jOut && kOut) continue;
             int row = (zs[k] * dims.y + ys[j]) * dims.x;
             float vyz = vy[j] * vz[k];
             float eyz = ey[j] * vz[k];
             float vez = vy[j] * ez[k];
             [[unroll]] for (int i = 0; i < 4; ++i) {
-                if (kMethod == 1 && (i == 0 || i == 3) && (jOut || kOut)) continue;
+                if (kMethod == VMLS_METHOD_TRILINEAR && (i == 0 || i == 3) && (jOut || kOut)) continue;
                 float f = texelFetch(volumeSamples, row + xs[i]).r;
                 value += vx[i] * vyz * f;
                 grad += f * vec3(ex[i] * vyz, vx[i] * eyz, vx[i] * vez);

@@ -8,6 +8,8 @@
 
 #extension GL_EXT_control_flow_attributes : require
 
+#include "lib/octree.glsl"
+
 // r^2 = |d|^2 / h^2 below which the point is taken to be on a sample, where the interpolating
 // weight is infinite. Larger than the CPU's 1e-12: the grid coordinates of a point given on a
 // sample are off by ~1e-7 |g| in float, r^2 ~ 1e-12 for a few dozen samples per axis.
@@ -52,7 +54,7 @@ struct MlsPoly {
 
 float mlsPolyAt(MlsPoly p, vec3 d) {
     float v = p.lin.x + dot(p.lin.yzw, d);
-    if (kBasis == 2) v += dot(p.sq, d * d) + dot(p.cross, d * d.yzx);
+    if (kBasis == VMLS_BASIS_QUADRATIC) v += dot(p.sq, d * d) + dot(p.cross, d * d.yzx);
     return v;
 }
 
@@ -70,7 +72,7 @@ void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
         s.fRef = f;
     }
     float w, gw;
-    if (kWeight == 0) {
+    if (kWeight == VMLS_WEIGHT_WENDLAND) {
         float om = 1.0 - q;
         float om2 = om * om;
         gw = om2 * om;
@@ -92,7 +94,7 @@ void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
         gw = -2.0 * (lnr + r * s1) / q;
     }
     f -= s.fRef;
-    vec3 gradW = (kWeight == 0 ? 8.0 * gw : gw) * g;
+    vec3 gradW = (kWeight == VMLS_WEIGHT_WENDLAND ? 8.0 * gw : gw) * g;
     if (pass == 1) {
         float residual = f - mlsPolyAt(c, d);
         correction += (residual * mlsPolyAt(z, d)) * gradW;
@@ -100,7 +102,7 @@ void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
     }
     s.sw += w;
     s.swf += w * f;
-    if (kBasis == 0) {
+    if (kBasis == VMLS_BASIS_CONSTANT) {
         s.sw3d += gradW;
         s.sw3fd += f * gradW;
     } else {
@@ -111,7 +113,7 @@ void mlsVisit(const int pass, vec3 d, float q, vec3 g, float f, inout MlsSums s,
         vec3 wdo = wd * d.yzx;
         s.swdDiag += wdd;
         s.swdOff += wdo;  // (xy, yz, zx)
-        if (kBasis == 2) {
+        if (kBasis == VMLS_BASIS_QUADRATIC) {
             vec3 wd3 = wdd * d;
             qs.m3Diag += wd3;
             qs.m3a += wdd * d.yzx;
@@ -164,38 +166,14 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
     }
 }
 
-// The leaf of the redundant octree that holds world position x (src/points/octree.h): its list's
-// offset and count; count 0 outside the root cube. At most octreeInfo.y + 1 loop trips.
-void octreeLeaf(vec3 x, out uint offset, out uint count) {
-    vec3 lo = params.octreeRoot.xyz;
-    float size = params.octreeRoot.w;
-    offset = 0u;
-    count = 0u;
-    if (any(lessThan(x, lo)) || any(greaterThan(x, lo + size))) return;
-    uvec2 node = texelFetch(octreeNodes, 0).xy;
-    uint depth = params.octreeInfo.y;
-    for (uint level = 0u; level < depth && (node.x & 0x80000000u) == 0u; ++level) {
-        size *= 0.5;
-        vec3 mid = lo + size;
-        uvec3 o = uvec3(greaterThanEqual(x, mid));
-        lo += size * vec3(o);
-        node = texelFetch(octreeNodes, int(node.x + o.x + 2u * o.y + 4u * o.z)).xy;
-    }
-    if ((node.x & 0x80000000u) == 0u) return;  // deeper than octreeInfo.y: a host bug
-    offset = node.x & 0x7fffffffu;
-    count = node.y;
-}
-
 // Sample i's support at dw = x_i - x (world): its q_i(x) and M_i dw (world^-1), for an
-// ellipsoid (kSupport == 1: two texels (m00, m11, m22, m01), (m12, m02, -, -)) or a ball of
+// ellipsoid (VMLS_SUPPORT_ELLIPSOID: M_i from its texels, shared/raycast_layout.h) or a ball of
 // radius h_i (M_i = I / h_i^2).
 float supportQ(int i, vec3 dw, out vec3 md) {
-    if (kSupport == 1) {
-        vec4 a = texelFetch(pointMetrics, 2 * i);
-        vec4 b = texelFetch(pointMetrics, 2 * i + 1);
-        md = vec3(a.x * dw.x + a.w * dw.y + b.y * dw.z,
-                  a.w * dw.x + a.y * dw.y + b.x * dw.z,
-                  b.y * dw.x + b.x * dw.y + a.z * dw.z);
+    if (kSupport == VMLS_SUPPORT_ELLIPSOID) {
+        vec4 a = texelFetch(pointMetrics, VMLS_METRIC_TEXELS * i);
+        vec4 b = texelFetch(pointMetrics, VMLS_METRIC_TEXELS * i + 1);
+        md = metricTimes(a, b, dw);
         return dot(dw, md);
     }
     float h = texelFetch(pointRadii, i).r;
@@ -227,7 +205,7 @@ void mlsOctree(const int pass, vec3 x, inout MlsSums s, inout MlsQuadSums qs, Ml
 // The neighbourhood walk of kNeighbours: p is grid coordinates or a world position.
 void mlsNeighbours(const int pass, vec3 p, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c,
                    MlsPoly z, inout vec3 correction) {
-    if (kNeighbours == 0) mlsWindow(pass, p, s, qs, c, z, correction);
+    if (kNeighbours == VMLS_NEIGHBOURS_GRID) mlsWindow(pass, p, s, qs, c, z, correction);
     else mlsOctree(pass, p, s, qs, c, z, correction);
 }
 
@@ -311,7 +289,7 @@ int mlsQuadratic(MlsSums s, MlsQuadSums qs, out MlsPoly c, out MlsPoly z) {
     float x[10];
     mlsSolve10(l, dg, rank, rhs, x);
     c = mlsPoly10(x);
-    if (kGradient == 1) {
+    if (kGradient == VMLS_GRADIENT_ANALYTIC) {
         float e0[10] = float[10](1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         mlsSolve10(l, dg, rank, e0, x);
         z = mlsPoly10(x);
@@ -322,10 +300,10 @@ int mlsQuadratic(MlsSums s, MlsQuadSums qs, out MlsPoly c, out MlsPoly z) {
 // MLS at world position xWorld over the neighbourhood kNeighbours selects: a regular grid
 // (local units: grid spacings) or scattered samples (local units: the length unit).
 MlsResult mlsEvaluate(vec3 xWorld) {
-    vec3 p = kNeighbours == 0 ? (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz
+    vec3 p = kNeighbours == VMLS_NEIGHBOURS_GRID ? (xWorld - params.gridOrigin.xyz) * params.gridInvSpacing.xyz
                               : xWorld;
     // Local units to world: per axis for the grid.
-    vec3 toWorld = kNeighbours == 0 ? params.gridInvSpacing.xyz : vec3(1.0 / params.eye.w);
+    vec3 toWorld = kNeighbours == VMLS_NEIGHBOURS_GRID ? params.gridInvSpacing.xyz : vec3(1.0 / params.eye.w);
     MlsSums sums = MlsSums(0.0, 0.0, vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0),
                            vec3(0.0), false, 0.0, 0.0, false);
     MlsQuadSums qsums = MlsQuadSums(vec3(0.0), vec3(0.0), vec3(0.0), 0.0, vec3(0.0), vec3(0.0),
@@ -339,18 +317,18 @@ MlsResult mlsEvaluate(vec3 xWorld) {
     // Interpolating weight on a sample: f is its value; its gradient has no limit there in
     // general (it grows like 1 / (r |ln r|^3)), so it is that of the reconstruction from the
     // other samples, which is all the sums hold.
-    bool onSample = kWeight == 1 && sums.onSample;
+    bool onSample = kWeight == VMLS_WEIGHT_INTERPOLATING && sums.onSample;
 
     MlsResult r;
     r.fallback = false;
     r.gradient = vec3(0.0);
     if (sw <= 0.0) {
         r.value = onSample ? sums.fOnSample : 0.0;
-        r.fallback = !onSample || kBasis > 0;
+        r.fallback = !onSample || kBasis > VMLS_BASIS_CONSTANT;
         return r;
     }
     float mean = swf / sw;  // of f - fRef, as every sum and fit below
-    if (kBasis == 0) {
+    if (kBasis == VMLS_BASIS_CONSTANT) {
         // Shepard: grad f = sum grad(w_i) (f_i - f) / sum w_i.
         r.value = onSample ? sums.fOnSample : mean + sums.fRef;
         r.gradient = (sw3fd - mean * sw3d) / sw * toWorld;
@@ -362,7 +340,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
     // undetermined (the quadratic falls back to the linear basis first).
     MlsPoly c = MlsPoly(vec4(mean, 0.0, 0.0, 0.0), vec3(0.0), vec3(0.0));
     MlsPoly z = MlsPoly(vec4(1.0 / sw, 0.0, 0.0, 0.0), vec3(0.0), vec3(0.0));
-    if (kBasis == 2) {
+    if (kBasis == VMLS_BASIS_QUADRATIC) {
         int rank = mlsQuadratic(sums, qsums, c, z);
         r.fallback = rank < 10;
         r.value = c.lin.x;
@@ -402,7 +380,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
             c.lin.x = y0 / d0 - l10 * c.lin.y - l20 * c.lin.z - l30 * c.lin.w;
             r.value = c.lin.x;
             r.gradient = c.lin.yzw;  // Eq. 10, grid units
-            if (kGradient == 1) {
+            if (kGradient == VMLS_GRADIENT_ANALYTIC) {
                 float e1 = -l10;
                 float e2 = -l20 - l21 * e1;
                 float e3 = -l30 - l31 * e1 - l32 * e2;
@@ -415,7 +393,7 @@ MlsResult mlsEvaluate(vec3 xWorld) {
             r.fallback = true;
         }
     }
-    if (kGradient == 1) {
+    if (kGradient == VMLS_GRADIENT_ANALYTIC) {
         // Eq. 9 in the basis frozen at x: grad f = grad of the fit + z . sum_i grad w_i r_i b_i,
         // residuals r_i = f_i - b_i^T c: a second walk.
         vec3 correction = vec3(0.0);

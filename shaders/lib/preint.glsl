@@ -61,7 +61,7 @@ vec2 frontShading(vec2 kFront, vec2 kBack) {
 
 // One table-length interval, shaded when lighting is on.
 vec4 intervalLookup(int level, float sFront, float sBack, vec2 kFront, vec2 kBack) {
-    if (kLighting == 0) return tableLookup(level, sFront, sBack);
+    if (kLighting == VMLS_LIGHTING_OFF) return tableLookup(level, sFront, sBack);
     vec4 front, back;
     tableLookupWeighted(level, sFront, sBack, front, back);
     return shadeInterval(front, back, frontShading(kFront, kBack), kBack);
@@ -74,7 +74,7 @@ vec4 intervalLookup(int level, float sFront, float sBack, vec2 kFront, vec2 kBac
 // so scaling the shaded colour by alpha'/alpha scales all four). Mirrors
 // PreintTables::lookupLength and lookupLengthShaded.
 vec4 segmentLookup(float sFront, float sBack, float r, vec2 kFront, vec2 kBack) {
-    if (kLighting != 0) kFront = frontShading(kFront, kBack);
+    if (kLighting != VMLS_LIGHTING_OFF) kFront = frontShading(kFront, kBack);
     float l0 = params.tableRange.z;
     int levels = int(params.tableInfo.y);
     if (r <= 0.0) return vec4(0.0);

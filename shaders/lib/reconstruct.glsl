@@ -69,9 +69,9 @@ MlsResult tetLinear(vec3 x) {
 }
 
 MlsResult reconstruct(vec3 xWorld) {
-    if (kMethod == 0) return mlsEvaluate(xWorld);
-    if (kMethod == 3) return marschnerLobb(xWorld);
-    if (kMethod == 4) return tetLinear(xWorld);
+    if (kMethod == VMLS_METHOD_MLS) return mlsEvaluate(xWorld);
+    if (kMethod == VMLS_METHOD_ANALYTIC) return marschnerLobb(xWorld);
+    if (kMethod == VMLS_METHOD_TET_LINEAR) return tetLinear(xWorld);
     return kernelGrid(xWorld);
 }
 

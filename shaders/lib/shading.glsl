@@ -4,7 +4,7 @@
 #define VMLS_SHADING_GLSL
 
 vec2 shadeFactors(vec3 gradient, vec3 dir) {
-    if (kLighting == 0) return vec2(1.0, 0.0);
+    if (kLighting == VMLS_LIGHTING_OFF) return vec2(1.0, 0.0);
     vec4 m = params.material;
     float g = length(gradient);
     if (!(g >= params.shadingMisc.x) || g == 0.0) return vec2(m.x + m.y, 0.0);

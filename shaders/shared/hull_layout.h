@@ -7,8 +7,10 @@
 #include "shared/prelude.h"
 
 // Descriptor set 0.
-#define VMLS_BINDING_HULL_NODES 7      // uniform texel buffer RGBA32UI: 2 texels per BVH node
-#define VMLS_BINDING_HULL_TRIANGLES 8  // uniform texel buffer RGBA32F: 3 texels (v0, v1, v2)
+#define VMLS_BINDING_HULL_NODES 7      // uniform texel buffer RGBA32UI: VMLS_HULL_NODE_TEXELS per
+                                       // BVH node (hullNodeTexel0, 1)
+#define VMLS_BINDING_HULL_TRIANGLES 8  // uniform texel buffer RGBA32F: VMLS_HULL_TRIANGLE_TEXELS
+                                       // per triangle in leaf order, xyz of v0, v1, v2 (w unused)
 #define VMLS_BINDING_HULL_RAYS 9       // storage buffer HullRay[]: input rays (or echoed rays)
 #define VMLS_BINDING_HULL_OUT 10       // storage buffer HullRayIntervals[]
 
@@ -20,6 +22,13 @@
 #define VMLS_HULL_STACK 32
 #define VMLS_HULL_LEAF_SIZE 4
 
+// The flattened BVH (Hull::gpuData packs it, lib/hull.glsl traverses it): node 0 is the root; an
+// inner node's children are the next node and the node of its index; a leaf's triangles are
+// entries index .. index + count - 1 of the triangle texels. Box corners are relative to the
+// hull's origin, rounded outwards to float.
+#define VMLS_HULL_NODE_TEXELS 2u
+#define VMLS_HULL_TRIANGLE_TEXELS 3u
+
 // HullRayIntervals.info.y flags.
 #define VMLS_HULL_FLAG_HIT_OVERFLOW 1u       // more hits than VMLS_HULL_MAX_HITS: far ones lost
 #define VMLS_HULL_FLAG_INTERVAL_OVERFLOW 2u  // more intervals than VMLS_HULL_MAX_INTERVALS
@@ -30,13 +39,18 @@
 #define VMLS_HULL_MODE_CAMERA 0u  // pinhole rays of RenderParams (lib/camera.glsl)
 #define VMLS_HULL_MODE_RAYS 1u    // rays from the HullRay buffer
 
-#ifdef __cplusplus
-namespace vmls::shared {
-using vec2 = glm::vec2;
-}
-#endif
-
 VMLS_SHARED_BEGIN
+
+/// The first texel of a BVH node: the float bits of its box's lowest corner, and its index (inner
+/// node: the right child; leaf: the first triangle).
+VMLS_INLINE uvec4 hullNodeTexel0(vec3 lo, uint index) { return uvec4(floatBitsToUint(lo), index); }
+/// The second texel: the float bits of its box's highest corner, and its triangle count (0 for an
+/// inner node, at most VMLS_HULL_LEAF_SIZE).
+VMLS_INLINE uvec4 hullNodeTexel1(vec3 hi, uint count) { return uvec4(floatBitsToUint(hi), count); }
+VMLS_INLINE vec3 hullNodeLo(uvec4 texel0) { return uintBitsToFloat(uvec3(texel0)); }
+VMLS_INLINE uint hullNodeIndex(uvec4 texel0) { return texel0.w; }
+VMLS_INLINE vec3 hullNodeHi(uvec4 texel1) { return uintBitsToFloat(uvec3(texel1)); }
+VMLS_INLINE uint hullNodeCount(uvec4 texel1) { return texel1.w; }
 
 /// One ray: origin and direction (need not be normalized; t is in units of |dir|).
 struct HullRay {

@@ -23,8 +23,7 @@
 #define VMLS_BINDING_TETS 18          // uniform texel buffer RGBA32UI: tet vertex indices (tet_linear)
 #define VMLS_BINDING_VERTEX_GRADIENTS 19  // uniform texel buffer RGBA32F: vertex gradients (tet_linear)
 #define VMLS_BINDING_POINT_METRICS 20  // uniform texel buffer RGBA32F: ellipsoidal supports M_i
-                                       // (world^-2), 2 texels each: (m00, m11, m22, m01),
-                                       // (m12, m02, 0, 0)
+                                       // (world^-2), VMLS_METRIC_TEXELS each (metricTexel0, 1)
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -32,30 +31,37 @@
 // Octree probe output: per point, the neighbour count then up to STRIDE - 1 sample indices.
 #define VMLS_OCTREE_PROBE_STRIDE 512
 
-// Specialization constants.
+// Specialization constants; the values of the options are those of shared/options.h.
 #define VMLS_SC_WORKGROUP_X 0  // local_size_x
 #define VMLS_SC_WORKGROUP_Y 1  // local_size_y
-#define VMLS_SC_BASIS 2        // 0 constant, 1 linear, 2 quadratic (Sec. 3.1.1)
-#define VMLS_SC_GRADIENT 3     // 0 approximate (Eq. 10), 1 analytic (Eq. 9)
-#define VMLS_SC_LIGHTING 4     // 0 unshaded, 1 preintegrated Blinn-Phong (weighted tables)
-#define VMLS_SC_METHOD 5       // 0 MLS, 1 trilinear, 2 cubic B-spline, 3 analytic Marschner-Lobb,
-                               // 4 tet_linear (points = vertices, octree over the tets)
-#define VMLS_SC_WEIGHT 6       // MLS weight: 0 (1-x^2)^4 (Eq. 6), 1 interpolating (Eq. 8)
-#define VMLS_SC_NEIGHBOURS 7   // MLS neighbours: 0 grid index window, 1 points by redundant octree
-#define VMLS_SC_DOMAIN 8       // where rays integrate: 0 the box, 1 the spans of RaySpans
-#define VMLS_SC_SUPPORT 9      // supports of scattered samples: 0 balls (radii), 1 ellipsoids
-                               // (metrics, Eq. 7)
+#define VMLS_SC_BASIS 2        // VMLS_BASIS_*: constant, linear, quadratic (Sec. 3.1.1)
+#define VMLS_SC_GRADIENT 3     // VMLS_GRADIENT_*: approximate (Eq. 10), analytic (Eq. 9)
+#define VMLS_SC_LIGHTING 4     // VMLS_LIGHTING_*: unshaded, preintegrated Blinn-Phong (weighted
+                               // tables)
+#define VMLS_SC_METHOD 5       // VMLS_METHOD_*: MLS, trilinear, cubic B-spline, analytic
+                               // Marschner-Lobb, tet_linear (points = vertices, octree over tets)
+#define VMLS_SC_WEIGHT 6       // VMLS_WEIGHT_*: (1-x^2)^4 (Eq. 6), interpolating (Eq. 8)
+#define VMLS_SC_NEIGHBOURS 7   // VMLS_NEIGHBOURS_*: grid index window, points by redundant octree
+#define VMLS_SC_DOMAIN 8       // VMLS_DOMAIN_*: where rays integrate, the box or the spans of
+                               // RaySpans
+#define VMLS_SC_SUPPORT 9      // VMLS_SUPPORT_*: supports of scattered samples, balls (radii) or
+                               // ellipsoids (metrics, Eq. 7)
 #define VMLS_SC_PIVOT 10       // float: the relative LDL^T pivot threshold (VMLS_PIVOT_RELATIVE)
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4
 
-// Ray states.
+// Ray states (RayState.info.x, AdaptiveRayState.info.x).
+#define VMLS_RAY_START 0u  // to enter span span.x in the next pass; the host clears states to 0
 #define VMLS_RAY_LIVE 1u
 #define VMLS_RAY_DONE 2u
 
 // Deepest adaptive subdivision: l_max / l_min <= 2^12 gives levels 0..12.
 #define VMLS_MAX_LEVELS 13
+
+// Intervals one iteration of the adaptive pass judges at most before it makes its MLS evaluation
+// (raycast_adaptive.comp; the host's pass budget counts them).
+#define VMLS_ADAPTIVE_MAX_JUDGED (2u * VMLS_MAX_LEVELS + 2u)
 
 // Relative LDL^T pivot threshold: a pivot D_k <= kPivot * A_kk means the neighbourhood does not
 // determine the basis, and the evaluation falls back to a smaller basis (Sec. 5.1). Study 2 of
@@ -64,7 +70,22 @@
 // off the double one (1e-2: 1e-4). The default of [reconstruction] pivot.
 #define VMLS_PIVOT_RELATIVE 1e-2
 
+// Texels per sample at VMLS_BINDING_POINT_METRICS: the symmetric M_i of sample i in texels
+// VMLS_METRIC_TEXELS * i + 0, 1.
+#define VMLS_METRIC_TEXELS 2
+
 VMLS_SHARED_BEGIN
+
+/// The first texel of a symmetric support metric M (world^-2): (m00, m11, m22, m01).
+VMLS_INLINE vec4 metricTexel0(mat3 m) { return vec4(m[0][0], m[1][1], m[2][2], m[1][0]); }
+/// The second texel: (m12, m02, 0, 0).
+VMLS_INLINE vec4 metricTexel1(mat3 m) { return vec4(m[2][1], m[2][0], 0.0, 0.0); }
+/// M d from the two texels of M.
+VMLS_INLINE vec3 metricTimes(vec4 t0, vec4 t1, vec3 d) {
+    return vec3(t0.x * d.x + t0.w * d.y + t1.y * d.z,
+                t0.w * d.x + t0.y * d.y + t1.x * d.z,
+                t1.y * d.x + t1.x * d.y + t0.z * d.z);
+}
 
 /// Per-render constants, uniform buffer at VMLS_BINDING_PARAMS.
 struct RenderParams {
@@ -132,9 +153,21 @@ VMLS_ASSERT_SIZE(AdaptiveRayState, 544);
 /// The spans of one ray inside the domain, ascending and disjoint (t from the eye, world).
 struct RaySpans {
     uvec4 info;                          // x = number of spans, y = 1 if more were found
-    vec4 spans[VMLS_MAX_SPANS / 2];      // span k: spans[k / 2].xy for even k, .zw for odd k
+    vec4 spans[VMLS_MAX_SPANS / 2];      // two spans each: raySpanPair, raySpanInPair
 };
 VMLS_ASSERT_SIZE(RaySpans, 16 + 16 * (VMLS_MAX_SPANS / 2));
+
+/// The element of RaySpans.spans that holds span k.
+VMLS_INLINE uint raySpanPair(uint k) { return k >> 1u; }
+/// Span k (t_in, t_out) of its pair: .xy for even k, .zw for odd k.
+VMLS_INLINE vec2 raySpanInPair(vec4 pair, uint k) {
+    return (k & 1u) == 0u ? vec2(pair.x, pair.y) : vec2(pair.z, pair.w);
+}
+/// The pair with span k set to `span`.
+VMLS_INLINE vec4 raySpanIntoPair(vec4 pair, uint k, vec2 span) {
+    return (k & 1u) == 0u ? vec4(span.x, span.y, pair.z, pair.w)
+                          : vec4(pair.x, pair.y, span.x, span.y);
+}
 
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {

@@ -61,6 +61,63 @@ std::string sci(double v) {
     return s.str();
 }
 
+/// A reconstruction of the quality study.
+struct QualityConfig {
+    std::string name;
+    ReconstructionParams params;
+};
+
+/// Trilinear and B-spline, then MLS with each weight, basis and support of the study.
+std::vector<QualityConfig> qualityConfigs(const BenchQuality& q) {
+    std::vector<QualityConfig> configs;
+    for (Method m : {Method::Trilinear, Method::Bspline}) {
+        ReconstructionParams p;
+        p.method = m;
+        configs.push_back({std::string(toString(m)), p});
+    }
+    for (Weight w : q.weights)
+        for (Basis b : q.bases)
+            for (double h : q.supports) {
+                ReconstructionParams p;
+                p.basis = b;
+                p.weight = w;
+                p.support = h;
+                configs.push_back({cat("mls ", toString(b), " ", toString(w)), p});
+            }
+    return configs;
+}
+
+/// The errors of a reconstruction at `points` against the analytic Marschner-Lobb function.
+struct QualityErrors {
+    double rms = 0.0;    // of the value
+    double worst = 0.0;  // largest value error
+    double angle = NAN;  // mean angle between the gradients, degrees
+    double share = 0.0;  // of the points that fell back
+};
+
+QualityErrors qualityErrors(const RegularGrid& grid, const ReconstructionParams& params,
+                            const std::vector<dvec3>& points) {
+    double sum2 = 0.0, worst = 0.0, angles = 0.0;
+    uint64_t angleCount = 0, fallbacks = 0;
+    for (const dvec3& x : points) {
+        FieldSample s = reconstruct(grid, params, x);
+        double e = s.value - marschnerLobb(x);
+        sum2 += e * e;
+        worst = std::max(worst, std::abs(e));
+        fallbacks += s.fallback ? 1 : 0;
+        dvec3 g = marschnerLobbGradient(x);
+        double lg = glm::length(g), ls = glm::length(s.gradient);
+        if (lg > 1e-9 && ls > 1e-12) {
+            double cosine = std::clamp(glm::dot(g, s.gradient) / (lg * ls), -1.0, 1.0);
+            angles += std::acos(cosine) * 180.0 / 3.14159265358979323846;
+            ++angleCount;
+        }
+    }
+    return {std::sqrt(sum2 / double(points.size())), worst,
+            angleCount ? angles / double(angleCount) : NAN,
+            double(fallbacks) / double(points.size())};
+}
+
 /// A GPU render of one configuration with its timing.
 struct Measured {
     Image image;
@@ -186,66 +243,76 @@ private:
 
     void runScene(const BenchScene& scene) {
         const std::vector<std::string> base = sceneSets(scene);
-        const std::string truthStep = cat("integration.truth_step=", scene.truthStep);
         std::optional<Image> analytic;
-        if (scene.analytic) {
-            std::vector<std::string> sets = base;
-            sets.push_back("reconstruction.method=analytic");
-            sets.push_back(truthStep);
+        if (scene.analytic) analytic = runAnalytic(scene, base);
+        for (const std::string& rec : scene.reconstructions)
+            runReconstruction(scene, rec, base, analytic);
+    }
+
+    // The analytic truth of the scene at its truth step: a row of its own, and the image every
+    // later configuration is also compared with.
+    Image runAnalytic(const BenchScene& scene, const std::vector<std::string>& base) {
+        std::vector<std::string> sets = base;
+        sets.push_back("reconstruction.method=analytic");
+        sets.push_back(cat("integration.truth_step=", scene.truthStep));
+        Prepared p;
+        Measured m = measure(scene, sets, true, &p);
+        Row r = rowOf(scene, p, "analytic", m);
+        r.rmse = r.rmseAnalytic = 0.0;
+        r.maxAbs = r.maxAbsAnalytic = 0.0;
+        m_rows.push_back(r);
+        report(r, cat("analytic truth, step ", scene.truthStep));
+        writeExr(m_options.out / cat(scene.name, "_analytic_truth.exr"), m.image);
+        return std::move(m.image);
+    }
+
+    // One reconstruction of the scene: its ground truth, then each standard step and each
+    // adaptive configuration of the sweep against it.
+    void runReconstruction(const BenchScene& scene, const std::string& recName,
+                           const std::vector<std::string>& base,
+                           const std::optional<Image>& analytic) {
+        const auto& rec = *std::find_if(m_bench.reconstructions.begin(),
+                                        m_bench.reconstructions.end(),
+                                        [&](auto& r) { return r.name == recName; });
+        std::vector<std::string> sets = base;
+        sets.insert(sets.end(), rec.sets.begin(), rec.sets.end());
+        // The ground truth of this reconstruction.
+        Image truth;
+        {
+            std::vector<std::string> t = sets;
+            t.push_back(cat("integration.truth_step=", scene.truthStep));
             Prepared p;
-            Measured m = measure(scene, sets, true, &p);
-            Row r = rowOf(scene, p, "analytic", m);
-            r.rmse = r.rmseAnalytic = 0.0;
-            r.maxAbs = r.maxAbsAnalytic = 0.0;
+            Measured m = measure(scene, t, true, &p);
+            Row r = rowOf(scene, p, rec.name, m);
+            r.rmse = r.maxAbs = 0.0;
+            compareTo(analytic, m.image, r);
             m_rows.push_back(r);
-            report(r, cat("analytic truth, step ", scene.truthStep));
-            writeExr(m_options.out / cat(scene.name, "_analytic_truth.exr"), m.image);
-            analytic = std::move(m.image);
+            report(r, cat("ground truth, step ", scene.truthStep));
+            writeExr(m_options.out / cat(scene.name, "_", rec.name, "_truth.exr"), m.image);
+            truth = std::move(m.image);
         }
-        for (const std::string& recName : scene.reconstructions) {
-            const auto& rec = *std::find_if(m_bench.reconstructions.begin(),
-                                            m_bench.reconstructions.end(),
-                                            [&](auto& r) { return r.name == recName; });
-            std::vector<std::string> sets = base;
-            sets.insert(sets.end(), rec.sets.begin(), rec.sets.end());
-            // The ground truth of this reconstruction.
-            Image truth;
-            {
-                std::vector<std::string> t = sets;
-                t.push_back(truthStep);
-                Prepared p;
-                Measured m = measure(scene, t, true, &p);
-                Row r = rowOf(scene, p, rec.name, m);
-                r.rmse = r.maxAbs = 0.0;
-                compareTo(analytic, m.image, r);
-                m_rows.push_back(r);
-                report(r, cat("ground truth, step ", scene.truthStep));
-                writeExr(m_options.out / cat(scene.name, "_", rec.name, "_truth.exr"), m.image);
-                truth = std::move(m.image);
-            }
-            // One timed configuration: the reconstruction's overrides plus `integration`.
-            auto configuration = [&](std::vector<std::string> integration, const std::string& what) {
-                std::vector<std::string> t = sets;
-                t.insert(t.end(), integration.begin(), integration.end());
-                Prepared p;
-                Measured m = measure(scene, t, false, &p);
-                Row r = rowOf(scene, p, rec.name, m);
-                ImageDiff d = compareImages(m.image, truth);
-                r.rmse = d.rmse;
-                r.maxAbs = d.maxAbs;
-                compareTo(analytic, m.image, r);
-                m_rows.push_back(r);
-                report(r, what);
-            };
-            for (double step : scene.standardSteps)
-                configuration({"integration.scheme=standard", cat("integration.step=", step)},
-                              cat("standard, step ", step));
-            for (const BenchAdaptive& a : scene.adaptive)
-                configuration({"integration.scheme=adaptive", cat("integration.l_min=", a.lMin),
-                               cat("integration.l_max=", a.lMax),
-                               cat("integration.epsilon=", a.epsilon)},
-                              cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
-        }
+        // One timed configuration: the reconstruction's overrides plus `integration`.
+        auto configuration = [&](std::vector<std::string> integration, const std::string& what) {
+            std::vector<std::string> t = sets;
+            t.insert(t.end(), integration.begin(), integration.end());
+            Prepared p;
+            Measured m = measure(scene, t, false, &p);
+            Row r = rowOf(scene, p, rec.name, m);
+            ImageDiff d = compareImages(m.image, truth);
+            r.rmse = d.rmse;
+            r.maxAbs = d.maxAbs;
+            compareTo(analytic, m.image, r);
+            m_rows.push_back(r);
+            report(r, what);
+        };
+        for (double step : scene.standardSteps)
+            configuration({"integration.scheme=standard", cat("integration.step=", step)},
+                          cat("standard, step ", step));
+        for (const BenchAdaptive& a : scene.adaptive)
+            configuration({"integration.scheme=adaptive", cat("integration.l_min=", a.lMin),
+                           cat("integration.l_max=", a.lMax),
+                           cat("integration.epsilon=", a.epsilon)},
+                          cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
     }
 
     static void compareTo(const std::optional<Image>& analytic, const Image& image, Row& r) {
@@ -362,25 +429,7 @@ private:
         std::vector<dvec3> points(q.points);
         for (auto& x : points) x = dvec3(u(rng), u(rng), u(rng));
 
-        struct Config {
-            std::string name;
-            ReconstructionParams params;
-        };
-        std::vector<Config> configs;
-        for (Method m : {Method::Trilinear, Method::Bspline}) {
-            ReconstructionParams p;
-            p.method = m;
-            configs.push_back({std::string(toString(m)), p});
-        }
-        for (Weight w : q.weights)
-            for (Basis b : q.bases)
-                for (double h : q.supports) {
-                    ReconstructionParams p;
-                    p.basis = b;
-                    p.weight = w;
-                    p.support = h;
-                    configs.push_back({cat("mls ", toString(b), " ", toString(w)), p});
-                }
+        const std::vector<QualityConfig> configs = qualityConfigs(q);
         const fs::path csv = m_options.out / "quality.csv";
         const fs::path md = m_options.out / "quality.md";
         std::ofstream c(csv), t(md);
@@ -394,27 +443,9 @@ private:
              "angle error (deg) | Fallbacks |\n|---|---|---|---|---|---|\n";
         Progress progress("reconstruction quality", double(configs.size()));
         for (size_t ci = 0; ci < configs.size(); ++ci) {
-            const Config& config = configs[ci];
-            double sum2 = 0.0, worst = 0.0, angles = 0.0;
-            uint64_t angleCount = 0, fallbacks = 0;
-            for (const dvec3& x : points) {
-                FieldSample s = reconstruct(grid, config.params, x);
-                double e = s.value - marschnerLobb(x);
-                sum2 += e * e;
-                worst = std::max(worst, std::abs(e));
-                fallbacks += s.fallback ? 1 : 0;
-                dvec3 g = marschnerLobbGradient(x);
-                double lg = glm::length(g), ls = glm::length(s.gradient);
-                if (lg > 1e-9 && ls > 1e-12) {
-                    double cosine = std::clamp(glm::dot(g, s.gradient) / (lg * ls), -1.0, 1.0);
-                    angles += std::acos(cosine) * 180.0 / 3.14159265358979323846;
-                    ++angleCount;
-                }
-            }
+            const QualityConfig& config = configs[ci];
             const bool mls = config.params.method == Method::Mls;
-            const double rms = std::sqrt(sum2 / double(points.size()));
-            const double angle = angleCount ? angles / double(angleCount) : NAN;
-            const double share = double(fallbacks) / double(points.size());
+            const auto [rms, worst, angle, share] = qualityErrors(grid, config.params, points);
             c << toString(config.params.method) << ","
               << (mls ? std::string(toString(config.params.basis)) : "") << ","
               << (mls ? std::string(toString(config.params.weight)) : "") << ","

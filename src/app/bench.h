@@ -19,7 +19,7 @@ struct BenchOptions {
 /// Runs the benchmark; prints progress and a summary; returns the process exit code.
 int runBench(const BenchOptions& options);
 
-/// Runs the stability study of a sweep file ([study], src/stability/study.h): its CSV, findings
+/// Runs the stability study of a sweep file ([study], studies/study.h): its CSV, findings
 /// (markdown) and charts go to options.out.
 int runStudy(const BenchOptions& options);
 

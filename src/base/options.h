@@ -72,6 +72,13 @@ enum class VolumeSource : uint32_t { MarschnerLobb = 0, Raw = 1, Mesh = 2, Plot3
 /// The sample type of a raw file.
 enum class DType : uint32_t { U8 = 0, U16 = 1, I16 = 2, F32 = 3 };
 
+/// The byte order of a raw file's samples (VolumeParams::bigEndian is Big).
+enum class ByteOrder : uint32_t { Little = 0, Big = 1 };
+
+/// The frame of the GPU's positions (ReconstructionParams::gpuWorldFrame is World): relative to
+/// the domain's centre, or world coordinates.
+enum class GpuFrame : uint32_t { Centred = 0, World = 1 };
+
 /// The scene-file spellings of an enum, indexed by its value.
 template <class E>
 struct OptionNames;
@@ -113,6 +120,14 @@ struct OptionNames<VolumeSource> {
 template <>
 struct OptionNames<DType> {
     static constexpr std::array<std::string_view, 4> names{"u8", "u16", "i16", "f32"};
+};
+template <>
+struct OptionNames<ByteOrder> {
+    static constexpr std::array<std::string_view, 2> names{"little", "big"};
+};
+template <>
+struct OptionNames<GpuFrame> {
+    static constexpr std::array<std::string_view, 2> names{"centred", "world"};
 };
 
 /// An enum with scene-file spellings.

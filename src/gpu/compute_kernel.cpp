@@ -1,11 +1,11 @@
-// Pipeline and descriptor creation for one compute entry point.
+// Pipeline and descriptor creation for one compute entry point, and the barrier to the host.
 #include "gpu/compute_kernel.h"
 
 namespace vmls {
 
 ComputeKernel::ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
                              const std::vector<KernelBinding>& bindings,
-                             const std::vector<std::pair<uint32_t, uint32_t>>& specialization,
+                             const SpecializationConstants& specialization,
                              uint32_t pushConstantBytes)
     : m_ctx(ctx), m_pushBytes(pushConstantBytes) {
     std::vector<vk::DescriptorSetLayoutBinding> layoutBindings;
@@ -67,6 +67,12 @@ void ComputeKernel::dispatch(const vk::raii::CommandBuffer& cmd, uint32_t gx, ui
     cmd.bindPipeline(vk::PipelineBindPoint::eCompute, *m_pipeline);
     cmd.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *m_pipelineLayout, 0, *m_set, {});
     cmd.dispatch(gx, gy, gz);
+}
+
+void barrierToHost(const vk::raii::CommandBuffer& cmd) {
+    vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
+                        {}, barrier, {}, {});
 }
 
 }  // namespace vmls

@@ -1,5 +1,6 @@
 // A compute pipeline with its descriptor set: built from embedded SPIR-V, a binding list and
-// specialization constants; buffers and texel views are bound by binding number.
+// specialization constants; buffers and texel views are bound by binding number. And the barrier
+// that hands its results to the host.
 #pragma once
 
 #include <span>
@@ -15,11 +16,14 @@ struct KernelBinding {
     vk::DescriptorType type;
 };
 
+/// Specialization constants as (constant_id, 32-bit value) pairs; a float goes as its bits.
+using SpecializationConstants = std::vector<std::pair<uint32_t, uint32_t>>;
+
 class ComputeKernel {
 public:
     ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
                   const std::vector<KernelBinding>& bindings,
-                  const std::vector<std::pair<uint32_t, uint32_t>>& specialization,
+                  const SpecializationConstants& specialization,
                   uint32_t pushConstantBytes = 0);
 
     void bindBuffer(uint32_t binding, vk::DescriptorType type, vk::Buffer buffer);
@@ -39,5 +43,9 @@ private:
     vk::raii::DescriptorPool m_pool{nullptr};
     vk::raii::DescriptorSet m_set{nullptr};
 };
+
+/// Records a barrier after the dispatches so far: their shader writes are visible to host reads
+/// of mapped memory once the submission has completed.
+void barrierToHost(const vk::raii::CommandBuffer& cmd);
 
 }  // namespace vmls

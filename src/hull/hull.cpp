@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -286,25 +285,24 @@ Hull::Hull(HullSurface surface, const std::string& what) : m_surface(std::move(s
     m_stats.nodes = uint32_t(m_nodes.size());
     m_stats.leaves = b.leaves;
     m_stats.depth = b.maxDepth;
-    m_stats.gpuBytes = m_nodes.size() * 2 * sizeof(glm::uvec4) + n * 3 * sizeof(vec4);
+    m_stats.gpuBytes = m_nodes.size() * VMLS_HULL_NODE_TEXELS * sizeof(glm::uvec4) +
+                       n * VMLS_HULL_TRIANGLE_TEXELS * sizeof(vec4);
     if (m_stats.depth > kMaxDepth) fail("internal: BVH depth ", m_stats.depth, " over the stack");
 }
 
 HullGpuData Hull::gpuData(const dvec3& origin) const {
     HullGpuData d;
-    d.nodes.reserve(m_nodes.size() * 2);
+    d.nodes.reserve(m_nodes.size() * VMLS_HULL_NODE_TEXELS);
     for (const BvhNode& node : m_nodes) {
-        glm::uvec4 lo, hi;
+        vec3 lo, hi;
         for (int k = 0; k < 3; ++k) {
-            lo[k] = std::bit_cast<uint32_t>(floatDown(node.box.lo[k] - origin[k]));
-            hi[k] = std::bit_cast<uint32_t>(floatUp(node.box.hi[k] - origin[k]));
+            lo[k] = floatDown(node.box.lo[k] - origin[k]);
+            hi[k] = floatUp(node.box.hi[k] - origin[k]);
         }
-        lo.w = node.index;
-        hi.w = node.count;
-        d.nodes.push_back(lo);
-        d.nodes.push_back(hi);
+        d.nodes.push_back(shared::hullNodeTexel0(lo, node.index));
+        d.nodes.push_back(shared::hullNodeTexel1(hi, node.count));
     }
-    d.triangles.reserve(m_order.size() * 3);
+    d.triangles.reserve(m_order.size() * VMLS_HULL_TRIANGLE_TEXELS);
     for (uint32_t t : m_order)
         for (int k = 0; k < 3; ++k)
             d.triangles.emplace_back(vec3(m_surface.vertices[m_surface.triangles[t][k]] - origin), 0.0f);

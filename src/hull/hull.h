@@ -30,10 +30,11 @@ struct BvhNode {
     uint32_t count = 0;  // 0 for an inner node, else triangles in the leaf (<= 4)
 };
 
-/// The flattened BVH as GPU buffers: texel arrays with no pointers.
+/// The flattened BVH as GPU buffers: texel arrays with no pointers (shaders/shared/hull_layout.h).
 struct HullGpuData {
-    std::vector<glm::uvec4> nodes;  // 2 per node: (lo bits, index), (hi bits, count)
-    std::vector<vec4> triangles;    // 3 per triangle in leaf order: v0, v1, v2 (w unused)
+    std::vector<glm::uvec4> nodes;  // VMLS_HULL_NODE_TEXELS per node: hullNodeTexel0, 1
+    std::vector<vec4> triangles;    // VMLS_HULL_TRIANGLE_TEXELS per triangle in leaf order: v0,
+                                    // v1, v2 (w unused)
     size_t bytes() const { return nodes.size() * sizeof(glm::uvec4) + triangles.size() * sizeof(vec4); }
 };
 

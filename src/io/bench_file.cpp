@@ -188,6 +188,23 @@ private:
         else return false;
         return true;
     }
+    /// A list of an option's scene-file spellings (OptionNames).
+    template <Option E>
+    std::vector<E> options(const toml::node& v, const std::string& what,
+                           std::string_view option) const {
+        std::vector<E> values;
+        for (auto& name : strings(v, what)) {
+            const std::optional<E> value = optionFromString<E>(name);
+            if (!value) {
+                std::string known;
+                for (std::string_view n : optionNames<E>())
+                    known += cat(known.empty() ? "" : ", ", n);
+                failAt(v, what, ": unknown ", option, " '", name, "' (", known, ")");
+            }
+            values.push_back(*value);
+        }
+        return values;
+    }
     void parseQuality(const toml::table& t, BenchQuality& q) const {
         q.enabled = true;
         for (auto&& [k, v] : t) {
@@ -195,22 +212,9 @@ private:
             if (k.str() == "points") q.points = count(v, what, 1, 100000000);
             else if (k.str() == "seed") q.seed = count(v, what, 0, 1 << 30);
             else if (k.str() == "supports") q.supports = positives(v, what);
-            else if (k.str() == "bases") {
-                q.bases.clear();
-                for (auto& name : strings(v, what)) {
-                    if (name == "constant") q.bases.push_back(Basis::Constant);
-                    else if (name == "linear") q.bases.push_back(Basis::Linear);
-                    else if (name == "quadratic") q.bases.push_back(Basis::Quadratic);
-                    else failAt(v, what, ": unknown basis '", name, "' (constant, linear, quadratic)");
-                }
-            } else if (k.str() == "weights") {
-                q.weights.clear();
-                for (auto& name : strings(v, what)) {
-                    if (name == "wendland") q.weights.push_back(Weight::Wendland);
-                    else if (name == "interpolating") q.weights.push_back(Weight::Interpolating);
-                    else failAt(v, what, ": unknown weight '", name, "' (wendland, interpolating)");
-                }
-            } else {
+            else if (k.str() == "bases") q.bases = options<Basis>(v, what, "basis");
+            else if (k.str() == "weights") q.weights = options<Weight>(v, what, "weight");
+            else {
                 unknown(k, "quality", "points, seed, supports, bases, weights");
             }
         }

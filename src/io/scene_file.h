@@ -26,6 +26,13 @@ Scene parseScene(std::string_view text, const std::filesystem::path& path,
 /// (NaN, infinity).
 std::string sceneToToml(const Scene& scene);
 
+/// Every section's keys with their values in scene-file syntax, one line per table (and per
+/// element of an array of tables: "[camera] eye = [...], up = [0.0, 0.0, 1.0], fov = 30.0, ..."),
+/// for vmls info. Keys left unset show their meaning in parentheses ("table_step = (the longest
+/// table length)"), empty arrays of tables as [], irregular data the support they use; keys the
+/// volume's source does not use are left out. Never throws: NaN and infinities read nan and inf.
+std::string sceneSettingsText(const Scene& scene);
+
 /// Writes sceneToToml(scene) to `path`; throws Error naming the path when it cannot be written.
 void saveScene(const std::filesystem::path& path, const Scene& scene);
 

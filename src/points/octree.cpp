@@ -1,3 +1,4 @@
+// Building the redundant octree over the samples' supports, and the host's query of it.
 #include "points/octree.h"
 
 #include <algorithm>
@@ -61,7 +62,7 @@ public:
             m_tree.stats.depth = std::max(m_tree.stats.depth, depth);
             ++m_tree.stats.leaves;
             m_tree.stats.maxLeafList = std::max(m_tree.stats.maxLeafList, uint32_t(candidates.size()));
-            if (m_tree.refs.size() > 0x7fffffffu)
+            if (m_tree.refs.size() > VMLS_OCTREE_OFFSET_MASK)
                 fail("the octree needs more than 2^31 references; raise leaf_samples");
             return;
         }
@@ -70,7 +71,7 @@ public:
         m_tree.nodes[index] = {first, 0u};
         const double half = 0.5 * size;
         for (uint32_t octant = 0; octant < 8; ++octant) {
-            const dvec3 clo = lo + half * dvec3(octant & 1u, (octant >> 1) & 1u, (octant >> 2) & 1u);
+            const dvec3 clo = lo + half * dvec3(shared::octreeOctantUpper(octant));
             std::vector<uint32_t> inside;
             for (uint32_t i : candidates)
                 if (overlaps(i, clo, half)) inside.push_back(i);
@@ -156,12 +157,12 @@ std::span<const uint32_t> RedundantOctree::leafList(const dvec3& x) const {
     while (!(nodes[n].x & kOctreeLeaf)) {
         size *= 0.5;
         const dvec3 mid = lo + size;
-        const uint32_t octant = (x.x >= mid.x ? 1u : 0u) | (x.y >= mid.y ? 2u : 0u) |
-                                (x.z >= mid.z ? 4u : 0u);
-        lo += size * dvec3(octant & 1u, (octant >> 1) & 1u, (octant >> 2) & 1u);
+        const glm::uvec3 upper(glm::greaterThanEqual(x, mid));
+        lo += size * dvec3(upper);
+        const uint32_t octant = shared::octreeOctant(upper);
         n = nodes[n].x + octant;
     }
-    const uint32_t offset = nodes[n].x & ~kOctreeLeaf;
+    const uint32_t offset = nodes[n].x & VMLS_OCTREE_OFFSET_MASK;
     return {refs.data() + offset, nodes[n].y};
 }
 

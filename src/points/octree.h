@@ -2,7 +2,8 @@
 // sample is referenced by every leaf its support (ball or ellipsoid) overlaps, so the samples
 // whose support holds a point x are all in the one leaf that holds x. A query descends from the root to that
 // leaf and reads its contiguous list: no stack, no backtracking. Flat index-only encoding, the
-// same on the host and in the shaders (shaders/lib/octree.glsl).
+// same on the host and in the shaders: declared in shaders/shared/octree_layout.h, descended by
+// leafList here and by shaders/lib/octree.glsl.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include "core/math.h"
 #include "points/point_set.h"
+#include "shared/octree_layout.h"
 
 namespace vmls {
 
@@ -31,8 +33,8 @@ struct OctreeStats {
     double buildMs = 0.0;
 };
 
-/// Bit of OctreeNode.x that marks a leaf.
-constexpr uint32_t kOctreeLeaf = 0x80000000u;
+/// Bit of a node's x that marks a leaf (the rest is the offset of its list in refs).
+constexpr uint32_t kOctreeLeaf = VMLS_OCTREE_LEAF;
 
 class RedundantOctree {
 public:
@@ -42,9 +44,9 @@ public:
     /// The reference list of the leaf that holds x (empty outside the root cube).
     std::span<const uint32_t> leafList(const dvec3& x) const;
 
-    /// Flat encoding: node.x = first child (8 consecutive, octant = (x >= mid) | (y >= mid) << 1 |
-    /// (z >= mid) << 2) for an inner node; for a leaf kOctreeLeaf | offset into refs, node.y =
-    /// its count.
+    /// Flat encoding (shaders/shared/octree_layout.h): node.x = first child (8 consecutive, in
+    /// the order of shared::octreeOctant) for an inner node; for a leaf kOctreeLeaf | offset into
+    /// refs, node.y = its count.
     std::vector<glm::uvec2> nodes;
     std::vector<uint32_t> refs;
     dvec3 lo{0.0};      // root cube's lowest corner

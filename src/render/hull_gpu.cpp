@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "core/error.h"
-#include "core/progress.h"
+#include "gpu/gpu_timer.h"
 #include "shader_registry.h"
 #include "shared/raycast_layout.h"
 
@@ -21,20 +21,18 @@ size_t checkedTexels(const GpuContext& ctx, size_t texels, const char* what) {
     return texels;
 }
 
-void barrierToHost(const vk::raii::CommandBuffer& cmd) {
-    vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
-                        {}, barrier, {}, {});
-}
-
 }  // namespace
 
 HullGpu::HullGpu(const GpuContext& ctx, const Hull& hull, const dvec3& origin)
     : m_ctx(ctx),
-      m_nodes(ctx, checkedTexels(ctx, size_t(hull.stats().nodes) * 2, "node") * sizeof(glm::uvec4),
+      m_nodes(ctx,
+              checkedTexels(ctx, size_t(hull.stats().nodes) * VMLS_HULL_NODE_TEXELS, "node") *
+                  sizeof(glm::uvec4),
               vk::BufferUsageFlagBits::eUniformTexelBuffer),
       m_triangles(ctx,
-                  checkedTexels(ctx, hull.triangleOrder().size() * 3, "triangle") * sizeof(vec4),
+                  checkedTexels(ctx, hull.triangleOrder().size() * VMLS_HULL_TRIANGLE_TEXELS,
+                                "triangle") *
+                      sizeof(vec4),
                   vk::BufferUsageFlagBits::eUniformTexelBuffer) {
     m_origin = origin;
     HullGpuData data = hull.gpuData(origin);
@@ -107,15 +105,10 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     kernel.bindBuffer(VMLS_BINDING_HULL_RAYS, T::eStorageBuffer, rayBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_HULL_OUT, T::eStorageBuffer, outBuffer.buffer());
 
-    bool timestamps = m_ctx.timestampPeriodNs() > 0.0;
-    vk::raii::QueryPool queries{nullptr};
-    if (timestamps)
-        queries = vk::raii::QueryPool(m_ctx.device(),
-                                      vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
     HullGpuResult out;
     out.rays.resize(total);
     if (echo) out.echoed.resize(total);
-    double hostStart = nowMs();
+    GpuTimer timer(m_ctx);
     for (size_t first = 0; first < total; first += tileRays) {
         const size_t count = std::min(tileRays, total - first);
         shared::HullPush push{};
@@ -133,22 +126,13 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
             gy = 1;
         }
         m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
-            if (timestamps) {
-                cmd.resetQueryPool(*queries, 0, 2);
-                cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
-            }
+            timer.begin(cmd);
             kernel.pushConstants(cmd, &push);
             kernel.dispatch(cmd, gx, gy, 1);
-            if (timestamps) cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
+            timer.end(cmd);
             barrierToHost(cmd);
         });
-        if (timestamps) {
-            auto [result, ticks] = queries.getResults<uint64_t>(
-                0, 2, 2 * sizeof(uint64_t), sizeof(uint64_t),
-                vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
-            if (result == vk::Result::eSuccess)
-                out.gpuMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
-        }
+        timer.collect();
         const auto* res = static_cast<const shared::HullRayIntervals*>(outBuffer.mapped());
         std::copy(res, res + count, out.rays.begin() + ptrdiff_t(first));
         if (echo) {
@@ -157,7 +141,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
         }
         out.tiles++;
     }
-    if (!timestamps) out.gpuMs = nowMs() - hostStart;
+    out.gpuMs = timer.elapsedMs();
     for (const auto& r : out.rays) {
         if (r.info.y & (VMLS_HULL_FLAG_TRUNCATED | VMLS_HULL_FLAG_STACK_OVERFLOW)) out.truncated++;
         if (r.info.y & (VMLS_HULL_FLAG_HIT_OVERFLOW | VMLS_HULL_FLAG_INTERVAL_OVERFLOW))

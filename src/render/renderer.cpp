@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "gpu/gpu_timer.h"
 #include "shader_registry.h"
 
 namespace vmls {
@@ -28,6 +29,25 @@ std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own
     return own;
 }
 
+/// The specialization constants of every kernel that reconstructs (shaders/lib/bindings.glsl):
+/// the method and its MLS options, the neighbour search (the octree over scattered `points`, else
+/// the grid's index window) and the samples' supports, plus the kernel's own.
+SpecializationConstants reconstructionConstants(const ReconstructionParams& mls,
+                                                const PointSet* points,
+                                                SpecializationConstants own) {
+    const int neighbours = points ? VMLS_NEIGHBOURS_OCTREE : VMLS_NEIGHBOURS_GRID;
+    const int support =
+        points && points->ellipsoidal() ? VMLS_SUPPORT_ELLIPSOID : VMLS_SUPPORT_BALL;
+    own.insert(own.end(), {{VMLS_SC_BASIS, uint32_t(mls.basis)},
+                           {VMLS_SC_GRADIENT, uint32_t(mls.gradient)},
+                           {VMLS_SC_METHOD, uint32_t(mls.method)},
+                           {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
+                           {VMLS_SC_NEIGHBOURS, uint32_t(neighbours)},
+                           {VMLS_SC_SUPPORT, uint32_t(support)},
+                           {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(mls.pivot))}});
+    return own;
+}
+
 std::vector<KernelBinding> raycastBindings() {
     using T = vk::DescriptorType;
     return reconstructionBindings({{VMLS_BINDING_TABLES, T::eUniformTexelBuffer},
@@ -36,7 +56,6 @@ std::vector<KernelBinding> raycastBindings() {
                                    {VMLS_BINDING_SPANS, T::eStorageBuffer}});
 }
 
-/// A 2^3 placeholder grid for the kernels over points.
 }  // namespace
 
 dvec3 renderOrigin(const Box& domain, const ReconstructionParams& mls) {
@@ -80,21 +99,17 @@ std::vector<float> radiusTexels(const PointSet* p) {
     return out;
 }
 
-/// Ellipsoidal supports, two texels per sample (VMLS_BINDING_POINT_METRICS); none for balls.
+/// Ellipsoidal supports, VMLS_METRIC_TEXELS per sample (VMLS_BINDING_POINT_METRICS); none for
+/// balls.
 std::vector<vec4> metricTexels(const PointSet* p) {
     std::vector<vec4> out;
     if (p && p->ellipsoidal())
         for (const glm::dmat3& m : p->metrics) {
-            out.emplace_back(float(m[0][0]), float(m[1][1]), float(m[2][2]), float(m[1][0]));
-            out.emplace_back(float(m[2][1]), float(m[2][0]), 0.0f, 0.0f);
+            const glm::mat3 metric(m);
+            out.push_back(shared::metricTexel0(metric));
+            out.push_back(shared::metricTexel1(metric));
         }
     return out;
-}
-
-void barrierToHost(const vk::raii::CommandBuffer& cmd) {
-    vk::MemoryBarrier barrier(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
-    cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost,
-                        {}, barrier, {}, {});
 }
 
 // What the host needs to know of a ray's final state, whatever the scheme's state struct.
@@ -261,22 +276,17 @@ ComputeKernel& Renderer::prepareKernel(bool domain) {
     // small frame's rays): only whether the rays have spans changes between frames.
     const bool adaptive = m_settings.integration.scheme == Scheme::Adaptive;
     if (!m_kernel || m_kernelDomain != domain) {
-        // new, not make_unique: the specialization list is a braced initializer.
-        m_kernel.reset(new ComputeKernel(m_ctx,
-                             shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
-                             raycastBindings(),
-                             {{VMLS_SC_WORKGROUP_X, kWorkgroup},
-                              {VMLS_SC_WORKGROUP_Y, kWorkgroup},
-                              {VMLS_SC_BASIS, uint32_t(m_mls.basis)},
-                              {VMLS_SC_GRADIENT, uint32_t(m_mls.gradient)},
-                              {VMLS_SC_METHOD, uint32_t(m_mls.method)},
-                              {VMLS_SC_WEIGHT, uint32_t(m_mls.weight)},
-                              {VMLS_SC_LIGHTING, m_settings.lighting.enabled ? 1u : 0u},
-                              {VMLS_SC_DOMAIN, domain ? 1u : 0u},
-                              {VMLS_SC_NEIGHBOURS, m_points ? 1u : 0u},
-                              {VMLS_SC_SUPPORT, m_points && m_points->ellipsoidal() ? 1u : 0u},
-                              {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(m_mls.pivot))}},
-                             sizeof(shared::BandPush)));
+        const bool lit = m_settings.lighting.enabled;
+        m_kernel = std::make_unique<ComputeKernel>(
+            m_ctx, shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
+            raycastBindings(),
+            reconstructionConstants(
+                m_mls, m_points,
+                {{VMLS_SC_WORKGROUP_X, kWorkgroup},
+                 {VMLS_SC_WORKGROUP_Y, kWorkgroup},
+                 {VMLS_SC_LIGHTING, uint32_t(lit ? VMLS_LIGHTING_ON : VMLS_LIGHTING_OFF)},
+                 {VMLS_SC_DOMAIN, uint32_t(domain ? VMLS_DOMAIN_SPANS : VMLS_DOMAIN_BOX)}}),
+            uint32_t(sizeof(shared::BandPush)));
         m_kernelDomain = domain;
     }
     return *m_kernel;
@@ -300,7 +310,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     // at most 2 VMLS_MAX_LEVELS + 2 intervals (each with a piece search of up to J trips).
     uint32_t perEval =
         m_octree ? loopTripsPerEvaluation(m_mls, *m_octree) : loopTripsPerEvaluation(m_mls);
-    uint32_t lookups = adaptive ? (2u * VMLS_MAX_LEVELS + 2u) * (VMLS_MAX_LEVELS + 2u)
+    uint32_t lookups = adaptive ? VMLS_ADAPTIVE_MAX_JUDGED * (VMLS_MAX_LEVELS + 2u)
                                 : uint32_t(kClipLevels);
     uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u;
     // At least 3: the first pass of the standard scheme makes two evaluations before its loop.
@@ -347,12 +357,6 @@ Rendering Renderer::render(const CameraBasis& camera) {
     kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, rays.buffer());
     kernel.bindBuffer(VMLS_BINDING_COUNTERS, T::eStorageBuffer, counters.buffer());
 
-    bool timestamps = m_ctx.timestampPeriodNs() > 0.0;
-    vk::raii::QueryPool queries{nullptr};
-    if (timestamps)
-        queries = vk::raii::QueryPool(m_ctx.device(),
-                                      vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2));
-
     Rendering out;
     RenderStats& stats = out.stats;
     stats.width = width;
@@ -365,35 +369,26 @@ Rendering Renderer::render(const CameraBasis& camera) {
     out.evaluations.resize(out.image.pixels.size());
 
     Progress progress("render", double(out.image.pixels.size()));
-    double hostStart = nowMs();
+    GpuTimer timer(m_ctx);
     auto* live = static_cast<shared::PassCounters*>(counters.mapped());
     const uint32_t gx = (width + kWorkgroup - 1) / kWorkgroup;
     for (uint32_t row0 = 0; row0 < camera.height; row0 += tileRows) {
         const uint32_t rows = std::min(tileRows, camera.height - row0);
         const size_t rayCount = size_t(rows) * width;
+        static_assert(VMLS_RAY_START == 0u, "cleared ray states start their first span");
         rays.fill(0);
         shared::BandPush push{glm::uvec4(row0, rows, 0u, 0u)};
         uint32_t liveRays = uint32_t(rayCount);
         for (uint32_t pass = 0; pass < maxPasses && liveRays > 0; ++pass) {
             live->rays = glm::uvec4(0u);
             m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
-                if (timestamps) {
-                    cmd.resetQueryPool(*queries, 0, 2);
-                    cmd.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 0);
-                }
+                timer.begin(cmd);
                 kernel.pushConstants(cmd, &push);
                 kernel.dispatch(cmd, gx, (rows + kWorkgroup - 1) / kWorkgroup, 1);
-                if (timestamps)
-                    cmd.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 1);
+                timer.end(cmd);
                 barrierToHost(cmd);
             });
-            if (timestamps) {
-                auto [result, ticks] = queries.getResults<uint64_t>(
-                    0, 2, 2 * sizeof(uint64_t), sizeof(uint64_t),
-                    vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
-                if (result == vk::Result::eSuccess)
-                    stats.renderMs += double(ticks[1] - ticks[0]) * m_ctx.timestampPeriodNs() * 1e-6;
-            }
+            timer.collect();
             liveRays = live->rays.x;
             stats.passes++;
             progress.update(double(size_t(row0) * width + rayCount - liveRays));
@@ -416,15 +411,15 @@ Rendering Renderer::render(const CameraBasis& camera) {
         }
     }
     progress.finish();
-    if (!timestamps) stats.renderMs = nowMs() - hostStart;
+    stats.renderMs = timer.elapsedMs();
     summarizeEvaluations(out.evaluations, width, stats);
     return out;
 }
 
 namespace {
 
-/// One probe dispatch over `points`: kernel `id` with the neighbours of `neighbours` (0 grid,
-/// 1 octree), output elements of `outBytes` each.
+/// One probe dispatch over `points`: kernel `id`, neighbours by the octree over `samples` (else the
+/// grid's index window), output elements of `outBytes` each.
 GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                    const PointSet* samples, const RedundantOctree* octree,
                    const ReconstructionParams& mls, const std::vector<dvec3>& points,
@@ -453,15 +448,8 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
     ComputeKernel kernel(ctx, shaderSpirv(id),
                          reconstructionBindings({{VMLS_BINDING_PROBE_IN, T::eStorageBuffer},
                                                  {outBinding, T::eStorageBuffer}}),
-                         {{VMLS_SC_WORKGROUP_X, kGroup},
-                          {VMLS_SC_WORKGROUP_Y, 1u},
-                          {VMLS_SC_BASIS, uint32_t(mls.basis)},
-                          {VMLS_SC_GRADIENT, uint32_t(mls.gradient)},
-                          {VMLS_SC_METHOD, uint32_t(mls.method)},
-                          {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
-                          {VMLS_SC_NEIGHBOURS, samples ? 1u : 0u},
-                          {VMLS_SC_SUPPORT, samples && samples->ellipsoidal() ? 1u : 0u},
-                          {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(mls.pivot))}});
+                         reconstructionConstants(
+                             mls, samples, {{VMLS_SC_WORKGROUP_X, kGroup}, {VMLS_SC_WORKGROUP_Y, 1u}}));
     kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
     gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());

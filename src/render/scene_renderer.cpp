@@ -44,9 +44,8 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
             clipped += n > VMLS_MAX_SPANS || h.info.y != 0u;
             r.info.x = std::min<uint32_t>(n, VMLS_MAX_SPANS);
             for (uint32_t k = 0; k < r.info.x; ++k) {
-                vec4& pair = r.spans[k / 2];
-                if (k % 2 == 0) pair.x = h.intervals[k].x, pair.y = h.intervals[k].y;
-                else pair.z = h.intervals[k].x, pair.w = h.intervals[k].y;
+                vec4& pair = r.spans[shared::raySpanPair(k)];
+                pair = shared::raySpanIntoPair(pair, k, h.intervals[k]);
             }
         }
         if (clipped > 0)

@@ -1,6 +1,6 @@
 # The interactive window. vmls_view_session: what the window shows and edits (the prepared scene,
 # its tables and renderer, the transfer-function editor), with no window, for tests. vmls_view:
-# the GLFW window's swapchain and the Dear ImGui panel.
+# the GLFW window and its input, the swapchain, the Dear ImGui panel and the frame loops.
 add_library(vmls_view_session STATIC view_session.cpp transfer_editor.cpp)
 target_link_libraries(vmls_view_session PUBLIC vmls_scene PRIVATE vmls_warnings)
 
@@ -20,6 +20,7 @@ target_include_directories(vmls_imgui_backends PUBLIC ${IMGUI_INCLUDE_DIRS}
                            ${IMGUI_INCLUDEDIR}/backends)
 target_link_libraries(vmls_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
 
-add_library(vmls_view STATIC presenter.cpp panel.cpp)
+add_library(vmls_view STATIC presenter.cpp panel.cpp window.cpp frame_drawer.cpp refinement.cpp
+            interactive_loop.cpp scripted_session.cpp measure_session.cpp view_window.cpp)
 target_link_libraries(vmls_view PUBLIC vmls_view_session vmls_gpu glfw
                       PRIVATE vmls_imgui_backends vmls_warnings)

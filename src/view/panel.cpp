@@ -1,15 +1,20 @@
 // The panel's widgets. The transfer function is a plot over the scalar range: extinction tau on y
 // (up to an adjustable scale), the colour of each piece under it, iso peaks as vertical lines.
-// A click adds a point or takes one, a drag moves it, a right-click removes it.
+// A click adds a point or takes one, a drag moves it, a right-click removes it. Combos list the
+// scene-file spellings (OptionNames) and numeric fields stay within the ranges of the scene's keys
+// (base/scene_settings.h).
 #include "view/panel.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
+#include <limits>
 
 #include <imgui.h>
 
+#include "base/scene_settings.h"
 #include "core/error.h"
 #include "preint/transfer_function.h"
 
@@ -24,31 +29,50 @@ ImU32 rgba(const dvec3& c, double alpha) {
 // Drag widgets for doubles that the panel keeps between frames (integration, reconstruction,
 // lighting), applied when the widget is let go, since each edit rebuilds a renderer: returns true
 // then.
-bool dragDouble(const char* label, double& value, float speed, double lo, double hi,
+bool dragDouble(const char* label, double& value, float speed, std::pair<double, double> ends,
                 const char* format = "%.4g") {
-    ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &lo, &hi, format,
-                      ImGuiSliderFlags_AlwaysClamp);
+    ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &ends.first, &ends.second,
+                      format, ImGuiSliderFlags_AlwaysClamp);
     return ImGui::IsItemDeactivatedAfterEdit();
 }
 
 // The same for a value read from the transfer-function editor each frame: applied at every step
 // of the drag (the session coalesces the table builds), else the drag would restart each frame.
-bool dragLive(const char* label, double& value, float speed, double lo, double hi) {
-    return ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &lo, &hi, "%.4g",
-                             ImGuiSliderFlags_AlwaysClamp);
+bool dragLive(const char* label, double& value, float speed, std::pair<double, double> ends) {
+    return ImGui::DragScalar(label, ImGuiDataType_Double, &value, speed, &ends.first,
+                             &ends.second, "%.4g", ImGuiSliderFlags_AlwaysClamp);
 }
 
-template <class E, size_t N>
-bool combo(const char* label, E& value, const std::array<E, N>& options) {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The ends of a drag: the panel's own [lo, hi] within the range of the key that sets `member`
+/// in the scene-settings table; an infinite end takes the table's (which must be finite there,
+/// and closed: an open end needs the panel's own, inside it).
+template <class S, class V>
+std::pair<double, double> ends(V S::* member, double lo = -kInf, double hi = kInf) {
+    const SettingRange& range = settingsOf<S>().of(member).range;
+    const std::pair<double, double> e{std::max(lo, range.lo), std::min(hi, range.hi)};
+    if (!std::isfinite(e.first) || !std::isfinite(e.second))
+        fail("panel: a drag over ", settingsOf<S>().of(member).key, " needs finite ends (range ",
+             range.text, ")");
+    return e;
+}
+
+/// A combo of the scene-file spellings of `options` (by default every value of E).
+template <Option E>
+bool combo(const char* label, E& value, std::initializer_list<E> options = {}) {
     bool changed = false;
-    if (ImGui::BeginCombo(label, std::string(toString(value)).c_str())) {
-        for (E o : options) {
-            bool selected = o == value;
-            if (ImGui::Selectable(std::string(toString(o)).c_str(), selected) && !selected) {
-                value = o;
-                changed = true;
-            }
+    auto item = [&](E o) {
+        const bool selected = o == value;
+        if (ImGui::Selectable(std::string(toString(o)).c_str(), selected) && !selected) {
+            value = o;
+            changed = true;
         }
+    };
+    if (ImGui::BeginCombo(label, std::string(toString(value)).c_str())) {
+        if (options.size() == 0)
+            for (std::string_view name : optionNames<E>()) item(*optionFromString<E>(name));
+        for (E o : options) item(o);
         ImGui::EndCombo();
     }
     return changed;
@@ -243,8 +267,8 @@ void Panel::transferEditor() {
             changed = true;
         }
         double s = p.s, tau = p.tau;
-        if (dragLive("value", s, float(width / 500.0), range.x - width, range.y + width) |
-            dragLive("tau", tau, 0.005f * m_tauScale, 0.0, 1e6)) {
+        if (dragLive("value", s, float(width / 500.0), {range.x - width, range.y + width}) |
+            dragLive("tau", tau, 0.005f * m_tauScale, {0.0, 1e6})) {
             m_editor.movePoint(i, s, tau);
             changed = true;
         }
@@ -270,14 +294,15 @@ void Panel::transferEditor() {
             ImGui::PopID();
             break;
         }
-        edit |= dragLive("isovalue", iso.value, float(width / 500.0), range.x, range.y);
+        edit |= dragLive("isovalue", iso.value, float(width / 500.0), {range.x, range.y});
         float color[3] = {float(iso.color.x), float(iso.color.y), float(iso.color.z)};
         if (ImGui::ColorEdit3("iso colour", color, ImGuiColorEditFlags_Float)) {
             iso.color = dvec3(color[0], color[1], color[2]);
             edit = true;
         }
-        edit |= dragLive("iso tau", iso.tau, 0.05f, 0.0, 1e6);
-        edit |= dragLive("half-width", iso.width, float(width / 5000.0), 1e-6 * width, 0.25 * width);
+        edit |= dragLive("iso tau", iso.tau, 0.05f, ends(&IsoPeak::tau, -kInf, 1e6));
+        edit |= dragLive("half-width", iso.width, float(width / 5000.0),
+                         ends(&IsoPeak::width, 1e-6 * width, 0.25 * width));
         if (edit) {
             m_editor.setIso(i, iso);
             changed = true;
@@ -296,16 +321,19 @@ void Panel::transferEditor() {
 
 void Panel::integration() {
     IntegrationParams& d = m_integration;
-    bool edit = combo("scheme", d.scheme, std::array<Scheme, 2>{Scheme::Standard, Scheme::Adaptive});
+    bool edit = combo("scheme", d.scheme, {Scheme::Standard, Scheme::Adaptive});
     if (d.scheme == Scheme::Standard) {
-        edit |= dragDouble("step", d.step, 0.01f, 0.01, 8.0);
+        edit |= dragDouble("step", d.step, 0.01f, ends(&IntegrationParams::step, 0.01, 8.0));
     } else {
-        edit |= dragDouble("epsilon", d.epsilon, 0.001f, 1e-4, 1.0);
-        edit |= dragDouble("l_min", d.lMin, 0.005f, 0.01, d.lMax);
-        edit |= dragDouble("l_max", d.lMax, 0.01f, d.lMin, d.lMin * kMaxAdaptiveRatio);
+        edit |= dragDouble("epsilon", d.epsilon, 0.001f,
+                           ends(&IntegrationParams::epsilon, 1e-4, 1.0));
+        edit |= dragDouble("l_min", d.lMin, 0.005f, ends(&IntegrationParams::lMin, 0.01, d.lMax));
+        edit |= dragDouble("l_max", d.lMax, 0.01f,
+                           ends(&IntegrationParams::lMax, d.lMin, d.lMin * kMaxAdaptiveRatio));
         edit |= ImGui::Checkbox("extrema test (Eq. 18)", &d.extrema);
     }
-    edit |= dragDouble("opacity cutoff", d.opacityCutoff, 0.001f, 0.01, 1.0);
+    edit |= dragDouble("opacity cutoff", d.opacityCutoff, 0.001f,
+                       ends(&IntegrationParams::opacityCutoff, 0.01));
     int size = int(d.tableSize);
     const int sizes[] = {64, 128, 256, 512, 1024};
     if (ImGui::BeginCombo("table size", cat(size, "^2").c_str())) {
@@ -328,34 +356,33 @@ void Panel::reconstruction() {
         if (p.irregular->mesh.tets.empty())
             ImGui::Text("method: mls");
         else
-            edit |= combo("method", d.method, std::array<Method, 2>{Method::Mls, Method::TetLinear});
+            edit |= combo("method", d.method, {Method::Mls, Method::TetLinear});
     } else if (m_session.scene().volume.source == VolumeSource::MarschnerLobb) {
         edit |= combo("method", d.method,
-                      std::array<Method, 4>{Method::Mls, Method::Trilinear, Method::Bspline, Method::Analytic});
+                      {Method::Mls, Method::Trilinear, Method::Bspline, Method::Analytic});
     } else {
-        edit |= combo("method", d.method,
-                      std::array<Method, 3>{Method::Mls, Method::Trilinear, Method::Bspline});
+        edit |= combo("method", d.method, {Method::Mls, Method::Trilinear, Method::Bspline});
     }
     if (d.method == Method::Mls) {
-        edit |= combo("basis", d.basis, std::array<Basis, 3>{Basis::Constant, Basis::Linear, Basis::Quadratic});
-        edit |= combo("weight", d.weight, std::array<Weight, 2>{Weight::Wendland, Weight::Interpolating});
-        edit |= combo("gradient", d.gradient, std::array<Gradient, 2>{Gradient::Approximate, Gradient::Analytic});
+        edit |= combo("basis", d.basis);
+        edit |= combo("weight", d.weight);
+        edit |= combo("gradient", d.gradient);
         double support = irregular && !d.supportGiven ? kMeshSupport : d.support;
         if (dragDouble(irregular ? "support (x k-th distance)" : "support (spacings)", support, 0.01f,
-                       irregular ? 0.5 : 1.0, 8.0)) {
+                       ends(&ReconstructionParams::support, irregular ? 0.5 : 1.0, 8.0))) {
             d.support = support;
             d.supportGiven = true;
             edit = true;
         }
         if (irregular) {
             int k = int(d.neighbours);
-            ImGui::DragInt("neighbours k", &k, 0.2f, 4, 64);
+            const auto [kMin, kMax] = ends(&ReconstructionParams::neighbours, 4.0, 64.0);
+            ImGui::DragInt("neighbours k", &k, 0.2f, int(kMin), int(kMax));
             if (ImGui::IsItemDeactivatedAfterEdit()) {
                 d.neighbours = uint32_t(k);
                 edit = true;
             }
-            edit |= combo("support shape", d.supportShape,
-                          std::array<SupportShape, 2>{SupportShape::Ball, SupportShape::Ellipsoid});
+            edit |= combo("support shape", d.supportShape);
             ImGui::TextDisabled("support changes rebuild the supports and octree");
         }
     }
@@ -366,10 +393,12 @@ void Panel::lighting() {
     LightingParams& d = m_lighting;
     bool edit = ImGui::Checkbox("shading (preintegrated Blinn-Phong)", &d.enabled);
     if (d.enabled) {
-        edit |= dragDouble("ambient", d.ambient, 0.01f, 0.0, 4.0);
-        edit |= dragDouble("diffuse", d.diffuse, 0.01f, 0.0, 4.0);
-        edit |= dragDouble("specular", d.specular, 0.01f, 0.0, 4.0);
-        edit |= dragDouble("shininess", d.shininess, 0.5f, 1.0, 512.0);
+        edit |= dragDouble("ambient", d.ambient, 0.01f, ends(&LightingParams::ambient, -kInf, 4.0));
+        edit |= dragDouble("diffuse", d.diffuse, 0.01f, ends(&LightingParams::diffuse, -kInf, 4.0));
+        edit |= dragDouble("specular", d.specular, 0.01f,
+                           ends(&LightingParams::specular, -kInf, 4.0));
+        edit |= dragDouble("shininess", d.shininess, 0.5f,
+                           ends(&LightingParams::shininess, 1.0, 512.0));
         edit |= ImGui::Checkbox("headlight", &d.headlight);
         for (size_t i = 0; i < d.lights.size(); ++i) {
             ImGui::PushID(int(i));
@@ -380,7 +409,8 @@ void Panel::lighting() {
                 d.lights[i].direction = dvec3(v[0], v[1], v[2]);
                 edit = true;
             }
-            edit |= dragDouble("intensity", d.lights[i].intensity, 0.01f, 0.0, 8.0);
+            edit |= dragDouble("intensity", d.lights[i].intensity, 0.01f,
+                               ends(&DirectionalLight::intensity, -kInf, 8.0));
             ImGui::PopID();
         }
         if (d.lights.size() < 4 && ImGui::Button("Add light")) {

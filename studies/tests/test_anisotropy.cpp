@@ -22,10 +22,13 @@ const Row* at(const StudyResult& r, const std::string& shape, double aspect) {
 
 }  // namespace
 
-class Anisotropy : public StabilityTest {};
+class Anisotropy : public StabilityTest {
+protected:
+    Anisotropy() : StabilityTest("anisotropy") {}
+};
 
 TEST_F(Anisotropy, BallsFailOnStretchedCellsEllipsoidsDoNot) {
-    const StudyResult r = runQuick("anisotropy");
+    const StudyResult r = runQuick();
     const std::string balls = "balls", ellipsoids = "ellipsoids (limit 100)",
                       limited = "ellipsoids (limit 10)";
     ASSERT_FALSE(r.table.rows().empty());

@@ -5,10 +5,13 @@
 
 using namespace vmls;
 
-class Degenerate : public vmls::testing::StabilityTest {};
+class Degenerate : public vmls::testing::StabilityTest {
+protected:
+    Degenerate() : StabilityTest("degenerate") {}
+};
 
 TEST_F(Degenerate, FallbacksKeepEveryEvaluationFiniteAndBounded) {
-    StudyResult r = runQuick("degenerate");
+    StudyResult r = runQuick();
     size_t checked = 0;
     for (const auto& row : r.table.rows()) {
         const std::string what = row.label("part") + " " + row.label("case") + " " + row.label("basis");

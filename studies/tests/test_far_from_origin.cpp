@@ -4,10 +4,13 @@
 
 using namespace vmls;
 
-class FarFromOrigin : public vmls::testing::StabilityTest {};
+class FarFromOrigin : public vmls::testing::StabilityTest {
+protected:
+    FarFromOrigin() : StabilityTest("far_from_origin") {}
+};
 
 TEST_F(FarFromOrigin, CentredFrameHoldsTheImageUpToTheDocumentedOffset) {
-    StudyResult r = runQuick("far_from_origin");
+    StudyResult r = runQuick();
     size_t centred = 0, worldBroken = 0;
     for (const auto& row : r.table.rows()) {
         EXPECT_EQ(row.value("non_finite"), 0.0) << row.label("series") << " at " << row.value("offset");

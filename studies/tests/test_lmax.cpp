@@ -7,8 +7,13 @@
 namespace vmls::testing {
 namespace {
 
-TEST_F(StabilityTest, LMaxTooLargeMissesIsosurfaceCrossings) {
-    const StudyResult r = runQuick("lmax");
+class LMax : public StabilityTest {
+protected:
+    LMax() : StabilityTest("lmax") {}
+};
+
+TEST_F(LMax, TooLargeMissesIsosurfaceCrossings) {
+    const StudyResult r = runQuick();
     ASSERT_FALSE(r.table.rows().empty());
     for (const StudyTable::Row& row : r.table.rows()) {
         const std::string what = row.label("scene") + " " + row.label("gradient") + " l_max " +

@@ -27,10 +27,13 @@ double angle(const Row& row) { return row.value("angle_error_deg"); }
 
 }  // namespace
 
-class PoorCells : public StabilityTest {};
+class PoorCells : public StabilityTest {
+protected:
+    PoorCells() : StabilityTest("poor_cells") {}
+};
 
 TEST_F(PoorCells, SliversBreakTheCellGradientNotMls) {
-    const StudyResult r = runQuick("poor_cells");
+    const StudyResult r = runQuick();
     ASSERT_FALSE(r.table.rows().empty());
     for (const Row& row : r.table.rows()) {
         for (const auto& [column, v] : row.values)

@@ -4,10 +4,13 @@
 
 using namespace vmls;
 
-class Support : public vmls::testing::StabilityTest {};
+class Support : public vmls::testing::StabilityTest {
+protected:
+    Support() : StabilityTest("support") {}
+};
 
 TEST_F(Support, SmallSupportsFallBackAndNothingIsNaN) {
-    StudyResult r = runQuick("support");
+    StudyResult r = runQuick();
     ASSERT_FALSE(r.table.rows().empty());
     for (const auto& row : r.table.rows()) {
         const std::string what = row.label("data") + " " + row.label("basis") + " support " +

@@ -10,8 +10,13 @@
 namespace vmls::testing {
 namespace {
 
-TEST_F(StabilityTest, TablesSmallSizeCostsAccuracyAndEvaluations) {
-    const StudyResult r = runQuick("tables");
+class Tables : public StabilityTest {
+protected:
+    Tables() : StabilityTest("tables") {}
+};
+
+TEST_F(Tables, SmallSizeCostsAccuracyAndEvaluations) {
+    const StudyResult r = runQuick();
     ASSERT_FALSE(r.table.rows().empty());
     double smallest = INFINITY, largest = 0.0;
     for (const StudyTable::Row& row : r.table.rows()) {

@@ -10,8 +10,13 @@
 namespace vmls::testing {
 namespace {
 
-TEST_F(StabilityTest, TerminationCutoffAndEpsilonTradeErrorForCost) {
-    const StudyResult r = runQuick("termination");
+class Termination : public StabilityTest {
+protected:
+    Termination() : StabilityTest("termination") {}
+};
+
+TEST_F(Termination, CutoffAndEpsilonTradeErrorForCost) {
+    const StudyResult r = runQuick();
     ASSERT_FALSE(r.table.rows().empty());
     std::vector<double> cutoffs, epsilons;
     for (const StudyTable::Row& row : r.table.rows()) {

@@ -3,13 +3,41 @@
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 set(DATA ${PROJECT_SOURCE_DIR}/tests/data)
 
+# The image check of the "ok" renders (IMAGE and SIZE below) and the images of its own tests.
+add_executable(check_image check_image.cpp)
+target_link_libraries(check_image PRIVATE vmls_io vmls_warnings)
+add_executable(write_test_image write_test_image.cpp)
+target_link_libraries(write_test_image PRIVATE vmls_io vmls_warnings)
+
+# IMAGE (an EXR the run writes) with SIZE (WIDTHxHEIGHT): the run passes only if check_image
+# finds that size, every pixel finite and alpha > 0 somewhere.
 function(vmls_cli_test name expect regex labels)
-  cmake_parse_arguments(T "" "" "ARGS;FILES" ${ARGN})
+  cmake_parse_arguments(T "" "IMAGE;SIZE" "ARGS;FILES" ${ARGN})
   add_test(NAME cli.${name}
            COMMAND ${CMAKE_COMMAND} -DVMLS=$<TARGET_FILE:vmls> "-DARGS=${T_ARGS}" -DEXPECT=${expect}
-                   "-DREGEX=${regex}" "-DFILES=${T_FILES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_vmls.cmake)
+                   "-DREGEX=${regex}" "-DFILES=${T_FILES}" "-DIMAGE=${T_IMAGE}" "-DSIZE=${T_SIZE}"
+                   -DCHECK_IMAGE=$<TARGET_FILE:check_image>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_vmls.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS "${labels}")
 endfunction()
+
+# The image check fails when it must (negative controls, through run_vmls.cmake as the renders
+# use it): write_test_image writes the EXR, then the check must pass the good one and reject one
+# NaN, one +inf, an empty image and a wrong size, each with its reason.
+function(image_check_test name kind size expect regex)
+  set(image ${CLI_OUT}/check_image_${name}.exr)
+  add_test(NAME cli.check_image_${name}
+           COMMAND ${CMAKE_COMMAND} -DVMLS=$<TARGET_FILE:write_test_image>
+                   "-DARGS=${image};16x12;${kind}" -DEXPECT=${expect} "-DREGEX=${regex}"
+                   -DIMAGE=${image} -DSIZE=${size} -DCHECK_IMAGE=$<TARGET_FILE:check_image>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_vmls.cmake)
+  set_tests_properties(cli.check_image_${name} PROPERTIES LABELS cpu)
+endfunction()
+image_check_test(good ok 16x12 ok "")
+image_check_test(nan nan 16x12 bad_image "1 non-finite pixel.*\\(8, 6\\) = \\([0-9.]+, nan")
+image_check_test(inf inf 16x12 bad_image "1 non-finite pixel.*\\(15, 0\\) = \\([0-9.]+, [0-9.]+, [0-9.]+, inf")
+image_check_test(empty empty 16x12 bad_image "empty \\(alpha 0 everywhere\\)")
+image_check_test(wrong_size ok 16x16 bad_image "it is 16x12, expected 16x16")
 
 # Bad input: each is rejected before any Vulkan work, so these need no device.
 vmls_cli_test(missing_scene fail "cannot open scene file .*no_such_scene.toml" cpu
@@ -37,10 +65,12 @@ vmls_cli_test(bad_device_index fail "--device 99 does not exist" gpu
 # Good input, end to end: EXR + PNG + JSON written, validation layer on (any message fails).
 vmls_cli_test(render_gpu ok "ml_small.exr: 48x40" gpu
               ARGS render ${DATA}/ml_small.toml --validate -o ${CLI_OUT}/ml_small.exr
-              FILES ${CLI_OUT}/ml_small.exr ${CLI_OUT}/ml_small.png ${CLI_OUT}/ml_small.json)
+              FILES ${CLI_OUT}/ml_small.exr ${CLI_OUT}/ml_small.png ${CLI_OUT}/ml_small.json
+              IMAGE ${CLI_OUT}/ml_small.exr SIZE 48x40)
 vmls_cli_test(render_reference ok "ml_small_ref.exr: 48x40" cpu
               ARGS render ${DATA}/ml_small.toml --reference -o ${CLI_OUT}/ml_small_ref.exr
-              FILES ${CLI_OUT}/ml_small_ref.exr ${CLI_OUT}/ml_small_ref.png ${CLI_OUT}/ml_small_ref.json)
+              FILES ${CLI_OUT}/ml_small_ref.exr ${CLI_OUT}/ml_small_ref.png ${CLI_OUT}/ml_small_ref.json
+              IMAGE ${CLI_OUT}/ml_small_ref.exr SIZE 48x40)
 vmls_cli_test(devices ok "usable" gpu ARGS devices)
 vmls_cli_test(info ok "length unit: +0.05" cpu ARGS info ${DATA}/ml_small.toml)
 
@@ -61,10 +91,12 @@ vmls_cli_test(ratio_too_large fail "ratio_too_large.toml:[0-9]+:.*l_max / l_min 
 vmls_cli_test(render_adaptive ok "ml_small_adaptive.exr: 48x40" gpu
               ARGS render ${DATA}/ml_small_adaptive.toml --validate -o ${CLI_OUT}/ml_small_adaptive.exr
                    --heatmap ${CLI_OUT}/ml_small_adaptive_evaluations.png
-              FILES ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_small_adaptive_evaluations.png)
+              FILES ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_small_adaptive_evaluations.png
+              IMAGE ${CLI_OUT}/ml_small_adaptive.exr SIZE 48x40)
 vmls_cli_test(render_truth ok "ml_small_truth.exr: 48x40" gpu
               ARGS render ${DATA}/ml_small_adaptive.toml --truth --validate -o ${CLI_OUT}/ml_small_truth.exr
-              FILES ${CLI_OUT}/ml_small_truth.exr ${CLI_OUT}/ml_small_truth.json)
+              FILES ${CLI_OUT}/ml_small_truth.exr ${CLI_OUT}/ml_small_truth.json
+              IMAGE ${CLI_OUT}/ml_small_truth.exr SIZE 48x40)
 vmls_cli_test(compare ok "rmse [0-9.e-]+.*max_abs.*pixels_over_1/255" gpu
               ARGS compare ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_small_truth.exr
                    --diff ${CLI_OUT}/adaptive_vs_truth.png
@@ -72,7 +104,8 @@ vmls_cli_test(compare ok "rmse [0-9.e-]+.*max_abs.*pixels_over_1/255" gpu
 set_tests_properties(cli.render_adaptive cli.render_truth PROPERTIES FIXTURES_SETUP cli_adaptive_images)
 set_tests_properties(cli.compare PROPERTIES FIXTURES_REQUIRED cli_adaptive_images)
 vmls_cli_test(render_tiny_reference ok "ml_tiny.exr: 16x16" cpu
-              ARGS render ${DATA}/ml_tiny.toml --reference -o ${CLI_OUT}/ml_tiny.exr FILES ${CLI_OUT}/ml_tiny.exr)
+              ARGS render ${DATA}/ml_tiny.toml --reference -o ${CLI_OUT}/ml_tiny.exr FILES ${CLI_OUT}/ml_tiny.exr
+              IMAGE ${CLI_OUT}/ml_tiny.exr SIZE 16x16)
 vmls_cli_test(compare_size_mismatch fail "48.*40.*16.*16|16.*16.*48.*40" gpu
               ARGS compare ${CLI_OUT}/ml_small_adaptive.exr ${CLI_OUT}/ml_tiny.exr)
 set_tests_properties(cli.render_tiny_reference PROPERTIES FIXTURES_SETUP cli_tiny_image)
@@ -130,7 +163,7 @@ set_tests_properties(cli.scene_bucky_tets PROPERTIES FIXTURES_REQUIRED bucky_mes
 vmls_cli_test(render_torso ok "torso.exr: 48x48" gpu
               ARGS render ${PROJECT_SOURCE_DIR}/scenes/torso.toml --validate --set camera.width=48
                    --set camera.height=48 -o ${CLI_OUT}/torso.exr
-              FILES ${CLI_OUT}/torso.exr)
+              FILES ${CLI_OUT}/torso.exr IMAGE ${CLI_OUT}/torso.exr SIZE 48x48)
 vmls_cli_test(mesh_method_not_mls fail "torso.toml: .*needs a regular grid" cpu
               ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml --set reconstruction.method=bspline)
 vmls_cli_test(mesh_missing_file fail "source = \"mesh\" needs file" cpu
@@ -146,7 +179,7 @@ vmls_cli_test(scene_bluntfin_balls ok "supports: +balls" cpu
 vmls_cli_test(render_bluntfin ok "bluntfin.exr: 48x48" gpu
               ARGS render ${BLUNTFIN} --validate --set camera.width=48 --set camera.height=48
                    -o ${CLI_OUT}/bluntfin.exr
-              FILES ${CLI_OUT}/bluntfin.exr)
+              FILES ${CLI_OUT}/bluntfin.exr IMAGE ${CLI_OUT}/bluntfin.exr SIZE 48x48)
 vmls_cli_test(bluntfin_pressure ok "values 'pressure' 0.2595" cpu
               ARGS info ${BLUNTFIN} --set volume.array=pressure)
 vmls_cli_test(bluntfin_tet_linear ok "reconstruct: +piecewise linear in the tets" cpu
@@ -186,3 +219,46 @@ add_test(NAME cli.view_xvfb_matches_render
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_xvfb.sh $<TARGET_FILE:vmls> ${DATA}/ml_small.toml
                  ${CLI_OUT}/view)
 set_tests_properties(cli.view_xvfb_matches_render PROPERTIES LABELS "gpu;render" SKIP_RETURN_CODE 77)
+
+# The command line's own contract: --version, and every command's --help prints its usage and
+# exits 0; usage errors name the option or argument (no device needed).
+vmls_cli_test(version ok "^vmls [0-9]+\\.[0-9]+\\.[0-9]+" cpu ARGS --version)
+vmls_cli_test(help ok "Usage: vmls COMMAND.*render.*view.*compare.*info.*devices.*bench.*mesh" cpu
+              ARGS --help)
+foreach(command render view compare info devices bench mesh "mesh box" "mesh surface" "mesh torus"
+                "mesh info" "mesh convert")
+  string(REPLACE " " "_" name "${command}")
+  string(REPLACE " " ";" args "${command}")
+  vmls_cli_test(help_${name} ok "Usage: vmls ${command}.*-h,--help" cpu
+                ARGS ${args} --help)
+endforeach()
+vmls_cli_test(no_command fail "vmls: error: no command given.Usage: vmls COMMAND" cpu ARGS)
+vmls_cli_test(unknown_command fail "vmls: error: unknown command 'bogus'" cpu ARGS bogus)
+vmls_cli_test(missing_value fail "vmls: error: option --set needs TABLE.KEY=VALUE" cpu
+              ARGS render ${DATA}/ml_small.toml --set)
+vmls_cli_test(missing_output fail "vmls: error: option -o needs an output path" cpu
+              ARGS render ${DATA}/ml_small.toml -o)
+vmls_cli_test(two_scenes fail "vmls: error: vmls render needs exactly one scene file" cpu
+              ARGS render ${DATA}/ml_small.toml ${DATA}/ml_tiny.toml)
+vmls_cli_test(gain_not_positive fail "vmls: error: --gain needs a positive number, got '0'" cpu
+              ARGS compare a.exr b.exr --gain 0)
+vmls_cli_test(device_not_index fail "vmls: error: --device needs a device index, got 'x'" cpu
+              ARGS render ${DATA}/ml_small.toml --device x)
+vmls_cli_test(view_needs_scene fail "vmls: error: vmls view needs exactly one scene file" cpu
+              ARGS view)
+vmls_cli_test(view_unknown_option fail "vmls: error: unknown option '--bogus'" cpu
+              ARGS view ${DATA}/ml_small.toml --bogus)
+vmls_cli_test(view_frames_range fail "--frames needs a whole number from 1 to 1000000, got 0" cpu
+              ARGS view ${DATA}/ml_small.toml --frames 0)
+vmls_cli_test(view_screenshot_needs_frames fail "--screenshot needs --frames N" cpu
+              ARGS view ${DATA}/ml_small.toml --screenshot ${CLI_OUT}/x.exr)
+vmls_cli_test(view_measure_alone fail "--measure runs its own session; it takes --frames N only" cpu
+              ARGS view ${DATA}/ml_small.toml --measure --orbit 10)
+vmls_cli_test(mesh_needs_subcommand fail "vmls mesh needs a subcommand \\(box, surface, torus" cpu
+              ARGS mesh)
+vmls_cli_test(mesh_unknown_option fail "unknown option '--bogus' for vmls mesh" cpu
+              ARGS mesh info ${DATA}/ml_small.toml --bogus)
+vmls_cli_test(mesh_missing_value fail "option --tets needs a value" cpu
+              ARGS mesh box ${DATA}/ml_tiny.toml -o ${CLI_OUT}/x --tets)
+vmls_cli_test(mesh_not_whole fail "--tets needs a whole number, got '2.5'" cpu
+              ARGS mesh box ${DATA}/ml_tiny.toml -o ${CLI_OUT}/x --tets 2.5)

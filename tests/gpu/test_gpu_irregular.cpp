@@ -11,6 +11,7 @@
 #include "scene/grid_loading.h"
 #include "scene/prepared_scene.h"
 #include "scene/tables.h"
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "gpu_fixture.h"
 #include "io/image_compare.h"
@@ -25,6 +26,8 @@
 using namespace vmls;
 using vmls::testing::GpuTest;
 using vmls::testing::randomPoints;
+using vmls::testing::relativeError;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -144,7 +147,7 @@ TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
     std::vector<dvec3> queries = pointsInTets(mesh, 5000, 3);
     ReconstructionParams params;
     auto gpu = probeMlsPoints(ctx(), p, tree, params, queries);
-    double cpuWorst = 0.0, gpuWorst = 0.0, gpuGrad = 0.0;
+    WorstError cpuWorst, gpuWorst, gpuGrad;
     size_t fallbacks = 0;
     for (size_t i = 0; i < queries.size(); ++i) {
         FieldSample s = mlsPoints(p, tree, params, queries[i]);
@@ -153,17 +156,17 @@ TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
             continue;
         }
         const double truth = b + glm::dot(a, queries[i]);
-        const double scale = std::max(std::abs(truth), 1.0);
-        cpuWorst = std::max(cpuWorst, std::abs(s.value - truth) / scale);
-        gpuWorst = std::max(gpuWorst, std::abs(gpu[i].valueGradient.x - truth) / scale);
+        cpuWorst.add(relativeError(s.value, truth, 1.0));
+        gpuWorst.add(relativeError(gpu[i].valueGradient.x, truth, 1.0));
         dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
-        gpuGrad = std::max(gpuGrad, glm::length(g - a) / glm::length(a));
+        gpuGrad.add(relativeError(g, a));
     }
     std::printf("torso mesh, linear field, 5000 points in tets: CPU max rel error %.3g, GPU %.3g "
-                "(gradient %.3g), %zu fallbacks\n", cpuWorst, gpuWorst, gpuGrad, fallbacks);
-    EXPECT_LE(cpuWorst, 1e-6);  // float samples
-    EXPECT_LE(gpuWorst, 3e-5);  // float; 2e-5 at the default c = 1.4 (1e-5 at 1.2)
-    EXPECT_LE(gpuGrad, 1e-3);
+                "(gradient %.3g), %zu fallbacks\n", cpuWorst.value(), gpuWorst.value(),
+                gpuGrad.value(), fallbacks);
+    EXPECT_LE(cpuWorst.value(), 1e-6);  // float samples
+    EXPECT_LE(gpuWorst.value(), 3e-5);  // float; 2e-5 at the default c = 1.4 (1e-5 at 1.2)
+    EXPECT_LE(gpuGrad.value(), 1e-3);
     EXPECT_LE(fallbacks, queries.size() / 20);
 }
 
@@ -250,7 +253,7 @@ TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
     // Inside a tet the value is the barycentric blend of its vertices' values.
     std::mt19937 rng(17);
     std::uniform_int_distribution<size_t> pick(0, mesh.tets.size() - 1);
-    double worstBlend = 0.0;
+    WorstError worstBlend;
     for (int n = 0; n < 2000; ++n) {
         const Tet& t = mesh.tets[pick(rng)];
         const dvec4 l(0.1, 0.2, 0.3, 0.4);
@@ -260,12 +263,11 @@ TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
             x += l[k] * mesh.points[t[size_t(k)]];
             f += l[k] * mesh.values[t[size_t(k)]];
         }
-        worstBlend = std::max(worstBlend, std::abs(lin.evaluate(x).value - f) / 5000.0);
+        worstBlend.add(std::abs(lin.evaluate(x).value - f) / 5000.0);
     }
-    double worstVertex = 0.0;
+    WorstError worstVertex;
     for (size_t i = 0; i < mesh.points.size(); i += 7)
-        worstVertex = std::max(worstVertex, std::abs(lin.evaluate(mesh.points[i]).value -
-                                                     mesh.values[i]) / 5000.0);
+        worstVertex.add(std::abs(lin.evaluate(mesh.points[i]).value - mesh.values[i]) / 5000.0);
     // A linear field: value and gradient exact everywhere inside.
     TetMesh linear = mesh;
     const dvec3 a(0.5, -0.25, 0.125);
@@ -273,19 +275,19 @@ TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
         linear.values[i] = 20.0 + glm::dot(a, linear.points[i]);
     TetLinear linLinear = TetLinear::build(linear);
     std::vector<dvec3> queries = pointsInTets(linear, 10000, 19);
-    double worstLinear = 0.0, worstGrad = 0.0;
+    WorstError worstLinear, worstGrad;
     for (const dvec3& x : queries) {
         FieldSample s = linLinear.evaluate(x);
-        worstLinear = std::max(worstLinear, std::abs(s.value - (20.0 + glm::dot(a, x))));
-        worstGrad = std::max(worstGrad, glm::length(s.gradient - a));
+        worstLinear.add(std::abs(s.value - (20.0 + glm::dot(a, x))));
+        worstGrad.add(glm::length(s.gradient - a));
     }
     std::printf("tet_linear on the torso: barycentric blend rel error %.3g, at vertices %.3g, "
                 "linear field %.3g (gradient %.3g)\n",
-                worstBlend, worstVertex, worstLinear, worstGrad);
-    EXPECT_LE(worstBlend, 1e-12);
-    EXPECT_LE(worstVertex, 1e-12);
-    EXPECT_LE(worstLinear, 1e-9);
-    EXPECT_LE(worstGrad, 1e-9);
+                worstBlend.value(), worstVertex.value(), worstLinear.value(), worstGrad.value());
+    EXPECT_LE(worstBlend.value(), 1e-12);
+    EXPECT_LE(worstVertex.value(), 1e-12);
+    EXPECT_LE(worstLinear.value(), 1e-9);
+    EXPECT_LE(worstGrad.value(), 1e-9);
 
     // GPU against CPU on the real voltage.
     PointSet p = samplesOf(mesh);
@@ -296,19 +298,17 @@ TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {
     params.method = Method::TetLinear;
     std::vector<dvec3> inside = pointsInTets(mesh, 10000, 23);
     auto gpu = probeMlsPoints(ctx(), p, lin.octree, params, inside, &texels);
-    double worstValue = 0.0, worstGpuGrad = 0.0;
+    WorstError worstValue, worstGpuGrad;
     for (size_t i = 0; i < inside.size(); ++i) {
         FieldSample s = lin.evaluate(inside[i]);
         dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
-        worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - s.value) /
-                                              std::max(std::abs(s.value), 100.0));
-        worstGpuGrad = std::max(worstGpuGrad, glm::length(g - s.gradient) /
-                                                  std::max(glm::length(s.gradient), 1.0));
+        worstValue.add(relativeError(gpu[i].valueGradient.x, s.value, 100.0));
+        worstGpuGrad.add(relativeError(g, s.gradient, 1.0));
     }
     std::printf("tet_linear, 10000 points: GPU vs CPU max rel value error %.3g, gradient %.3g\n",
-                worstValue, worstGpuGrad);
-    EXPECT_LE(worstValue, 1e-4);
-    EXPECT_LE(worstGpuGrad, 1e-3);
+                worstValue.value(), worstGpuGrad.value());
+    EXPECT_LE(worstValue.value(), 1e-4);
+    EXPECT_LE(worstGpuGrad.value(), 1e-3);
 }
 
 // neighbour_search = "octree" on a regular grid: the paper's GPU path over the grid's samples gives
@@ -390,7 +390,7 @@ TEST_F(GpuIrregular, BluntFinEllipsoidMlsMatchesCpu) {
             params.gradient = gradient;
             auto gpu = probeMlsPoints(ctx(), v.points, v.octree, params, queries);
             const double range = p.grid.maxValue - p.grid.minValue;
-            double worstValue = 0.0, worstGrad = 0.0;
+            WorstError worstValue, worstGrad;
             size_t mismatch = 0, fallbacks = 0;
             for (size_t i = 0; i < queries.size(); ++i) {
                 FieldSample ref = mlsPoints(v.points, v.octree, params, queries[i]);
@@ -398,26 +398,25 @@ TEST_F(GpuIrregular, BluntFinEllipsoidMlsMatchesCpu) {
                 mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
                 if (ref.fallback) continue;  // near-singular fits amplify float rounding
                 dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
-                worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value) / range);
-                worstGrad = std::max(worstGrad, glm::length(g - ref.gradient) /
-                                                    std::max(glm::length(ref.gradient), 1.0));
+                worstValue.add(std::abs(gpu[i].valueGradient.x - ref.value) / range);
+                worstGrad.add(relativeError(g, ref.gradient, 1.0));
             }
             std::printf("blunt fin, %s supports, %s gradient, 10000 points in cells: GPU vs CPU max "
                         "|df| / range %.3g, gradient rel %.3g, %zu fallbacks (CPU), %zu "
                         "fallback mismatches\n", shape, std::string(toString(gradient)).c_str(),
-                        worstValue, worstGrad, fallbacks, mismatch);
+                        worstValue.value(), worstGrad.value(), fallbacks, mismatch);
             EXPECT_LE(mismatch, queries.size() / 1000);  // pivots within float of the threshold
             if (std::string(shape) == "ellipsoid") {
-                EXPECT_LE(worstValue, 1e-5);
-                EXPECT_LE(worstGrad, 5e-3);
+                EXPECT_LE(worstValue.value(), 1e-5);
+                EXPECT_LE(worstGrad.value(), 5e-3);
                 EXPECT_LE(fallbacks, queries.size() / 200);
             } else {
                 // Balls miss the long axis of the cells: most fits fall back, and those that pass
                 // the pivot test are nearly singular, so float loses digits (the analytic
                 // gradient, through z = A^-1 e0, most of them).
                 EXPECT_GE(fallbacks, queries.size() / 10);
-                EXPECT_LE(worstValue, 1e-3);
-                if (gradient == Gradient::Approximate) EXPECT_LE(worstGrad, 5e-2);
+                EXPECT_LE(worstValue.value(), 1e-3);
+                if (gradient == Gradient::Approximate) EXPECT_LE(worstGrad.value(), 5e-2);
             }
         }
     }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "support/test_scenes.h"
 #include "support/test_settings.h"
@@ -16,6 +17,8 @@ using namespace vmls;
 using vmls::testing::GpuTest;
 using vmls::testing::gridOf;
 using vmls::testing::randomPoints;
+using vmls::testing::relativeError;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -37,17 +40,17 @@ TEST_F(GpuKernels, ReproduceLinearFields) {
     auto pts = randomPoints(g.box(), 4000, 3);
     for (Method m : {Method::Trilinear, Method::Bspline}) {
         auto res = probeMls(ctx(), g, method(m), pts);
-        double worst = 0.0, worstGrad = 0.0;
+        WorstError worst, worstGrad;
         for (size_t i = 0; i < pts.size(); ++i) {
             double truth = b + glm::dot(a, pts[i]);
-            worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
+            worst.add(relativeError(res[i].valueGradient.x, truth));
             dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
-            worstGrad = std::max(worstGrad, glm::length(grad - a) / glm::length(a));
+            worstGrad.add(relativeError(grad, a));
         }
         std::printf("%s on the GPU, linear field: max rel error value %.3g, gradient %.3g\n",
-                    std::string(toString(m)).c_str(), worst, worstGrad);
-        EXPECT_LE(worst, 1e-5);
-        EXPECT_LE(worstGrad, 1e-4);
+                    std::string(toString(m)).c_str(), worst.value(), worstGrad.value());
+        EXPECT_LE(worst.value(), 1e-5);
+        EXPECT_LE(worstGrad.value(), 1e-4);
     }
 }
 
@@ -56,19 +59,18 @@ TEST_F(GpuKernels, MatchCpuReferenceOnMarschnerLobb) {
     auto pts = randomPoints(g.box(), 10000, 8);
     for (Method m : {Method::Trilinear, Method::Bspline}) {
         auto res = probeMls(ctx(), g, method(m), pts);
-        double worstValue = 0.0, worstGrad = 0.0;
+        WorstError worstValue, worstGrad;
         for (size_t i = 0; i < pts.size(); ++i) {
             FieldSample ref = reconstruct(g, method(m), pts[i]);
             dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
-            worstValue = std::max(worstValue, std::abs(res[i].valueGradient.x - ref.value));
-            worstGrad = std::max(worstGrad, glm::length(grad - ref.gradient) /
-                                                std::max(glm::length(ref.gradient), 0.1));
+            worstValue.add(std::abs(res[i].valueGradient.x - ref.value));
+            worstGrad.add(relativeError(grad, ref.gradient, 0.1));
             EXPECT_EQ(res[i].flags.x, 0u);
         }
         std::printf("%s, 10000 points: GPU vs CPU max |df| %.3g, gradient rel error %.3g\n",
-                    std::string(toString(m)).c_str(), worstValue, worstGrad);
-        EXPECT_LE(worstValue, 1e-5);
-        EXPECT_LE(worstGrad, 1e-3);
+                    std::string(toString(m)).c_str(), worstValue.value(), worstGrad.value());
+        EXPECT_LE(worstValue.value(), 1e-5);
+        EXPECT_LE(worstGrad.value(), 1e-3);
     }
 }
 

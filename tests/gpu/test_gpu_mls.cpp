@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "gpu_fixture.h"
 #include "reference/mls_reference.h"
@@ -13,6 +14,8 @@ using vmls::testing::GpuTest;
 using vmls::testing::gridOf;
 using vmls::testing::Quadratic;
 using vmls::testing::randomPoints;
+using vmls::testing::relativeError;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -37,7 +40,7 @@ std::string describeCase(const ReconstructionParams& p) {
 // GPU against the CPU reference at the points: worst value and relative gradient error (floor
 // 0.1 as in MatchesCpuReferenceOnMarschnerLobb) and the number of differing fallback flags.
 struct Agreement {
-    double value = 0.0, gradient = 0.0;
+    WorstError value, gradient;
     size_t fallbackMismatch = 0, fallbacks = 0;
 };
 
@@ -47,9 +50,8 @@ Agreement agreement(const GpuContext& ctx, const RegularGrid& g, const Reconstru
     Agreement a;
     for (size_t i = 0; i < pts.size(); ++i) {
         FieldSample ref = mlsGrid(g, params, pts[i]);
-        a.value = std::max(a.value, std::abs(double(res[i].valueGradient.x) - ref.value));
-        a.gradient = std::max(a.gradient, glm::length(gradientOf(res[i]) - ref.gradient) /
-                                              std::max(glm::length(ref.gradient), 0.1));
+        a.value.add(std::abs(double(res[i].valueGradient.x) - ref.value));
+        a.gradient.add(relativeError(gradientOf(res[i]), ref.gradient, 0.1));
         a.fallbackMismatch += (res[i].flags.x != 0u) != ref.fallback;
         a.fallbacks += ref.fallback;
     }
@@ -68,17 +70,21 @@ TEST_F(GpuMls, LinearBasisReproducesLinearField) {
     auto pts = randomPoints(g.box(), 2000, 11);
     for (double support : {1.5, 2.0, 2.4, 3.0, 3.5, 4.0}) {
         auto res = probeMls(ctx(), g, {Basis::Linear, support}, pts);
-        double worst = 0.0, worstGrad = 0.0;
+        WorstError worst, worstGrad;
         for (size_t i = 0; i < pts.size(); ++i) {
             double truth = b + glm::dot(a, pts[i]);
             ASSERT_EQ(res[i].flags.x, 0u) << "unexpected fallback, support " << support;
-            worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
-            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
-            worstGrad = std::max(worstGrad, glm::length(grad - a) / glm::length(a));
+            worst.add(relativeError(res[i].valueGradient.x, truth));
+            worstGrad.add(relativeError(gradientOf(res[i]), a));
         }
-        EXPECT_LE(worst, 1e-5) << "support " << support;
         std::printf("support %.1f: GPU linear reproduction max rel error value %.3g, gradient %.3g\n",
-                    support, worst, worstGrad);
+                    support, worst.value(), worstGrad.value());
+        // Float: the value to 1e-5 relative (2.2e-7 at most on lavapipe). The gradient, the fit's
+        // slope, loses about a digit to the value and grows with the support (4.2e-7 at 1.5 to
+        // 2.8e-6 at 4.0 on lavapipe): 2e-5 leaves 7x for another device's rounding, and a
+        // wrong gradient (the constant fallback's is off by 100%) is far above it.
+        EXPECT_LE(worst.value(), 1e-5) << "support " << support;
+        EXPECT_LE(worstGrad.value(), 2e-5) << "support " << support;
     }
 }
 
@@ -88,24 +94,23 @@ TEST_F(GpuMls, MatchesCpuReferenceOnMarschnerLobb) {
     for (Basis basis : {Basis::Linear, Basis::Constant}) {
         ReconstructionParams params{basis, 2.4};
         auto res = probeMls(ctx(), g, params, pts);
-        double worstValue = 0.0, worstGrad = 0.0;
+        WorstError worstValue, worstGrad;
         size_t fallbackMismatch = 0;
         for (size_t i = 0; i < pts.size(); ++i) {
             FieldSample ref = mlsGrid(g, params, pts[i]);
             double v = res[i].valueGradient.x;
-            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
-            worstValue = std::max(worstValue, std::abs(v - ref.value));
+            worstValue.add(std::abs(v - ref.value));
             // Relative to the gradient magnitude, with a floor of 1% of the field's typical
             // gradient (~10 per world unit here) where the gradient itself vanishes.
-            double rel = glm::length(grad - ref.gradient) / std::max(glm::length(ref.gradient), 0.1);
-            worstGrad = std::max(worstGrad, rel);
+            worstGrad.add(relativeError(gradientOf(res[i]), ref.gradient, 0.1));
             fallbackMismatch += (res[i].flags.x != 0u) != ref.fallback;
         }
-        EXPECT_LE(worstValue, 1e-4);
-        EXPECT_LE(worstGrad, 1e-3);
+        EXPECT_LE(worstValue.value(), 1e-4);
+        EXPECT_LE(worstGrad.value(), 1e-3);
         EXPECT_EQ(fallbackMismatch, 0u);
         std::printf("%s basis, 10000 points: max |f_gpu - f_cpu| = %.3g, max gradient rel error = %.3g\n",
-                    basis == Basis::Linear ? "linear" : "constant", worstValue, worstGrad);
+                    basis == Basis::Linear ? "linear" : "constant", worstValue.value(),
+                    worstGrad.value());
     }
 }
 
@@ -115,18 +120,17 @@ TEST_F(GpuMls, AnalyticAndApproximateGradientsMatchCpu) {
     for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
         ReconstructionParams params{Basis::Linear, 2.4, gradient};
         auto res = probeMls(ctx(), g, params, pts);
-        double worstValue = 0.0, worstGrad = 0.0;
+        WorstError worstValue, worstGrad;
         for (size_t i = 0; i < pts.size(); ++i) {
             FieldSample ref = mlsGrid(g, params, pts[i]);
-            dvec3 grad(res[i].valueGradient.y, res[i].valueGradient.z, res[i].valueGradient.w);
-            worstValue = std::max(worstValue, std::abs(res[i].valueGradient.x - ref.value));
-            worstGrad = std::max(worstGrad, glm::length(grad - ref.gradient) /
-                                                std::max(glm::length(ref.gradient), 0.1));
+            worstValue.add(std::abs(res[i].valueGradient.x - ref.value));
+            worstGrad.add(relativeError(gradientOf(res[i]), ref.gradient, 0.1));
         }
         std::printf("%s gradient, 10000 points: GPU vs CPU max gradient rel error %.3g\n",
-                    gradient == Gradient::Analytic ? "analytic" : "approximate", worstGrad);
-        EXPECT_LE(worstValue, 1e-4);
-        EXPECT_LE(worstGrad, 1e-3);
+                    gradient == Gradient::Analytic ? "analytic" : "approximate",
+                    worstGrad.value());
+        EXPECT_LE(worstValue.value(), 1e-4);
+        EXPECT_LE(worstGrad.value(), 1e-3);
     }
     // On a linear field both gradients are exact on the GPU too.
     RegularGrid lin;
@@ -141,11 +145,10 @@ TEST_F(GpuMls, AnalyticAndApproximateGradientsMatchCpu) {
     auto lp = randomPoints(lin.box(), 1000, 29);
     for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
         auto res = probeMls(ctx(), lin, {Basis::Linear, 2.4, gradient}, lp);
-        double worst = 0.0;
-        for (const auto& r : res)
-            worst = std::max(worst, glm::length(dvec3(r.valueGradient.y, r.valueGradient.z,
-                                                      r.valueGradient.w) - a) / glm::length(a));
-        EXPECT_LE(worst, 1e-4) << (gradient == Gradient::Analytic ? "analytic" : "approximate");
+        WorstError worst;
+        for (const auto& r : res) worst.add(relativeError(gradientOf(r), a));
+        EXPECT_LE(worst.value(), 1e-4)
+            << (gradient == Gradient::Analytic ? "analytic" : "approximate");
     }
 }
 
@@ -178,23 +181,21 @@ TEST_F(GpuMls, QuadraticBasisReproducesQuadraticField) {
                 ReconstructionParams params{Basis::Quadratic, support, gradient, Method::Mls,
                                             weight};
                 auto res = probeMls(ctx(), g, params, pts);
-                double worst = 0.0, worstGrad = 0.0;
+                WorstError worst, worstGrad;
                 for (size_t i = 0; i < pts.size(); ++i) {
                     ASSERT_EQ(res[i].flags.x, 0u) << "unexpected fallback, support " << support;
-                    double truth = field(pts[i]);
-                    worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) /
-                                                std::max(std::abs(truth), 1.0));
-                    dvec3 grad = field.gradient(pts[i]);
-                    worstGrad = std::max(worstGrad, glm::length(gradientOf(res[i]) - grad) /
-                                                        std::max(glm::length(grad), 1.0));
+                    worst.add(relativeError(res[i].valueGradient.x, field(pts[i]), 1.0));
+                    worstGrad.add(relativeError(gradientOf(res[i]), field.gradient(pts[i]), 1.0));
                 }
                 // Float: values to 1e-5 relative as the linear test; the gradient, a difference
                 // quotient of the fit's float sums in effect, to 1e-3.
-                EXPECT_LE(worst, 1e-5) << describeCase(params) << ", support " << support;
-                EXPECT_LE(worstGrad, 1e-3) << describeCase(params) << ", support " << support;
+                EXPECT_LE(worst.value(), 1e-5) << describeCase(params) << ", support " << support;
+                EXPECT_LE(worstGrad.value(), 1e-3)
+                    << describeCase(params) << ", support " << support;
                 std::printf("support %.1f, %s: GPU quadratic reproduction max rel error value "
                             "%.3g, gradient %.3g\n",
-                            support, describeCase(params).c_str(), worst, worstGrad);
+                            support, describeCase(params).c_str(), worst.value(),
+                            worstGrad.value());
             }
 }
 
@@ -215,10 +216,10 @@ TEST_F(GpuMls, QuadraticAndInterpolatingMatchCpuOnMarschnerLobb) {
         Agreement a = agreement(ctx(), g, params, pts);
         std::printf("%s, support %.1f, 10000 points: max |f_gpu - f_cpu| = %.3g, max gradient rel "
                     "error = %.3g, %zu CPU fallbacks, %zu flag mismatches\n",
-                    describeCase(params).c_str(), params.support, a.value, a.gradient, a.fallbacks,
-                    a.fallbackMismatch);
-        EXPECT_LE(a.value, 1e-4) << describeCase(params);
-        EXPECT_LE(a.gradient, 1e-3) << describeCase(params);
+                    describeCase(params).c_str(), params.support, a.value.value(),
+                    a.gradient.value(), a.fallbacks, a.fallbackMismatch);
+        EXPECT_LE(a.value.value(), 1e-4) << describeCase(params);
+        EXPECT_LE(a.gradient.value(), 1e-3) << describeCase(params);
         EXPECT_EQ(a.fallbackMismatch, 0u) << describeCase(params);
     }
 }
@@ -240,21 +241,19 @@ TEST_F(GpuMls, QuadraticFallsBackToLinearLikeCpu) {
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
             ReconstructionParams params{Basis::Quadratic, 1.2, gradient, Method::Mls, weight};
             auto res = probeMls(ctx(), g, params, pts);
-            double worst = 0.0, worstGrad = 0.0;
+            WorstError worst, worstGrad;
             size_t fallbacks = 0;
             for (size_t i = 0; i < pts.size(); ++i) {
-                double truth = 2.0 + glm::dot(a, pts[i]);
                 fallbacks += res[i].flags.x;
-                worst = std::max(worst, std::abs(res[i].valueGradient.x - truth) / std::abs(truth));
-                worstGrad =
-                    std::max(worstGrad, glm::length(gradientOf(res[i]) - a) / glm::length(a));
+                worst.add(relativeError(res[i].valueGradient.x, 2.0 + glm::dot(a, pts[i])));
+                worstGrad.add(relativeError(gradientOf(res[i]), a));
             }
             std::printf("quadratic, support 1.2, %s: %zu/%zu GPU fallbacks, linear field max rel "
                         "error value %.3g, gradient %.3g\n", describeCase(params).c_str(),
-                        fallbacks, pts.size(), worst, worstGrad);
+                        fallbacks, pts.size(), worst.value(), worstGrad.value());
             EXPECT_EQ(fallbacks, pts.size());
-            EXPECT_LE(worst, 1e-5);
-            EXPECT_LE(worstGrad, 1e-3);  // the constant fallback would be off by 100%
+            EXPECT_LE(worst.value(), 1e-5);
+            EXPECT_LE(worstGrad.value(), 1e-3);  // the constant fallback would be off by 100%
         }
 }
 
@@ -285,10 +284,10 @@ TEST_F(GpuMls, InterpolatingWeightOnAndNearSamplesIsFiniteAndMatchesCpu) {
                 Agreement a = agreement(ctx(), g, params, *pts);
                 std::printf("%s, %s: %zu non-finite; max |f_gpu - f_cpu| = %.3g, gradient rel "
                             "error %.3g\n", describeCase(params).c_str(),
-                            pts == &onNodes ? "on nodes" : "1e-6 off nodes", nonFinite, a.value,
-                            a.gradient);
-                EXPECT_LE(a.value, 1e-4) << describeCase(params);
-                EXPECT_LE(a.gradient, 1e-3) << describeCase(params);
+                            pts == &onNodes ? "on nodes" : "1e-6 off nodes", nonFinite,
+                            a.value.value(), a.gradient.value());
+                EXPECT_LE(a.value.value(), 1e-4) << describeCase(params);
+                EXPECT_LE(a.gradient.value(), 1e-3) << describeCase(params);
                 EXPECT_EQ(a.fallbackMismatch, 0u) << describeCase(params);
             }
         }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "support/test_points.h"
 #include "gpu_fixture.h"
@@ -15,6 +16,8 @@ using vmls::testing::GpuTest;
 using vmls::testing::jitteredLattice;
 using vmls::testing::makePoints;
 using vmls::testing::randomPoints;
+using vmls::testing::relativeError;
+using vmls::testing::WorstError;
 
 class GpuPointSamples : public GpuTest {};
 
@@ -85,32 +88,32 @@ TEST_F(GpuPointSamples, MlsMatchesCpuAndReproducesLinearFields) {
             params.basis = basis;
             params.gradient = gradient;
             auto gpu = probeMlsPoints(ctx(), p, tree, params, queries);
-            double worstValue = 0.0, worstGrad = 0.0, worstTruth = 0.0;
+            WorstError worstValue, worstGrad, worstTruth;
             size_t mismatch = 0;
             for (size_t i = 0; i < queries.size(); ++i) {
                 FieldSample ref = mlsPoints(p, tree, params, queries[i]);
                 dvec3 g(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
-                worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value));
-                worstGrad = std::max(worstGrad, glm::length(g - ref.gradient) /
-                                                    std::max(glm::length(ref.gradient), 0.1));
+                worstValue.add(std::abs(gpu[i].valueGradient.x - ref.value));
+                worstGrad.add(relativeError(g, ref.gradient, 0.1));
                 mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
                 if (basis != Basis::Constant) {
                     const dvec3& x = queries[i];
                     double truth = 2.0 + 0.5 * x.x - 0.25 * x.y + 0.125 * x.z;
-                    worstTruth = std::max(worstTruth, std::abs(gpu[i].valueGradient.x - truth));
+                    worstTruth.add(std::abs(gpu[i].valueGradient.x - truth));
                 }
             }
             std::printf("points, %s basis, %s gradient: GPU vs CPU max |df| %.3g, gradient rel "
                         "%.3g, fallback mismatches %zu; GPU vs linear truth %.3g\n",
                         std::string(toString(basis)).c_str(),
-                        std::string(toString(gradient)).c_str(), worstValue, worstGrad, mismatch,
-                        worstTruth);
+                        std::string(toString(gradient)).c_str(), worstValue.value(),
+                        worstGrad.value(), mismatch, worstTruth.value());
             // The quadratic system (moments up to degree 4) loses about a digit more in float.
             const bool quadratic = basis == Basis::Quadratic;
-            EXPECT_LE(worstValue, 1e-4);
-            EXPECT_LE(worstGrad, quadratic ? 3e-3 : 1e-3);
+            EXPECT_LE(worstValue.value(), 1e-4);
+            EXPECT_LE(worstGrad.value(), quadratic ? 3e-3 : 1e-3);
             EXPECT_EQ(mismatch, 0u);
-            if (basis != Basis::Constant) EXPECT_LE(worstTruth, quadratic ? 5e-5 : 1e-5);
+            if (basis != Basis::Constant)
+                EXPECT_LE(worstTruth.value(), quadratic ? 5e-5 : 1e-5);
         }
     }
 }
@@ -148,34 +151,33 @@ TEST_F(GpuPointSamples, EllipsoidMlsMatchesCpuAndReproducesLinearFields) {
                 params.basis = basis;
                 params.gradient = gradient;
                 auto gpu = probeMlsPoints(ctx(), g.points, tree, params, queries);
-                double worstValue = 0.0, worstGrad = 0.0, worstTruth = 0.0;
+                WorstError worstValue, worstGrad, worstTruth;
                 size_t mismatch = 0;
                 for (size_t i = 0; i < queries.size(); ++i) {
                     FieldSample ref = mlsPoints(g.points, tree, params, queries[i]);
                     dvec3 gr(gpu[i].valueGradient.y, gpu[i].valueGradient.z, gpu[i].valueGradient.w);
-                    worstValue = std::max(worstValue, std::abs(gpu[i].valueGradient.x - ref.value));
-                    worstGrad = std::max(worstGrad, glm::length(gr - ref.gradient) /
-                                                        std::max(glm::length(ref.gradient), 0.1));
+                    worstValue.add(std::abs(gpu[i].valueGradient.x - ref.value));
+                    worstGrad.add(relativeError(gr, ref.gradient, 0.1));
                     mismatch += (gpu[i].flags.x != 0u) != ref.fallback;
                     if (basis != Basis::Constant)
-                        worstTruth = std::max(worstTruth, std::abs(gpu[i].valueGradient.x -
-                                                                   linearField(queries[i])));
+                        worstTruth.add(std::abs(gpu[i].valueGradient.x - linearField(queries[i])));
                 }
                 std::printf("ellipsoids %.0f:1, %s basis, %s gradient: GPU vs CPU max |df| %.3g, "
                             "gradient rel %.3g, fallback mismatches %zu; GPU vs linear truth "
                             "%.3g\n", aspect, std::string(toString(basis)).c_str(),
-                            std::string(toString(gradient)).c_str(), worstValue, worstGrad,
-                            mismatch, worstTruth);
+                            std::string(toString(gradient)).c_str(), worstValue.value(),
+                            worstGrad.value(), mismatch, worstTruth.value());
                 // Values span about 35. The quadratic basis sees only ~3 samples along the long
                 // axis of an ellipsoid, so its 10 x 10 system is poorly conditioned and float
                 // keeps about 4 digits (1e-4 of the range); its analytic gradient (through
                 // z = A^-1 e0) is not checked here.
                 const bool quadratic = basis == Basis::Quadratic;
-                EXPECT_LE(worstValue, quadratic ? 5e-3 : 5e-5);
+                EXPECT_LE(worstValue.value(), quadratic ? 5e-3 : 5e-5);
                 if (!quadratic || gradient == Gradient::Approximate)
-                    EXPECT_LE(worstGrad, quadratic ? 1e-2 : 3e-4);
+                    EXPECT_LE(worstGrad.value(), quadratic ? 1e-2 : 3e-4);
                 EXPECT_EQ(mismatch, 0u);
-                if (basis != Basis::Constant) EXPECT_LE(worstTruth, quadratic ? 5e-3 : 5e-5);
+                if (basis != Basis::Constant)
+                    EXPECT_LE(worstTruth.value(), quadratic ? 5e-3 : 5e-5);
             }
         }
     }

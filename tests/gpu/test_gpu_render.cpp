@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_scenes.h"
 #include "gpu_fixture.h"
 #include "io/scene_file.h"
@@ -153,7 +154,7 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
     s.camera = makeCameraBasis(cam);
     Renderer renderer(ctx(), s.grid, s.mls, s.tables, s.settings);
     Image gpu = renderer.render(s.camera).image;
-    double worst = 0.0;
+    vmls::testing::WorstError worst;
     int hits = 0;
     for (uint32_t j = 0; j < cam.height; ++j)
         for (uint32_t i = 0; i < cam.width; ++i) {
@@ -165,11 +166,12 @@ TEST_F(GpuRender, ConstantSlabGivesExpMinusTauL) {
                 ++hits;
             }
             double transmittance = 1.0 - double(gpu.pixels[j * cam.width + i].w);
-            worst = std::max(worst, std::abs(transmittance - expected));
+            worst.add(std::abs(transmittance - expected));
         }
-    std::printf("constant slab, GPU: max |T - exp(-tau l)| = %.3g over %d rays in the box\n", worst, hits);
+    std::printf("constant slab, GPU: max |T - exp(-tau l)| = %.3g over %d rays in the box\n",
+                worst.value(), hits);
     EXPECT_GT(hits, 500);
-    EXPECT_LE(worst, 1e-5);
+    EXPECT_LE(worst.value(), 1e-5);
 }
 
 TEST_F(GpuRender, QuadraticAndInterpolatingMatchCpuReference64) {

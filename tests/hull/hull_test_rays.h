@@ -76,13 +76,13 @@ inline std::vector<Interval> coarse(const std::vector<Interval>& v, double eps) 
     return longerThan(merged, eps);
 }
 
-/// Empty if equal within tol * (1 + t); else a description.
+/// Empty if equal within tol * (1 + t); else a description (also when an end is NaN).
 inline std::string compareIntervals(const std::vector<Interval>& got,
                                     const std::vector<Interval>& want, double tol) {
     if (got.size() != want.size()) return cat(got.size(), " intervals, expected ", want.size());
     for (size_t i = 0; i < got.size(); ++i) {
-        if (std::abs(got[i].tIn - want[i].tIn) > tol * (1.0 + std::abs(want[i].tIn)) ||
-            std::abs(got[i].tOut - want[i].tOut) > tol * (1.0 + std::abs(want[i].tOut)))
+        if (!(std::abs(got[i].tIn - want[i].tIn) <= tol * (1.0 + std::abs(want[i].tIn))) ||
+            !(std::abs(got[i].tOut - want[i].tOut) <= tol * (1.0 + std::abs(want[i].tOut))))
             return cat("interval ", i, " is [", got[i].tIn, ", ", got[i].tOut, "], expected [",
                        want[i].tIn, ", ", want[i].tOut, "]");
     }

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "gpu/gpu_fixture.h"
+#include "support/error_measure.h"
 #include "support/test_surfaces.h"
 #include "hull_test_rays.h"
 #include "render/hull_gpu.h"
@@ -40,7 +41,7 @@ std::vector<Interval> gpuIntervals(const shared::HullRayIntervals& r) {
 
 struct Agreement {
     size_t rays = 0, mismatched = 0, flagged = 0;
-    double maxRel = 0.0;
+    WorstError maxRel;
     std::string first;
 };
 
@@ -54,9 +55,9 @@ void compare(const std::vector<Interval>& gpu, const std::vector<Interval>& cpu,
     } else {
         for (size_t i = 0; i < gpu.size(); ++i)
             for (auto [g, c] : {std::pair{gpu[i].tIn, cpu[i].tIn}, {gpu[i].tOut, cpu[i].tOut}}) {
-                double rel = std::abs(g - c) / std::max(std::abs(c), 1.0);
-                a.maxRel = std::max(a.maxRel, rel);
-                if (rel > tol && why.empty()) why = cat("t ", g, " vs CPU ", c);
+                double rel = relativeError(g, c, 1.0);
+                a.maxRel.add(rel);
+                if (!(rel <= tol) && why.empty()) why = cat("t ", g, " vs CPU ", c);
             }
     }
     if (!why.empty() && a.mismatched++ == 0) a.first = what + ": " + why;
@@ -80,12 +81,12 @@ TEST_F(GpuHull, TorusImageEqualsCpu) {
     ASSERT_EQ(res.rays.size(), 128u * 128u);
     Agreement a;
     size_t hist[4] = {0, 0, 0, 0};
-    double maxDirError = 0.0;
+    WorstError maxDirError;
     for (size_t i = 0; i < res.rays.size(); ++i) {
         const auto& e = res.echoed[i];
         // The GPU's camera rays are those of CameraBasis (lib/camera.glsl), to float rounding.
-        maxDirError = std::max(maxDirError, glm::length(dvec3(e.dir) - cam.rayDirection(
-                                                             uint32_t(i % 128), uint32_t(i / 128))));
+        maxDirError.add(glm::length(dvec3(e.dir) -
+                                    cam.rayDirection(uint32_t(i % 128), uint32_t(i / 128))));
         // The CPU follows the exact float ray the GPU made.
         auto cpu = hullIntervals(hull, dvec3(e.origin), dvec3(e.dir));
         if (res.rays[i].info.y != 0) a.flagged++;
@@ -94,11 +95,11 @@ TEST_F(GpuHull, TorusImageEqualsCpu) {
     }
     std::printf("torus 64x32 (4096 triangles), 128x128 rays: %zu mismatches, max relative t error "
                 "%.2e; rays with 0/1/2/3+ intervals: %zu/%zu/%zu/%zu; GPU %.1f ms, max trips %u\n",
-                a.mismatched, a.maxRel, hist[0], hist[1], hist[2], hist[3], res.gpuMs,
+                a.mismatched, a.maxRel.value(), hist[0], hist[1], hist[2], hist[3], res.gpuMs,
                 res.maxTrips);
     EXPECT_EQ(a.mismatched, 0u) << a.first;
     EXPECT_EQ(a.flagged, 0u);
-    EXPECT_LT(maxDirError, 1e-6);
+    EXPECT_LT(maxDirError.value(), 1e-6);
     EXPECT_GT(hist[2], 500u);  // the oblique view sees through the hole
 }
 
@@ -126,7 +127,7 @@ TEST_F(GpuHull, RaysThroughTheHoleGetTwoIntervals) {
         compare(gpuIntervals(res.rays[i]), cpu, 1e-5, a, cat("ray ", i));
     }
     std::printf("%zu rays through the hole: two intervals each on GPU and CPU, max relative t "
-                "error %.2e\n", rays.size(), a.maxRel);
+                "error %.2e\n", rays.size(), a.maxRel.value());
     EXPECT_EQ(a.mismatched, 0u) << a.first;
 }
 
@@ -177,7 +178,7 @@ TEST_F(GpuHull, VerticesAndEdgesWatertight) {
                         " dir ", r.dir.x, " ", r.dir.y, " ", r.dir.z));
         }
         std::printf("shape %d: %zu rays aimed at vertices and edges on the GPU: %zu mismatches, "
-                    "max relative t error %.2e\n", shape, a.rays, a.mismatched, a.maxRel);
+                    "max relative t error %.2e\n", shape, a.rays, a.mismatched, a.maxRel.value());
         EXPECT_EQ(a.mismatched, 0u) << a.first;
         EXPECT_EQ(a.flagged, 0u);
         total += a.rays;
@@ -222,7 +223,8 @@ TEST_F(GpuHull, FineTorusGrazingWithinLoopCap) {
     std::printf("torus 500x200 (%zu triangles, BVH depth %u): %zu grazing rays + 64x64 image, max "
                 "loop trips %u / %u (budget), max hits %u, %zu mismatches, max relative t error "
                 "%.2e\n", hull.surface().triangles.size(), hull.stats().depth, rays.size(),
-                std::max(res.maxTrips, img.maxTrips), 60000u, maxHits, a.mismatched, a.maxRel);
+                std::max(res.maxTrips, img.maxTrips), 60000u, maxHits, a.mismatched,
+                a.maxRel.value());
     EXPECT_EQ(a.mismatched, 0u) << a.first;
     EXPECT_LT(std::max(res.maxTrips, img.maxTrips), 30000u);
 

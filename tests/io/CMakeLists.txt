@@ -20,3 +20,9 @@ gtest_discover_tests(io_test_image_compare PROPERTIES LABELS cpu)
 add_executable(io_test_heatmap test_heatmap.cpp)
 target_link_libraries(io_test_heatmap PRIVATE vmls_io PNG::PNG GTest::gtest_main vmls_warnings)
 gtest_discover_tests(io_test_heatmap PROPERTIES LABELS cpu)
+
+# The scene-settings tables against the reader's messages, the writer and scenes/README.md.
+add_executable(io_test_scene_settings test_scene_settings.cpp)
+target_link_libraries(io_test_scene_settings PRIVATE vmls_io GTest::gtest_main vmls_warnings)
+target_compile_definitions(io_test_scene_settings PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(io_test_scene_settings PROPERTIES LABELS cpu)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "support/test_points.h"
 #include "core/error.h"
@@ -18,6 +19,7 @@ using namespace vmls;
 using vmls::testing::jitteredLattice;
 using vmls::testing::makePoints;
 using vmls::testing::randomPoints;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -102,7 +104,7 @@ TEST(MlsPoints, OctreeEqualsBruteForceAndLinearFieldsAreReproduced) {
     RedundantOctree tree = RedundantOctree::build(p);
     ReconstructionParams params;  // linear, Wendland
     Box inner{dvec3(0.1), dvec3(0.9)};
-    double worst = 0.0, worstGrad = 0.0;
+    WorstError worst, worstGrad;
     size_t fallbacks = 0;
     for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
         params.gradient = gradient;
@@ -114,15 +116,15 @@ TEST(MlsPoints, OctreeEqualsBruteForceAndLinearFieldsAreReproduced) {
             fallbacks += a.fallback;
             if (a.fallback) continue;
             double truth = 2.0 + 0.5 * x.x - 0.25 * x.y + 0.125 * x.z;
-            worst = std::max(worst, std::abs(a.value - truth));
-            worstGrad = std::max(worstGrad, glm::length(a.gradient - dvec3(0.5, -0.25, 0.125)));
+            worst.add(std::abs(a.value - truth));
+            worstGrad.add(glm::length(a.gradient - dvec3(0.5, -0.25, 0.125)));
         }
     }
     std::printf("MLS on 14^3 jittered points: linear field max error %.3g, gradient %.3g, "
-                "%zu fallbacks of 4000\n", worst, worstGrad, fallbacks);
+                "%zu fallbacks of 4000\n", worst.value(), worstGrad.value(), fallbacks);
     EXPECT_EQ(fallbacks, 0u);
-    EXPECT_LE(worst, 1e-6);  // float samples
-    EXPECT_LE(worstGrad, 1e-5);
+    EXPECT_LE(worst.value(), 1e-6);  // float samples
+    EXPECT_LE(worstGrad.value(), 1e-5);
 }
 
 // --- Ellipsoidal supports (Sec. 3.1.2, Eq. 7) ---
@@ -214,23 +216,23 @@ TEST(Ellipsoids, LinearMlsReproducesLinearFieldsOnStretchedCurvilinearGrids) {
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
             ReconstructionParams params;
             params.gradient = gradient;
-            double worst = 0.0, worstGrad = 0.0;
+            WorstError worst, worstGrad;
             size_t fallbacks = 0;
             for (const dvec3& x : g.interiorPoints(2000, 2.0, 23)) {
                 FieldSample a = mlsPoints(g.points, tree, params, x);
                 FieldSample b = mlsPointsBruteForce(g.points, params, x);
                 ASSERT_EQ(a.value, b.value);
                 fallbacks += a.fallback;
-                worst = std::max(worst, std::abs(a.value - linearField(x)));
-                worstGrad = std::max(worstGrad, glm::length(a.gradient - kLinearGradient));
+                worst.add(std::abs(a.value - linearField(x)));
+                worstGrad.add(glm::length(a.gradient - kLinearGradient));
             }
             std::printf("ellipsoids, %.0f:1 grid, %s gradient: linear field max error %.3g, "
                         "gradient %.3g, %zu fallbacks of 2000\n",
-                        aspect, std::string(toString(gradient)).c_str(), worst, worstGrad,
-                        fallbacks);
+                        aspect, std::string(toString(gradient)).c_str(), worst.value(),
+                        worstGrad.value(), fallbacks);
             EXPECT_EQ(fallbacks, 0u);
-            EXPECT_LE(worst, 2e-6);  // float samples of values up to ~30
-            EXPECT_LE(worstGrad, 2e-3);
+            EXPECT_LE(worst.value(), 2e-6);  // float samples of values up to ~30
+            EXPECT_LE(worstGrad.value(), 2e-3);
         }
     }
 }

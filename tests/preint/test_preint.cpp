@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "preint/preint_table.h"
 #include "preint/transfer_function.h"
+#include "support/error_measure.h"
 
 namespace vmls {
 namespace {
@@ -55,10 +56,10 @@ dvec4 bruteForce(const TransferFunction& tf, double sf, double sb, double l, int
     return {color, 1.0 - std::exp(-depth)};
 }
 
-double maxAbsDiff(const dvec4& a, const dvec4& b) {
-    dvec4 d = glm::abs(a - b);
-    return std::max({d.x, d.y, d.z, d.w});
-}
+using testing::maxAbsDiff;
+using testing::worstIndex;
+using testing::worstOf;
+using testing::WorstError;
 
 std::string str(const dvec4& v) { return cat("(", v.x, ", ", v.y, ", ", v.z, ", ", v.w, ")"); }
 
@@ -142,7 +143,7 @@ TEST(IntegrateSegment, MatchesBruteForce) {
         err[i] = maxAbsDiff(integrateSegment(tf, c.x, c.y, c.z, 0.01),
                             bruteForce(tf, c.x, c.y, c.z, 200000));
     });
-    size_t worst = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+    size_t worst = worstIndex(err);
     std::printf("integrateSegment vs brute force: max abs error %.3g over %zu segments\n",
                 err[worst], cases.size());
     EXPECT_LE(err[worst], 1e-6) << "at sf, sb, l = " << cases[worst].x << ", " << cases[worst].y
@@ -199,7 +200,7 @@ void checkTableAgainstQuadrature(const PreintTables& t, const TransferFunction& 
                 bruteForce(tf, t.range.x + f * step, t.range.x + b * step, t.lengths[j], 4000);
             err[i] = maxAbsDiff(dvec4(t.texel(j, f, b)), ref);
         });
-        size_t w = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+        size_t w = worstIndex(err);
         std::printf("table %u^2 level %u (l = %g): max abs error %.3g over %zu entries\n", t.size,
                     j, t.lengths[j], err[w], entries.size());
         EXPECT_LE(err[w], 1e-4) << "level " << j << " at iFront " << entries[w].first << ", iBack "
@@ -257,7 +258,7 @@ TEST(PreintTables, ConstantSlab) {
     std::vector<double> lengths = standardLengths(0.5);
     const uint32_t n = 65;
     PreintTables t = buildPreintTables(tf, n, lengths, lengths.back() / 4.0);
-    double worstTable = 0.0, worstClip = 0.0, worstChain = 0.0;
+    WorstError worstTable, worstClip, worstChain;
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     for (uint32_t k = 0; k < n; k += 4) {
@@ -268,8 +269,7 @@ TEST(PreintTables, ConstantSlab) {
             return dvec4(dvec3(v) * a, a);
         };
         for (uint32_t j = 0; j < t.levels(); ++j)
-            worstTable =
-                std::max(worstTable, maxAbsDiff(dvec4(t.texel(j, k, k)), slab(lengths[j])));
+            worstTable.add(maxAbsDiff(dvec4(t.texel(j, k, k)), slab(lengths[j])));
         // Clipped lengths: below the smallest level, between levels, at levels, just under l_0
         // (outside the snap band, then inside it with the snap's own error allowed for).
         std::vector<double> rs = {
@@ -280,7 +280,7 @@ TEST(PreintTables, ConstantSlab) {
             dvec4 got = t.lookupLength(s, s, r);
             double err = maxAbsDiff(got, slab(r));
             double snap = snapDepth(t, r, v.w);
-            if (snap == 0.0) worstClip = std::max(worstClip, err);
+            if (snap == 0.0) worstClip.add(err);
             EXPECT_LE(err, 1e-6 + snap)
                 << "s = " << s << ", r = " << r << ": " << str(got) << " vs " << str(slab(r));
             EXPECT_NEAR(1.0 - got.w, std::exp(-v.w * r), 1e-6 + snap)
@@ -295,12 +295,12 @@ TEST(PreintTables, ConstantSlab) {
             total += r;
         }
         double err = maxAbsDiff(acc, slab(total));
-        worstChain = std::max(worstChain, err);
+        worstChain.add(err);
         EXPECT_LE(err, 1e-6) << "s = " << s << ", chain of length " << total;
     }
     std::printf("constant slab: max abs error table %.3g, lookupLength %.3g, chain %.3g\n",
-                worstTable, worstClip, worstChain);
-    EXPECT_LE(worstTable, 1e-6);
+                worstTable.value(), worstClip.value(), worstChain.value());
+    EXPECT_LE(worstTable.value(), 1e-6);
 
     // One level: every r < l_0 goes through the remainder rule with that single table.
     PreintTables one = buildPreintTables(tf, n, {0.5}, 0.01);
@@ -314,14 +314,14 @@ TEST(PreintTables, ConstantSlab) {
 // max |d2/dsf2| and max |d2/dsb2| over all four channels.
 dvec2 secondDerivatives(const PreintTables& t, uint32_t j) {
     double h = (t.range.y - t.range.x) / (t.size - 1);
-    dvec2 m(0.0);
+    WorstError alongFront, alongBack;
     for (uint32_t b = 0; b < t.size; ++b)
         for (uint32_t f = 1; f + 1 < t.size; ++f) {
             auto d = [&](uint32_t f0, uint32_t b0) { return dvec4(t.texel(j, f0, b0)); };
-            m.x = std::max(m.x, maxAbsDiff(d(f - 1, b) + d(f + 1, b), 2.0 * d(f, b)) / (h * h));
-            m.y = std::max(m.y, maxAbsDiff(d(b, f - 1) + d(b, f + 1), 2.0 * d(b, f)) / (h * h));
+            alongFront.add(maxAbsDiff(d(f - 1, b) + d(f + 1, b), 2.0 * d(f, b)) / (h * h));
+            alongBack.add(maxAbsDiff(d(b, f - 1) + d(b, f + 1), 2.0 * d(b, f)) / (h * h));
         }
-    return m;
+    return {alongFront.value(), alongBack.value()};
 }
 
 TEST(PreintTables, LookupLengthMatchesLinearSegment) {
@@ -349,7 +349,7 @@ TEST(PreintTables, LookupLengthMatchesLinearSegment) {
     const double tolRemainder = 0.5 * std::pow(tauMax * lengths.back(), 2) * colourSpread;
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
-    double worstExact = 0.0, worstAny = 0.0;
+    WorstError worstExact, worstAny;
     for (int i = 0; i < 4000; ++i) {
         double sf = uni(rng), sb = uni(rng);
         // Half the cases: r a multiple of l_min, so it splits into table lengths exactly.
@@ -360,15 +360,15 @@ TEST(PreintTables, LookupLengthMatchesLinearSegment) {
         dvec4 got = t.lookupLength(sf, sb, r);
         double err = maxAbsDiff(got, want);
         double tol = tolExact + (exact ? 0.0 : tolRemainder) + snapDepth(t, r, tauMax);
-        (exact ? worstExact : worstAny) = std::max(exact ? worstExact : worstAny, err);
+        (exact ? worstExact : worstAny).add(err);
         EXPECT_LE(err, tol) << "sf, sb, r = " << sf << ", " << sb << ", " << r << ": " << str(got)
                             << " vs " << str(want);
-        if (err > tol) break;
+        if (!(err <= tol)) break;
     }
     std::printf(
         "lookupLength vs integrateSegment: max abs error %.3g for r = m l_min (tolerance "
         "%.3g), %.3g for any r (tolerance %.3g)\n",
-        worstExact, tolExact, worstAny, tolExact + tolRemainder);
+        worstExact.value(), tolExact, worstAny.value(), tolExact + tolRemainder);
 }
 
 TEST(PreintTables, RejectsBadInput) {
@@ -419,7 +419,7 @@ WeightedSegment bruteForceWeighted(const TransferFunction& tf, double sf, double
 }
 
 double maxAbsDiff(const WeightedSegment& a, const WeightedSegment& b) {
-    return std::max(maxAbsDiff(a.front, b.front), maxAbsDiff(a.back, b.back));
+    return worstOf({maxAbsDiff(a.front, b.front), maxAbsDiff(a.back, b.back)});
 }
 
 // The segments of IntegrateSegment.MatchesBruteForce: random, near the spike, and special ones.
@@ -447,7 +447,7 @@ TEST(IntegrateSegmentWeighted, MatchesBruteForce) {
         err[i] = maxAbsDiff(integrateSegmentWeighted(tf, c.x, c.y, c.z, 0.01),
                             bruteForceWeighted(tf, c.x, c.y, c.z, 200000));
     });
-    size_t worst = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+    size_t worst = worstIndex(err);
     std::printf("integrateSegmentWeighted vs brute force: max abs error %.3g over %zu segments\n",
                 err[worst], cases.size());
     EXPECT_LE(err[worst], 1e-6) << "at sf, sb, l = " << cases[worst].x << ", " << cases[worst].y
@@ -463,14 +463,14 @@ TEST(IntegrateSegmentWeighted, PartsSumToUnweighted) {
                            {0.6, {0.7, 0.2, 0.4}, 0.0},
                            {0.8, {0.7, 0.2, 0.4}, 0.0}},
                           {0.0, 1.0});
-    double worst = 0.0;
+    WorstError worst;
     for (const TransferFunction* f : {&tf, &flat})
         for (dvec3 c : segmentCases(400, 200)) {
             for (double maxStep : {0.01, 1e-3}) {
                 WeightedSegment w = integrateSegmentWeighted(*f, c.x, c.y, c.z, maxStep);
                 dvec4 sum = w.front + w.back;
                 double err = maxAbsDiff(sum, integrateSegment(*f, c.x, c.y, c.z, maxStep));
-                worst = std::max(worst, err);
+                worst.add(err);
                 EXPECT_LE(err, 1e-9) << "sf, sb, l = " << c.x << ", " << c.y << ", " << c.z;
                 // Both parts are integrals of non-negative functions.
                 for (int i = 0; i < 4; ++i) {
@@ -479,7 +479,7 @@ TEST(IntegrateSegmentWeighted, PartsSumToUnweighted) {
                 }
             }
         }
-    std::printf("front + back vs integrateSegment: max abs difference %.3g\n", worst);
+    std::printf("front + back vs integrateSegment: max abs difference %.3g\n", worst.value());
     EXPECT_EQ(integrateSegmentWeighted(tf, 0.1, 0.7, 0.0, 0.01).front, dvec4(0.0));
     EXPECT_EQ(integrateSegmentWeighted(tf, 0.1, 0.7, 0.0, 0.01).back, dvec4(0.0));
     expectError([&] { integrateSegmentWeighted(tf, 0.1, 0.2, 0.5, 0.0); }, "maxStep");
@@ -493,7 +493,7 @@ double backOpacityOfSlab(double tau, double l) {
 
 TEST(IntegrateSegmentWeighted, ConstantScalarIsAnalytic) {
     TransferFunction tf = spikeTf();
-    double worst = 0.0;
+    WorstError worst;
     for (double s : {0.0, 0.2, 0.49, 0.5, 0.77, 1.3})
         for (double l : {1e-7, 1e-3, 0.01, 0.3, 1.0, 5.0}) {
             dvec4 v = tf.eval(s);
@@ -503,12 +503,12 @@ TEST(IntegrateSegmentWeighted, ConstantScalarIsAnalytic) {
             double y = v.w * l;
             if (y < 1e-3) ab = y / 2.0 - y * y / 3.0 + y * y * y / 8.0 - y * y * y * y / 30.0;
             WeightedSegment w = integrateSegmentWeighted(tf, s, s, l, 0.01);
-            double err = std::max(maxAbsDiff(w.back, {dvec3(v) * ab, ab}),
-                                  maxAbsDiff(w.front, {dvec3(v) * (alpha - ab), alpha - ab}));
-            worst = std::max(worst, err);
+            double err = worstOf({maxAbsDiff(w.back, {dvec3(v) * ab, ab}),
+                                  maxAbsDiff(w.front, {dvec3(v) * (alpha - ab), alpha - ab})});
+            worst.add(err);
             EXPECT_LE(err, 1e-13) << "s = " << s << ", l = " << l;
         }
-    std::printf("constant scalar: max abs error vs analytic %.3g\n", worst);
+    std::printf("constant scalar: max abs error vs analytic %.3g\n", worst.value());
     // A constant transfer function over a varying scalar goes through the piecewise path.
     dvec3 c(0.3, 0.6, 0.9);
     TransferFunction constant({{0.0, c, 3.0}, {1.0, c, 3.0}}, {0.0, 1.0});
@@ -536,7 +536,7 @@ TEST(PreintTables, EveryEntryOfWeighted64TableMatchesQuadrature) {
                                 dvec4(t.texelWeighted(j, f, b, 1))};
             err[i] = maxAbsDiff(got, ref);
         });
-        size_t w = size_t(std::max_element(err.begin(), err.end()) - err.begin());
+        size_t w = worstIndex(err);
         std::printf("weighted table 64^2 level %u (l = %g): max abs error %.3g\n", j, t.lengths[j],
                     err[w]);
         EXPECT_LE(err[w], 1e-4) << "level " << j << " at iFront " << w % t.size << ", iBack "
@@ -566,16 +566,16 @@ TEST(PreintTables, Weighted512TableSumsToUnweighted) {
     EXPECT_EQ(last, 1.0);
     EXPECT_FALSE(plain.weighted);
     ASSERT_EQ(weighted.texels.size(), 2 * plain.texels.size());
-    double worst = 0.0;
+    WorstError worst;
     for (uint32_t j = 0; j < plain.levels(); ++j)
         for (uint32_t b = 0; b < plain.size; ++b)
             for (uint32_t f = 0; f < plain.size; ++f) {
                 dvec4 sum = dvec4(weighted.texelWeighted(j, f, b, 0)) +
                             dvec4(weighted.texelWeighted(j, f, b, 1));
-                worst = std::max(worst, maxAbsDiff(sum, dvec4(plain.texel(j, f, b))));
+                worst.add(maxAbsDiff(sum, dvec4(plain.texel(j, f, b))));
             }
-    std::printf("weighted 512^2: max |front + back - unweighted| %.3g\n", worst);
-    EXPECT_LE(worst, 1e-6);
+    std::printf("weighted 512^2: max |front + back - unweighted| %.3g\n", worst.value());
+    EXPECT_LE(worst.value(), 1e-6);
 }
 
 TEST(PreintTables, ShadedLookupsReduceToUnweighted) {
@@ -588,28 +588,28 @@ TEST(PreintTables, ShadedLookupsReduceToUnweighted) {
     const ShadeEnds constK{K, K, 0.0, 0.0};
     std::mt19937 rng(13);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
-    double worstTable = 0.0, worstLength = 0.0, worstScale = 0.0;
+    WorstError worstTable, worstLength, worstScale;
     for (int i = 0; i < 3000; ++i) {
         double sf = uni(rng) * 1.2 - 0.1, sb = uni(rng) * 1.2 - 0.1;
         uint32_t j = uint32_t(i % kClipLevels);
         WeightedSegment w = t.lookupWeighted(j, sf, sb);
         dvec4 want = plain.lookup(j, sf, sb);
         double e = maxAbsDiff(shade(w, unit), want);
-        worstTable = std::max(worstTable, e);
+        worstTable.add(e);
         EXPECT_LE(e, 1e-6) << "level " << j << ", sf, sb = " << sf << ", " << sb;
 
         double r = i % 5 == 0 ? 0.5 : i % 5 == 1 ? lengths.back() * uni(rng) : 0.5 * uni(rng);
         dvec4 got = t.lookupLengthShaded(sf, sb, r, unit);
         e = maxAbsDiff(got, plain.lookupLength(sf, sb, r));
-        worstLength = std::max(worstLength, e);
+        worstLength.add(e);
         EXPECT_LE(e, 1e-6) << "sf, sb, r = " << sf << ", " << sb << ", " << r;
 
         // Constant k_d scales the colour and leaves alpha alone, for table and any length.
         dvec4 scaledTable = shade(w, constK);
         dvec4 scaledLength = t.lookupLengthShaded(sf, sb, r, constK);
-        e = std::max(maxAbsDiff(scaledTable, {K * dvec3(shade(w, unit)), shade(w, unit).w}),
-                     maxAbsDiff(scaledLength, {K * dvec3(got), got.w}));
-        worstScale = std::max(worstScale, e);
+        e = worstOf({maxAbsDiff(scaledTable, {K * dvec3(shade(w, unit)), shade(w, unit).w}),
+                     maxAbsDiff(scaledLength, {K * dvec3(got), got.w})});
+        worstScale.add(e);
         EXPECT_LE(e, 1e-14) << "sf, sb, r = " << sf << ", " << sb << ", " << r;
         EXPECT_EQ(scaledTable.w, shade(w, unit).w);
         EXPECT_EQ(scaledLength.w, got.w);
@@ -617,7 +617,7 @@ TEST(PreintTables, ShadedLookupsReduceToUnweighted) {
     std::printf(
         "shaded with unit factors vs unweighted: max abs difference %.3g (table), %.3g (any "
         "length); constant k_d scaling error %.3g\n",
-        worstTable, worstLength, worstScale);
+        worstTable.value(), worstLength.value(), worstScale.value());
     // Nodes: the bilinear weights of lookup, applied to both parts.
     double step = 1.0 / 63.0;
     WeightedSegment w = t.lookupWeighted(2, 5 * step, 9 * step);
@@ -640,7 +640,7 @@ TEST(PreintTables, ShadedConstantSlab) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     const ShadeEnds k{0.2, 0.9, 0.05, 0.6};
-    double worstBack = 0.0, worstExact = 0.0, worstRemainder = 0.0;
+    WorstError worstBack, worstExact, worstRemainder;
     for (uint32_t i = 0; i < n; i += 4) {
         double s = double(i) / (n - 1);
         dvec4 v = tf.eval(s);
@@ -650,7 +650,7 @@ TEST(PreintTables, ShadedConstantSlab) {
             double ab = backOpacityOfSlab(v.w, lengths[j]);
             dvec4 got = shade(t.lookupWeighted(j, s, s), {0.0, 1.0, 0.0, 0.0});
             double e = maxAbsDiff(got, {c * ab, 1.0 - std::exp(-v.w * lengths[j])});
-            worstBack = std::max(worstBack, e);
+            worstBack.add(e);
             EXPECT_LE(e, 1e-6) << "s = " << s << ", level " << j;
             got = shade(t.lookupWeighted(j, s, s), {0.0, 0.0, 0.0, 1.0});
             EXPECT_NEAR(got.x, ab, 1e-6);
@@ -678,7 +678,7 @@ TEST(PreintTables, ShadedConstantSlab) {
         for (int m = 1; m < 64; ++m) {
             double r = lengths.back() * m;
             double e = maxAbsDiff(t.lookupLengthShaded(s, s, r, k), exact(r));
-            worstExact = std::max(worstExact, e);
+            worstExact.add(e);
             EXPECT_LE(e, 1e-6) << "s = " << s << ", r = " << r;
         }
         double yMin = v.w * lengths.back();
@@ -686,14 +686,14 @@ TEST(PreintTables, ShadedConstantSlab) {
         double tolRemainder = dk * (1.0 - std::exp(-yMin)) * yMin / 12.0 * 1.1 + 1e-6;
         for (double r : rs) {
             double e = maxAbsDiff(t.lookupLengthShaded(s, s, r, k), exact(r));
-            worstRemainder = std::max(worstRemainder, e);
+            worstRemainder.add(e);
             EXPECT_LE(e, tolRemainder) << "s = " << s << ", r = " << r;
         }
     }
     std::printf(
         "shaded constant slab: back part max abs error %.3g, linear k at r = m l_min %.3g, any r "
         "%.3g\n",
-        worstBack, worstExact, worstRemainder);
+        worstBack.value(), worstExact.value(), worstRemainder.value());
 }
 
 
@@ -708,13 +708,13 @@ TEST(PreintTables, CoarseQuadratureStepGivesTheSameTexels) {
             PreintTables fine = buildPreintTables(tf, 128, lengths, lengths.back() / 4.0, {}, weighted);
             PreintTables coarse = buildPreintTables(tf, 128, lengths, lengths.front(), {}, weighted);
             ASSERT_EQ(fine.texels.size(), coarse.texels.size());
-            double worst = 0.0;
+            WorstError worst;
             for (size_t i = 0; i < fine.texels.size(); ++i)
-                worst = std::max(worst, maxAbsDiff(dvec4(fine.texels[i]), dvec4(coarse.texels[i])));
+                worst.add(maxAbsDiff(dvec4(fine.texels[i]), dvec4(coarse.texels[i])));
             std::printf("%s, %zu lengths from %g: max texel difference, step %g vs %g: %.3g\n",
                         weighted ? "weighted" : "plain", lengths.size(), lengths.front(),
-                        lengths.front(), lengths.back() / 4.0, worst);
-            EXPECT_LE(worst, 1e-6);
+                        lengths.front(), lengths.back() / 4.0, worst.value());
+            EXPECT_LE(worst.value(), 1e-6);
         }
 }
 

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_grids.h"
 #include "reference/reconstruction.h"
 
 using namespace vmls;
 using vmls::testing::gridOf;
 using vmls::testing::randomPoints;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -28,18 +30,18 @@ constexpr double kOffset = 2.0;
 
 TEST(Trilinear, ExactAtGridPoints) {
     RegularGrid g = noiseGrid(3);
-    double worst = 0.0;
+    WorstError worst;
     for (uint32_t k = 0; k < g.dims.z; ++k)
         for (uint32_t j = 0; j < g.dims.y; ++j)
             for (uint32_t i = 0; i < g.dims.x; ++i)
-                worst = std::max(worst, std::abs(trilinearGrid(g, g.position(i, j, k)).value -
-                                                 double(g.values[g.index(i, j, k)])));
-    EXPECT_LE(worst, 1e-12);
+                worst.add(std::abs(trilinearGrid(g, g.position(i, j, k)).value -
+                                   double(g.values[g.index(i, j, k)])));
+    EXPECT_LE(worst.value(), 1e-12);
 }
 
 TEST(Trilinear, LinearAlongEdgesAndCentralDifferencesAtGridPoints) {
     RegularGrid g = noiseGrid(4);
-    double worstEdge = 0.0, worstGrad = 0.0;
+    WorstError worstEdge, worstGrad;
     for (uint32_t k = 1; k + 1 < g.dims.z; ++k)
         for (uint32_t j = 1; j + 1 < g.dims.y; ++j)
             for (uint32_t i = 1; i + 1 < g.dims.x; ++i) {
@@ -48,7 +50,7 @@ TEST(Trilinear, LinearAlongEdgesAndCentralDifferencesAtGridPoints) {
                     dvec3 x = g.position(i, j, k) + dvec3(s * g.spacing.x, 0.0, 0.0);
                     double lin = (1.0 - s) * g.values[g.index(i, j, k)] +
                                  s * g.values[g.index(i + 1, j, k)];
-                    worstEdge = std::max(worstEdge, std::abs(trilinearGrid(g, x).value - lin));
+                    worstEdge.add(std::abs(trilinearGrid(g, x).value - lin));
                 }
                 // At an interior grid point the gradient is the central difference.
                 auto f = [&](uint32_t a, uint32_t b, uint32_t c) {
@@ -57,40 +59,40 @@ TEST(Trilinear, LinearAlongEdgesAndCentralDifferencesAtGridPoints) {
                 dvec3 central((f(i + 1, j, k) - f(i - 1, j, k)) / (2.0 * g.spacing.x),
                               (f(i, j + 1, k) - f(i, j - 1, k)) / (2.0 * g.spacing.y),
                               (f(i, j, k + 1) - f(i, j, k - 1)) / (2.0 * g.spacing.z));
-                worstGrad = std::max(
-                    worstGrad, glm::length(trilinearGrid(g, g.position(i, j, k)).gradient - central));
+                worstGrad.add(
+                    glm::length(trilinearGrid(g, g.position(i, j, k)).gradient - central));
             }
-    EXPECT_LE(worstEdge, 1e-12);
-    EXPECT_LE(worstGrad, 1e-12);
+    EXPECT_LE(worstEdge.value(), 1e-12);
+    EXPECT_LE(worstGrad.value(), 1e-12);
 }
 
 TEST(Trilinear, ReproducesLinearFieldsUpToTheFaces) {
     RegularGrid g = gridOf({9, 7, 6}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
                            [](dvec3 p) { return kOffset + glm::dot(kSlope, p); });
-    double worst = 0.0, worstGrad = 0.0;
+    WorstError worst, worstGrad;
     for (const dvec3& x : randomPoints(g.box(), 5000, 9)) {
         FieldSample s = trilinearGrid(g, x);
-        worst = std::max(worst, std::abs(s.value - (kOffset + glm::dot(kSlope, x))));
-        worstGrad = std::max(worstGrad, glm::length(s.gradient - kSlope));
+        worst.add(std::abs(s.value - (kOffset + glm::dot(kSlope, x))));
+        worstGrad.add(glm::length(s.gradient - kSlope));
     }
     // Includes the one-sided differences on the faces (the linear extension of the grid).
-    EXPECT_LE(worst, 1e-12);
-    EXPECT_LE(worstGrad, 1e-12);
+    EXPECT_LE(worst.value(), 1e-12);
+    EXPECT_LE(worstGrad.value(), 1e-12);
 }
 
 TEST(Bspline, ReproducesLinearFieldsUpToTheFaces) {
     RegularGrid g = gridOf({9, 7, 6}, {-1.0, 0.5, 2.0}, {0.25, 0.25, 0.5},
                            [](dvec3 p) { return kOffset + glm::dot(kSlope, p); });
-    double worst = 0.0, worstGrad = 0.0;
+    WorstError worst, worstGrad;
     for (const dvec3& x : randomPoints(g.box(), 5000, 10)) {
         FieldSample s = bsplineGrid(g, x);
-        worst = std::max(worst, std::abs(s.value - (kOffset + glm::dot(kSlope, x))));
-        worstGrad = std::max(worstGrad, glm::length(s.gradient - kSlope));
+        worst.add(std::abs(s.value - (kOffset + glm::dot(kSlope, x))));
+        worstGrad.add(glm::length(s.gradient - kSlope));
     }
-    std::printf("B-spline on a linear field: max value error %.3g, gradient %.3g\n", worst,
-                worstGrad);
-    EXPECT_LE(worst, 1e-12);
-    EXPECT_LE(worstGrad, 1e-12);
+    std::printf("B-spline on a linear field: max value error %.3g, gradient %.3g\n", worst.value(),
+                worstGrad.value());
+    EXPECT_LE(worst.value(), 1e-12);
+    EXPECT_LE(worstGrad.value(), 1e-12);
 }
 
 TEST(Bspline, GradientMatchesFiniteDifferencesAndIsSmooth) {
@@ -98,7 +100,7 @@ TEST(Bspline, GradientMatchesFiniteDifferencesAndIsSmooth) {
     Box box = g.box();
     box.lo += 1e-3;
     box.hi -= 1e-3;
-    double worst = 0.0;
+    WorstError worst;
     const double e = 1e-6;
     for (const dvec3& x : randomPoints(box, 2000, 11)) {
         FieldSample s = bsplineGrid(g, x);
@@ -106,11 +108,11 @@ TEST(Bspline, GradientMatchesFiniteDifferencesAndIsSmooth) {
             dvec3 d(0.0);
             d[a] = e;
             double fd = (bsplineGrid(g, x + d).value - bsplineGrid(g, x - d).value) / (2.0 * e);
-            worst = std::max(worst, std::abs(fd - s.gradient[a]));
+            worst.add(std::abs(fd - s.gradient[a]));
         }
     }
-    std::printf("B-spline gradient vs central finite differences: max %.3g\n", worst);
-    EXPECT_LE(worst, 1e-6);
+    std::printf("B-spline gradient vs central finite differences: max %.3g\n", worst.value());
+    EXPECT_LE(worst.value(), 1e-6);
     // C2: value and gradient continuous across a cell face (x = 1.5, between cells 1 and 2).
     const dvec3 y(g.origin.x + 2.0 * g.spacing.x, 0.1, 3.3);
     FieldSample lo = bsplineGrid(g, y - dvec3(1e-9, 0, 0)), hi = bsplineGrid(g, y + dvec3(1e-9, 0, 0));

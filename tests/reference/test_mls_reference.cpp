@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "support/error_measure.h"
 #include "support/test_settings.h"
 #include "support/test_grids.h"
 #include "preint/preint_table.h"
@@ -13,7 +14,9 @@
 using namespace vmls;
 using vmls::testing::Quadratic;
 using vmls::testing::marschnerLobbGrid;
+using vmls::testing::relativeError;
 using vmls::testing::standardSettings;
+using vmls::testing::WorstError;
 
 namespace {
 
@@ -57,17 +60,17 @@ TEST(MlsReference, LinearBasisReproducesLinearFieldExactly) {
     Box box = g.box();
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (double support : {1.5, 2.0, 2.4, 3.0, 3.5, 4.0}) {
-        double worst = 0.0, worstGrad = 0.0;
+        WorstError worst, worstGrad;
         for (int n = 0; n < 500; ++n) {
             dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
             FieldSample m = mlsGrid(g, {Basis::Linear, support}, x);
             double truth = coef.w + glm::dot(dvec3(coef), x);
             ASSERT_FALSE(m.fallback) << "support " << support << " at " << x.x << "," << x.y << "," << x.z;
-            worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
-            worstGrad = std::max(worstGrad, glm::length(m.gradient - dvec3(coef)) / glm::length(dvec3(coef)));
+            worst.add(relativeError(m.value, truth));
+            worstGrad.add(relativeError(m.gradient, dvec3(coef)));
         }
-        EXPECT_LE(worst, 1e-9) << "support " << support;
-        EXPECT_LE(worstGrad, 1e-9) << "support " << support;
+        EXPECT_LE(worst.value(), 1e-9) << "support " << support;
+        EXPECT_LE(worstGrad.value(), 1e-9) << "support " << support;
     }
 }
 
@@ -104,7 +107,7 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Box box = g.box();
-    double worst = 0.0;
+    WorstError worst;
     int hits = 0;
     for (int n = 0; n < 300; ++n) {
         dvec3 eye(-3.0 + u(rng), -2.5 + u(rng), 5.0 + u(rng));
@@ -115,13 +118,14 @@ TEST(StandardIntegrator, ConstantSlabGivesExpMinusTauL) {
         ++hits;
         RayResult r = integrateStandard(gridField(g, {Basis::Linear, 2.0}), tables, settings, eye, dir);
         double expected = std::exp(-tau * (t1 - t0) / g.unit());
-        worst = std::max(worst, std::abs((1.0 - r.color.w) - expected));
+        worst.add(std::abs((1.0 - r.color.w) - expected));
         EXPECT_NEAR(r.color.x, (1.0 - expected) * 1.0, 1e-5);
         EXPECT_NEAR(r.color.z, (1.0 - expected) * 0.25, 1e-5);
     }
     EXPECT_GT(hits, 200);
-    EXPECT_LE(worst, 1e-5);
-    std::printf("constant slab, CPU reference: max |T - exp(-tau l)| = %.3g over %d rays\n", worst, hits);
+    EXPECT_LE(worst.value(), 1e-5);
+    std::printf("constant slab, CPU reference: max |T - exp(-tau l)| = %.3g over %d rays\n",
+                worst.value(), hits);
 }
 
 TEST(StandardIntegrator, EvaluationsAreDistinctIntervalEnds) {
@@ -144,7 +148,7 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
     std::uniform_real_distribution<double> u(-0.85, 0.85);
     for (Basis basis : {Basis::Linear, Basis::Constant}) {
         ReconstructionParams params{basis, 2.4, Gradient::Analytic};
-        double worst = 0.0, worstApprox = 0.0;
+        WorstError worst, worstApprox;
         for (int n = 0; n < 400; ++n) {
             dvec3 x(u(rng), u(rng), u(rng));
             const double h = 1e-5;  // world units; f is C^3, so central differences are O(h^2)
@@ -156,15 +160,16 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferences) {
             }
             FieldSample m = mlsGrid(g, params, x);
             double scale = std::max(glm::length(fd), 0.1);
-            worst = std::max(worst, glm::length(m.gradient - fd) / scale);
+            worst.add(glm::length(m.gradient - fd) / scale);
             FieldSample approx = mlsGrid(g, {basis, 2.4, Gradient::Approximate}, x);
-            worstApprox = std::max(worstApprox, glm::length(approx.gradient - fd) / scale);
+            worstApprox.add(glm::length(approx.gradient - fd) / scale);
         }
         std::printf("%s basis: analytic gradient vs central differences max rel error %.3g "
                     "(approximate gradient: %.3g)\n", basis == Basis::Linear ? "linear" : "constant",
-                    worst, worstApprox);
-        EXPECT_LE(worst, 1e-4);
-        if (basis == Basis::Linear) EXPECT_GT(worstApprox, 1e-2);  // Eq. 10 really is approximate
+                    worst.value(), worstApprox.value());
+        EXPECT_LE(worst.value(), 1e-4);
+        if (basis == Basis::Linear)
+            EXPECT_GT(worstApprox.value(), 1e-2);  // Eq. 10 really is approximate
     }
 }
 
@@ -191,7 +196,7 @@ TEST(MlsReference, QuadraticBasisReproducesQuadraticFieldExactly) {
     Box box = g.box();
     for (Weight weight : {Weight::Wendland, Weight::Interpolating})
         for (double support : {2.4, 3.0, 3.5, 4.0}) {
-            double worst = 0.0, worstApprox = 0.0, worstAnalytic = 0.0;
+            WorstError worst, worstApprox, worstAnalytic;
             for (int n = 0; n < 300; ++n) {
                 dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
                 double truth = field(x);
@@ -202,19 +207,18 @@ TEST(MlsReference, QuadraticBasisReproducesQuadraticFieldExactly) {
                         mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
                     ASSERT_FALSE(m.fallback) << "support " << support << " at " << x.x << ","
                                              << x.y << "," << x.z;
-                    worst = std::max(worst,
-                                     std::abs(m.value - truth) / std::max(std::abs(truth), 1.0));
+                    worst.add(relativeError(m.value, truth, 1.0));
                     double e = glm::length(m.gradient - grad) / gradScale;
-                    (gradient == Gradient::Analytic ? worstAnalytic : worstApprox) =
-                        std::max(gradient == Gradient::Analytic ? worstAnalytic : worstApprox, e);
+                    (gradient == Gradient::Analytic ? worstAnalytic : worstApprox).add(e);
                 }
             }
             std::printf("quadratic basis, %s, support %.1f: quadratic field max rel error value "
                         "%.3g, approximate gradient %.3g, analytic gradient %.3g\n",
-                        name(weight), support, worst, worstApprox, worstAnalytic);
-            EXPECT_LE(worst, 1e-9) << "support " << support;
-            EXPECT_LE(worstApprox, 1e-9) << "support " << support;
-            EXPECT_LE(worstAnalytic, 1e-9) << "support " << support;
+                        name(weight), support, worst.value(), worstApprox.value(),
+                        worstAnalytic.value());
+            EXPECT_LE(worst.value(), 1e-9) << "support " << support;
+            EXPECT_LE(worstApprox.value(), 1e-9) << "support " << support;
+            EXPECT_LE(worstAnalytic.value(), 1e-9) << "support " << support;
         }
     // Negative control: the linear basis does not reproduce it.
     FieldSample lin = mlsGrid(g, {Basis::Linear, 2.4}, {0.1, 1.3, 0.6});
@@ -233,7 +237,7 @@ TEST(MlsReference, QuadraticFallsBackToLinearNotConstant) {
     for (double support : {1.0, 1.1, 1.2})
         for (Weight weight : {Weight::Wendland, Weight::Interpolating})
             for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
-                double worst = 0.0, worstGrad = 0.0;
+                WorstError worst, worstGrad;
                 int fallbacks = 0;
                 for (int n = 0; n < 200; ++n) {
                     dvec3 gc = dvec3(cell(rng), cell(rng), cell(rng)) + 0.5 +
@@ -243,19 +247,18 @@ TEST(MlsReference, QuadraticFallsBackToLinearNotConstant) {
                         mlsGrid(g, {Basis::Quadratic, support, gradient, Method::Mls, weight}, x);
                     double truth = coef.w + glm::dot(dvec3(coef), x);
                     fallbacks += m.fallback;
-                    worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
-                    worstGrad = std::max(worstGrad, glm::length(m.gradient - dvec3(coef)) /
-                                                        glm::length(dvec3(coef)));
+                    worst.add(relativeError(m.value, truth));
+                    worstGrad.add(relativeError(m.gradient, dvec3(coef)));
                 }
                 EXPECT_EQ(fallbacks, 200) << "support " << support;
-                EXPECT_LE(worst, 1e-9) << "support " << support << " " << name(weight);
-                EXPECT_LE(worstGrad, 1e-9) << "support " << support << " " << name(weight);
+                EXPECT_LE(worst.value(), 1e-9) << "support " << support << " " << name(weight);
+                EXPECT_LE(worstGrad.value(), 1e-9) << "support " << support << " " << name(weight);
                 if (support == 1.2)
                     std::printf("quadratic, support 1.2, %s, %s gradient: %d/200 fallbacks, "
                                 "linear field max rel error value %.3g, gradient %.3g\n",
                                 name(weight),
                                 gradient == Gradient::Analytic ? "analytic" : "approximate",
-                                fallbacks, worst, worstGrad);
+                                fallbacks, worst.value(), worstGrad.value());
             }
     // Where even the linear basis is undetermined (a node, support 1: the node alone) the
     // fallback is the constant basis.
@@ -270,7 +273,7 @@ TEST(MlsReference, InterpolatingWeightIsExactOnSamples) {
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic})
             for (double support : {1.5, 2.4, 3.5}) {
                 size_t exact = 0, nodes = 0;
-                double wendlandWorst = 0.0;
+                WorstError wendlandWorst;
                 for (uint32_t k = 0; k < g.dims.z; ++k)
                     for (uint32_t j = 0; j < g.dims.y; ++j)
                         for (uint32_t i = 0; i < g.dims.x; ++i) {
@@ -283,15 +286,15 @@ TEST(MlsReference, InterpolatingWeightIsExactOnSamples) {
                             ASSERT_TRUE(std::isfinite(m.gradient.x) &&
                                         std::isfinite(m.gradient.y) && std::isfinite(m.gradient.z));
                             FieldSample w = mlsGrid(g, {basis, support, gradient}, x);
-                            wendlandWorst = std::max(wendlandWorst, std::abs(w.value - f));
+                            wendlandWorst.add(std::abs(w.value - f));
                         }
                 EXPECT_EQ(exact, nodes) << name(basis) << " support " << support;
                 // Negative control: the Wendland weight approximates.
-                EXPECT_GT(wendlandWorst, 1e-2) << name(basis) << " support " << support;
+                EXPECT_GT(wendlandWorst.value(), 1e-2) << name(basis) << " support " << support;
                 if (gradient == Gradient::Analytic && support == 2.4)
                     std::printf("%s basis, interpolating, support 2.4: %zu/%zu nodes exact "
                                 "(wendland: max |f - f_i| = %.3g)\n",
-                                name(basis), exact, nodes, wendlandWorst);
+                                name(basis), exact, nodes, wendlandWorst.value());
             }
 }
 
@@ -302,7 +305,7 @@ TEST(MlsReference, InterpolatingWeightReproducesPolynomials) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Box box = lin.box();
     for (double support : {1.5, 2.4, 3.0, 4.0}) {
-        double worst = 0.0, worstGrad = 0.0;
+        WorstError worst, worstGrad;
         for (int n = 0; n < 400; ++n) {
             dvec3 x = box.lo + dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
             // Every other point on a node: the fit from the other samples is exact there too.
@@ -312,15 +315,14 @@ TEST(MlsReference, InterpolatingWeightReproducesPolynomials) {
                                               Weight::Interpolating}, x);
                 double truth = coef.w + glm::dot(dvec3(coef), x);
                 ASSERT_FALSE(m.fallback);
-                worst = std::max(worst, std::abs(m.value - truth) / std::abs(truth));
-                worstGrad = std::max(worstGrad, glm::length(m.gradient - dvec3(coef)) /
-                                                    glm::length(dvec3(coef)));
+                worst.add(relativeError(m.value, truth));
+                worstGrad.add(relativeError(m.gradient, dvec3(coef)));
             }
         }
         std::printf("linear basis, interpolating, support %.1f: linear field max rel error value "
-                    "%.3g, gradient %.3g\n", support, worst, worstGrad);
-        EXPECT_LE(worst, 1e-9);
-        EXPECT_LE(worstGrad, 1e-9);
+                    "%.3g, gradient %.3g\n", support, worst.value(), worstGrad.value());
+        EXPECT_LE(worst.value(), 1e-9);
+        EXPECT_LE(worstGrad.value(), 1e-9);
     }
 }
 
@@ -334,7 +336,7 @@ TEST(MlsReference, InterpolatingValueConvergesToSampleAndStaysFinite) {
     for (Basis basis : {Basis::Constant, Basis::Linear, Basis::Quadratic})
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
             ReconstructionParams params{basis, 2.4, gradient, Method::Mls, Weight::Interpolating};
-            double worst[4] = {}, largestGrad = 0.0;
+            WorstError worst[4], largestGrad;
             for (int n = 0; n < 50; ++n) {
                 uvec3 node(2 + n % 5, 2 + (n * 3) % 5, 2 + (n * 7) % 5);
                 double f = double(g.values[g.index(node.x, node.y, node.z)]);
@@ -345,18 +347,19 @@ TEST(MlsReference, InterpolatingValueConvergesToSampleAndStaysFinite) {
                     ASSERT_TRUE(std::isfinite(m.value));
                     ASSERT_TRUE(std::isfinite(m.gradient.x) && std::isfinite(m.gradient.y) &&
                                 std::isfinite(m.gradient.z)) << "offset " << offsets[e];
-                    largestGrad = std::max(largestGrad, glm::length(m.gradient));
-                    worst[e] = std::max(worst[e], std::abs(m.value - f));
+                    largestGrad.add(glm::length(m.gradient));
+                    worst[e].add(std::abs(m.value - f));
                 }
             }
             std::printf("%s basis, %s gradient, interpolating: max |f - f_i| at 1e-1, 1e-3, 1e-5, "
                         "1e-7 spacings %.3g, %.3g, %.3g, %.3g; largest |grad| %.3g\n", name(basis),
-                        gradient == Gradient::Analytic ? "analytic" : "approximate", worst[0],
-                        worst[1], worst[2], worst[3], largestGrad);
-            EXPECT_LT(worst[1], worst[0]);
-            EXPECT_LT(worst[2], 0.5 * worst[1]);
-            EXPECT_LT(worst[2], 0.02);  // of samples in [0, 1)
-            EXPECT_EQ(worst[3], 0.0);  // within the on-sample threshold: the sample itself
+                        gradient == Gradient::Analytic ? "analytic" : "approximate",
+                        worst[0].value(), worst[1].value(), worst[2].value(), worst[3].value(),
+                        largestGrad.value());
+            EXPECT_LT(worst[1].value(), worst[0].value());
+            EXPECT_LT(worst[2].value(), 0.5 * worst[1].value());
+            EXPECT_LT(worst[2].value(), 0.02);  // of samples in [0, 1)
+            EXPECT_EQ(worst[3].value(), 0.0);  // within the on-sample threshold: the sample itself
         }
 }
 
@@ -367,7 +370,7 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferencesAllBasesAndWeights) 
             std::mt19937 rng(23);
             std::uniform_real_distribution<double> u(-0.85, 0.85);
             ReconstructionParams params{basis, 2.4, Gradient::Analytic, Method::Mls, weight};
-            double worst = 0.0;
+            WorstError worst;
             for (int n = 0; n < 300; ++n) {
                 dvec3 x(u(rng), u(rng), u(rng));
                 const double h = 1e-5;  // world units
@@ -379,11 +382,10 @@ TEST(MlsReference, AnalyticGradientMatchesCentralDifferencesAllBasesAndWeights) 
                             (2 * h);
                 }
                 FieldSample m = mlsGrid(g, params, x);
-                worst = std::max(worst,
-                                 glm::length(m.gradient - fd) / std::max(glm::length(fd), 0.1));
+                worst.add(relativeError(m.gradient, fd, 0.1));
             }
             std::printf("%s basis, %s weight: analytic gradient vs central differences max rel "
-                        "error %.3g\n", name(basis), name(weight), worst);
-            EXPECT_LE(worst, 1e-4) << name(basis) << " " << name(weight);
+                        "error %.3g\n", name(basis), name(weight), worst.value());
+            EXPECT_LE(worst.value(), 1e-4) << name(basis) << " " << name(weight);
         }
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "support/error_measure.h"
 #include "support/test_settings.h"
 #include "reference/reference_renderer.h"
 
@@ -54,7 +55,7 @@ TEST(Shading, SphereIsosurfaceMatchesAnalyticBlinnPhong) {
     CameraBasis camera = makeCameraBasis(cam);
     Rendering r = renderReference(g, {Basis::Linear, 2.4}, tables, s, camera);
     const dvec3 l = glm::normalize(-dvec3(1.0, 1.0, 2.0));
-    double worst = 0.0;
+    WorstError worst;
     int checked = 0;
     for (uint32_t j = 0; j < cam.height; ++j)
         for (uint32_t i = 0; i < cam.width; ++i) {
@@ -73,7 +74,7 @@ TEST(Shading, SphereIsosurfaceMatchesAnalyticBlinnPhong) {
             ASSERT_GT(p.w, 0.98f) << "the isosurface is opaque";
             dvec3 got = dvec3(p) / double(p.w);  // un-premultiplied: the surface's shaded colour
             double e = glm::length(got - expected) / std::sqrt(3.0);
-            worst = std::max(worst, e);
+            worst.add(e);
             ++checked;
         }
     // Tolerance 0.03 (RMS over channels, colours of order 1): the peak is a shell 0.6 units wide
@@ -81,9 +82,10 @@ TEST(Shading, SphereIsosurfaceMatchesAnalyticBlinnPhong) {
     // where the largest errors are), over which the true normal turns by up to 2/9 rad while the
     // shading is interpolated linearly between interval ends; linear MLS also sees the sphere's
     // curvature (1/9). Measured: 0.021 near |n.v| = 0.33, much less at normal incidence.
-    std::printf("sphere: %d pixels, max colour error vs analytic Blinn-Phong %.4f\n", checked, worst);
+    std::printf("sphere: %d pixels, max colour error vs analytic Blinn-Phong %.4f\n", checked,
+                worst.value());
     EXPECT_GT(checked, 400);
-    EXPECT_LE(worst, 0.03);
+    EXPECT_LE(worst.value(), 0.03);
 }
 
 TEST(Shading, VanishingGradientIsFiniteAndUnlitByNormal) {
