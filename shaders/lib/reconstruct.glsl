@@ -5,12 +5,13 @@
 
 #include "lib/mls_grid.glsl"
 #include "lib/kernel_grid.glsl"
+#include "shared/marschner_lobb.h"
 
-// The Marschner-Lobb test function (f_M = 6, alpha = 0.25) and its gradient: the ground truth
+// The Marschner-Lobb test function (shared/marschner_lobb.h) and its gradient: the ground truth
 // of that volume, integrated by the same schemes. Mirrors src/volume/regular_grid.cpp.
 MlsResult marschnerLobb(vec3 p) {
     const float pi = 3.14159265358979;
-    const float fM = 6.0, alpha = 0.25;
+    const float fM = float(VMLS_MARSCHNER_LOBB_FM), alpha = float(VMLS_MARSCHNER_LOBB_ALPHA);
     float scale = 1.0 / (2.0 * (1.0 + alpha));
     float r = length(p.xy);
     float inner = 2.0 * pi * fM * cos(0.5 * pi * r);

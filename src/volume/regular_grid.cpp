@@ -5,12 +5,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "shared/marschner_lobb.h"
+
 namespace vmls {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kFm = 6.0;      // Marschner-Lobb f_M
-constexpr double kAlpha = 0.25;  // Marschner-Lobb alpha
+constexpr double kFm = VMLS_MARSCHNER_LOBB_FM;
+constexpr double kAlpha = VMLS_MARSCHNER_LOBB_ALPHA;
 
 }  // namespace
 
@@ -33,17 +35,7 @@ dvec3 marschnerLobbGradient(const dvec3& p) {
 }
 
 RegularGrid sampleMarschnerLobb(const uvec3& dims, const dvec3& origin, const dvec3& spacing) {
-    RegularGrid grid;
-    grid.dims = dims;
-    grid.origin = origin;
-    grid.spacing = spacing;
-    grid.values.resize(size_t(dims.x) * dims.y * dims.z);
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i)
-                grid.values[grid.index(i, j, k)] = float(marschnerLobb(grid.position(i, j, k)));
-    grid.updateValueRange();
-    return grid;
+    return sampleGrid(dims, origin, spacing, [](const dvec3& p) { return marschnerLobb(p); });
 }
 
 void RegularGrid::updateValueRange() {

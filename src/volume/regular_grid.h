@@ -39,6 +39,22 @@ double marschnerLobb(const dvec3& p);
 /// Its analytic gradient (world units).
 dvec3 marschnerLobbGradient(const dvec3& p);
 
+/// The grid of `dims` samples at origin + (i,j,k)*spacing holding float(field(position)).
+template <class F>
+RegularGrid sampleGrid(const uvec3& dims, const dvec3& origin, const dvec3& spacing, F&& field) {
+    RegularGrid grid;
+    grid.dims = dims;
+    grid.origin = origin;
+    grid.spacing = spacing;
+    grid.values.resize(size_t(dims.x) * dims.y * dims.z);
+    for (uint32_t k = 0; k < dims.z; ++k)
+        for (uint32_t j = 0; j < dims.y; ++j)
+            for (uint32_t i = 0; i < dims.x; ++i)
+                grid.values[grid.index(i, j, k)] = float(field(grid.position(i, j, k)));
+    grid.updateValueRange();
+    return grid;
+}
+
 /// The grid of `dims` samples at origin + (i,j,k)*spacing holding the Marschner-Lobb function.
 RegularGrid sampleMarschnerLobb(const uvec3& dims, const dvec3& origin, const dvec3& spacing);
 

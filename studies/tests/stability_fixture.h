@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -32,13 +33,10 @@ protected:
         if (!m_ctx)
             GTEST_SKIP() << "study '" << m_name << "' needs a GPU; no usable Vulkan device: "
                          << why;
-        m_errors = m_ctx->validation().errors;
-        m_warnings = m_ctx->validation().warnings;
+        m_baseline.emplace(*m_ctx);
     }
     void TearDown() override {
-        if (!m_ctx) return;
-        EXPECT_EQ(m_ctx->validation().errors, m_errors) << "Vulkan validation errors";
-        EXPECT_EQ(m_ctx->validation().warnings, m_warnings) << "Vulkan validation warnings";
+        if (m_baseline) m_baseline->expectNoNewMessages();
     }
 
     /// The quick sweep of the study; its CSV and findings go to VMLS_TEST_OUT/NAME.
@@ -57,7 +55,7 @@ protected:
 private:
     std::string m_name;
     GpuContext* m_ctx = nullptr;  // null for a CPU-only study
-    uint32_t m_errors = 0, m_warnings = 0;
+    std::optional<ValidationBaseline> m_baseline;
 };
 
 }  // namespace vmls::testing

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <optional>
 
 #include "core/error.h"
 #include "gpu/vulkan_context.h"
@@ -29,25 +30,38 @@ inline GpuContext* sharedContext(std::string* whyNot = nullptr) {
     return ctx.get();
 }
 
+/// The validation messages a context has counted when a test starts, to fail the test on any it
+/// adds (GpuTest and the stability tests).
+class ValidationBaseline {
+public:
+    explicit ValidationBaseline(const GpuContext& ctx)
+        : m_ctx(&ctx), m_errors(ctx.validation().errors), m_warnings(ctx.validation().warnings) {}
+    void expectNoNewMessages() const {
+        EXPECT_EQ(m_ctx->validation().errors, m_errors) << "Vulkan validation errors";
+        EXPECT_EQ(m_ctx->validation().warnings, m_warnings) << "Vulkan validation warnings";
+    }
+
+private:
+    const GpuContext* m_ctx;
+    uint32_t m_errors, m_warnings;
+};
+
 class GpuTest : public ::testing::Test {
 protected:
     void SetUp() override {
         std::string why;
         m_ctx = sharedContext(&why);
         if (!m_ctx) GTEST_SKIP() << "no usable Vulkan device: " << why;
-        m_errors = m_ctx->validation().errors;
-        m_warnings = m_ctx->validation().warnings;
+        m_baseline.emplace(*m_ctx);
     }
     void TearDown() override {
-        if (!m_ctx) return;
-        EXPECT_EQ(m_ctx->validation().errors, m_errors) << "Vulkan validation errors";
-        EXPECT_EQ(m_ctx->validation().warnings, m_warnings) << "Vulkan validation warnings";
+        if (m_baseline) m_baseline->expectNoNewMessages();
     }
     GpuContext& ctx() { return *m_ctx; }
 
 private:
     GpuContext* m_ctx = nullptr;
-    uint32_t m_errors = 0, m_warnings = 0;
+    std::optional<ValidationBaseline> m_baseline;
 };
 
 }  // namespace vmls::testing

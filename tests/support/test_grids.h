@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "volume/regular_grid.h"
@@ -12,18 +13,7 @@ namespace vmls::testing {
 /// A grid with the samples field(position), x fastest.
 template <class F>
 RegularGrid gridOf(uvec3 dims, dvec3 origin, dvec3 spacing, F&& field) {
-    RegularGrid g;
-    g.dims = dims;
-    g.origin = origin;
-    g.spacing = spacing;
-    g.values.resize(size_t(dims.x) * dims.y * dims.z);
-    for (uint32_t k = 0; k < dims.z; ++k)
-        for (uint32_t j = 0; j < dims.y; ++j)
-            for (uint32_t i = 0; i < dims.x; ++i)
-                g.values[g.index(i, j, k)] = float(field(g.position(i, j, k)));
-    g.minValue = *std::min_element(g.values.begin(), g.values.end());
-    g.maxValue = *std::max_element(g.values.begin(), g.values.end());
-    return g;
+    return sampleGrid(dims, origin, spacing, std::forward<F>(field));
 }
 
 // A quadratic with all 10 monomials; dyadic coefficients on a dyadic grid, so that the float
