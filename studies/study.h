@@ -1,6 +1,6 @@
 // The stability studies (docs/stability.md): each finds where a method fails, measures it and
 // returns a table, the charts to draw from it and its findings in words. vmls bench runs one from
-// its sweep file (bench/stability/*.toml); tests/stability runs the reduced sweeps and asserts.
+// its sweep file (bench/stability/*.toml); studies/tests runs the reduced sweeps and asserts.
 #pragma once
 
 #include <filesystem>

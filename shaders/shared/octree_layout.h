@@ -1,6 +1,7 @@
 // Flat node encoding of the redundant octree (src/points/octree.h builds it,
-// shaders/lib/octree.glsl descends it): one RG32UI texel per node at VMLS_BINDING_OCTREE_NODES, the root at 0, and the
-// leaves' lists of sample (or tet) indices concatenated at VMLS_BINDING_OCTREE_REFS.
+// shaders/lib/octree.glsl descends it): one RG32UI texel per node at VMLS_BINDING_OCTREE_NODES,
+// the root at 0, and the leaves' lists of sample (or tet) indices concatenated at
+// VMLS_BINDING_OCTREE_REFS.
 #ifndef VMLS_OCTREE_LAYOUT_H
 #define VMLS_OCTREE_LAYOUT_H
 

@@ -329,7 +329,7 @@ private:
              "evaluations,evaluations_per_ray,fallbacks,gpu_ms,gpu_ms_min,gpu_ms_max,fps,table_ms,"
              "rmse,max_abs,rmse_analytic,max_abs_analytic,device\n";
         for (const Row& r : m_rows) {
-            const bool adaptive = r.scheme == "adaptive";
+            const bool adaptive = r.scheme == toString(Scheme::Adaptive);
             f << r.scene << "," << r.grid << "," << r.dims << "," << r.reconstruction << ","
               << r.scheme << "," << (adaptive ? "" : num(r.step)) << ","
               << (adaptive ? num(r.lMin) : "") << "," << (adaptive ? num(r.lMax) : "") << ","
@@ -386,8 +386,8 @@ private:
                 std::vector<const Row*> standard;
                 for (const Row& r : m_rows) {
                     if (r.scene != scene.name || r.reconstruction != rec) continue;
-                    if (r.scheme == "adaptive" && !adaptive) adaptive = &r;
-                    if (r.scheme == "standard") standard.push_back(&r);
+                    if (r.scheme == toString(Scheme::Adaptive) && !adaptive) adaptive = &r;
+                    if (r.scheme == toString(Scheme::Standard)) standard.push_back(&r);
                 }
                 if (!adaptive || standard.empty()) continue;
                 const Row* match = nullptr;

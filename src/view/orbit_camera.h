@@ -1,4 +1,4 @@
-// The window's camera: eye and target moved by orbit, pan and zoom, as a scene camera (io/scene.h)
+// The window's camera: eye and target moved by orbit, pan and zoom, as a scene camera (base/camera.h)
 // so that a frame renders exactly as `vmls render` does with the same camera.
 #pragma once
 
