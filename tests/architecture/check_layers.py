@@ -177,6 +177,9 @@ def self_test():
             "add_library(vmls_mystery STATIC a.cpp)\n"),
     }
     modules = parse_map(here / "docs" / "architecture.md")
+    # Each case: a copy of the map over empty module folders, broken by one rule (or not at all,
+    # which must pass).
+    cases["nothing"] = lambda t: None
     for what, breaker in cases.items():
         with tempfile.TemporaryDirectory() as tmp:
             t = pathlib.Path(tmp)
@@ -185,21 +188,11 @@ def self_test():
             for folder, *_rest in modules.values():
                 (t / folder).mkdir(parents=True, exist_ok=True)
             breaker(t)
-            print(f"-- self-test: a tree with a bad {what}:")
-            code = check(t)
-            if code == 0:
-                print(f"self-test FAILED: a bad {what} was not caught")
+            clean = what == "nothing"
+            print(f"-- self-test: {'a clean tree' if clean else f'a tree with a bad {what}'}:")
+            if (check(t) == 0) != clean:
+                print(f"self-test FAILED: {'a clean tree was refused' if clean else f'a bad {what} was not caught'}")
                 failures += 1
-    with tempfile.TemporaryDirectory() as tmp:
-        t = pathlib.Path(tmp)
-        (t / "docs").mkdir()
-        shutil.copy(here / "docs" / "architecture.md", t / "docs" / "architecture.md")
-        for folder, *_rest in modules.values():
-            (t / folder).mkdir(parents=True, exist_ok=True)
-        print("-- self-test: a clean tree:")
-        if check(t) != 0:
-            print("self-test FAILED: a clean tree was refused")
-            failures += 1
     print("self-test", "failed" if failures else "passed: every broken rule was caught")
     return 1 if failures else 0
 
