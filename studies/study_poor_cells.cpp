@@ -351,7 +351,7 @@ StudyResult studyPoorCells(const StudyContext& c) {
         fail(p.file.string(), ": scene ", sceneFile.string(),
              " must be the Marschner-Lobb volume (the truth is its analytic function)");
     const RegularGrid grid = loadRegularGrid(scene.volume, sceneFile);
-    const size_t vertices = verticesIn > 0 ? size_t(verticesIn) : grid.values.size();
+    const size_t vertices = verticesIn > 0 ? size_t(verticesIn) : grid.samples().size();
 
     // The meshes. No bound: TetGen's Delaunay tetrahedralization of `vertices` random points
     // (TetGen refines only to a bound, and a volume bound alone implies q 2). A bound q: TetGen's

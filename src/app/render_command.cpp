@@ -12,9 +12,9 @@
 #include "gpu/vulkan_context.h"
 #include "preint/preint_table.h"
 #include "reference/reference_renderer.h"
-#include "render/scene_renderer.h"
 #include "scene/outputs.h"
 #include "scene/prepared_scene.h"
+#include "scene/render_scene.h"
 #include "scene/stability_warnings.h"
 #include "scene/tables.h"
 
@@ -39,21 +39,6 @@ struct RenderArgs {
     bool truth = false;
     GpuOptions gpu;
 };
-
-Rendering renderOnGpu(const Prepared& p, const PreintTables& tables, const CameraBasis& camera,
-                      const GpuOptions& gpu) {
-    GpuContext ctx(gpu);
-    SceneRenderer renderer(ctx, p.renderInputs(), tables);
-    Rendering rendering = renderer.render(camera);
-    const RenderStats& stats = rendering.stats;
-    if (ctx.validation().errors + ctx.validation().warnings > 0)
-        fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
-             " errors and ", ctx.validation().warnings.load(), " warnings");
-    if (stats.unfinishedRays > 0)
-        fail(stats.unfinishedRays, " rays did not finish within ", stats.passes,
-             " passes; this is a bug, please report it");
-    return rendering;
-}
 
 int runRender(const CLI::App& app, const RenderArgs& args) {
     rejectUnknown(app);

@@ -66,8 +66,8 @@ enum class SupportShape : uint32_t {
 /// Standard: constant step; Adaptive: Sec. 4 subdivision; Truth: constant step truth_step.
 enum class Scheme : uint32_t { Standard = 0, Adaptive = 1, Truth = 2 };
 
-/// Where the samples of [volume] come from.
-enum class VolumeSource : uint32_t { MarschnerLobb = 0, Raw = 1, Mesh = 2, Plot3d = 3 };
+/// Where the samples of [volume] come from; Memory: from the Python module (scene.volume = ...).
+enum class VolumeSource : uint32_t { MarschnerLobb = 0, Raw = 1, Mesh = 2, Plot3d = 3, Memory = 4 };
 
 /// The sample type of a raw file.
 enum class DType : uint32_t { U8 = 0, U16 = 1, I16 = 2, F32 = 3 };
@@ -114,8 +114,8 @@ struct OptionNames<Scheme> {
 };
 template <>
 struct OptionNames<VolumeSource> {
-    static constexpr std::array<std::string_view, 4> names{"marschner_lobb", "raw", "mesh",
-                                                           "plot3d"};
+    static constexpr std::array<std::string_view, 5> names{"marschner_lobb", "raw", "mesh",
+                                                           "plot3d", "memory"};
 };
 template <>
 struct OptionNames<DType> {

@@ -27,14 +27,17 @@ constexpr Setting<CameraParams> kCamera[] = {
 };
 
 constexpr uint32_t kRawOnly = sourceSet({VolumeSource::Raw});
+// Samples in memory bring their own geometry and values.
+constexpr uint32_t kFromParams = kEverySource & ~sourceSet({VolumeSource::Memory});
 
 constexpr Setting<VolumeParams> kVolume[] = {
     {.key = "source", .type = T::Choice, .member = choiceMember<&VolumeParams::source>()},
     // The note is the lower bound's: above the upper one the message says only "<= 65536".
     {.key = "dims", .type = T::Dims, .member = &VolumeParams::dims, .range = R::of("[2, 65536]"),
-     .note = ": a grid needs at least two samples per axis"},
-    {.key = "origin", .type = T::Vector, .member = &VolumeParams::origin},
-    {.key = "spacing", .type = T::Vector, .member = &VolumeParams::spacing, .range = R::of("> 0")},
+     .note = ": a grid needs at least two samples per axis", .sources = kFromParams},
+    {.key = "origin", .type = T::Vector, .member = &VolumeParams::origin, .sources = kFromParams},
+    {.key = "spacing", .type = T::Vector, .member = &VolumeParams::spacing, .range = R::of("> 0"),
+     .sources = kFromParams},
     {.key = "range", .type = T::Interval, .member = &VolumeParams::range,
      .note = ": [lo, hi] with lo < hi", .unset = "data min..max"},
     {.key = "file", .type = T::Path, .member = &VolumeParams::file, .unset = "none",
@@ -42,7 +45,8 @@ constexpr Setting<VolumeParams> kVolume[] = {
     {.key = "solution", .type = T::Path, .member = &VolumeParams::solution, .unset = "none",
      .sources = sourceSet({VolumeSource::Plot3d})},
     {.key = "array", .type = T::String, .member = &VolumeParams::array,
-     .unset = "the first scalar array; plot3d: \"density\""},
+     .unset = "the first scalar array; plot3d: \"density\"",
+     .sources = kFromParams},
     {.key = "translate", .type = T::Vector, .member = &VolumeParams::translate},
     {.key = "dtype", .type = T::Choice, .member = choiceMember<&VolumeParams::dtype>(),
      .sources = kRawOnly},

@@ -96,14 +96,19 @@ Image readExr(const std::filesystem::path& path) {
 
 namespace {
 
-void writePngRgb(const std::filesystem::path& path, uint32_t width, uint32_t height,
-                 const std::vector<uint8_t>& rgb) {
-    createParent(path);
+png_image pngHeader(uint32_t width, uint32_t height) {
     png_image png{};
     png.version = PNG_IMAGE_VERSION;
     png.width = width;
     png.height = height;
     png.format = PNG_FORMAT_RGB;
+    return png;
+}
+
+void writePngRgb(const std::filesystem::path& path, uint32_t width, uint32_t height,
+                 const std::vector<uint8_t>& rgb) {
+    createParent(path);
+    png_image png = pngHeader(width, height);
     if (!png_image_write_to_file(&png, path.c_str(), 0, rgb.data(), 0, nullptr)) {
         const std::string message = png.message;
         png_image_free(&png);
@@ -111,14 +116,36 @@ void writePngRgb(const std::filesystem::path& path, uint32_t width, uint32_t hei
     }
 }
 
+std::vector<uint8_t> previewRgb(const Image& image) {
+    std::vector<uint8_t> rgb(image.pixels.size() * 3);
+    for (size_t n = 0; n < image.pixels.size(); ++n)
+        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toByte(image.pixels[n][c]);
+    return rgb;
+}
+
 }  // namespace
 
 void writePng(const std::filesystem::path& path, const Image& image) {
     checkImage(path, image);
-    std::vector<uint8_t> rgb(image.pixels.size() * 3);
-    for (size_t n = 0; n < image.pixels.size(); ++n)
-        for (int c = 0; c < 3; ++c) rgb[3 * n + size_t(c)] = toByte(image.pixels[n][c]);
-    writePngRgb(path, image.width, image.height, rgb);
+    writePngRgb(path, image.width, image.height, previewRgb(image));
+}
+
+std::vector<uint8_t> encodePng(const Image& image) {
+    checkImage("the image", image);
+    const std::vector<uint8_t> rgb = previewRgb(image);
+    png_image png = pngHeader(image.width, image.height);
+    png_alloc_size_t size = 0;
+    // The first call measures, the second writes.
+    if (png_image_write_to_memory(&png, nullptr, &size, 0, rgb.data(), 0, nullptr)) {
+        std::vector<uint8_t> bytes(size);
+        if (png_image_write_to_memory(&png, bytes.data(), &size, 0, rgb.data(), 0, nullptr)) {
+            bytes.resize(size);
+            return bytes;
+        }
+    }
+    const std::string message = png.message;
+    png_image_free(&png);
+    fail("cannot encode a PNG: ", message);
 }
 
 void writePngRgba8(const std::filesystem::path& path, uint32_t width, uint32_t height,

@@ -14,6 +14,8 @@ namespace vmls {
 void writeExr(const std::filesystem::path& path, const Image& image);
 /// Writes a preview: the image over black, clamped to [0, 1], sRGB-encoded 8-bit RGB.
 void writePng(const std::filesystem::path& path, const Image& image);
+/// The same preview as the bytes of a PNG file (notebooks show it).
+std::vector<uint8_t> encodePng(const Image& image);
 
 /// An 8-bit sRGB RGBA image (alpha dropped), as a window shows it.
 void writePngRgba8(const std::filesystem::path& path, uint32_t width, uint32_t height,

@@ -68,7 +68,8 @@ class SceneParser {
 public:
     explicit SceneParser(std::filesystem::path file) : m_file(std::move(file)) {}
 
-    Scene parse(std::string_view text, const std::vector<std::string>& overrides) {
+    Scene parse(std::string_view text, const std::vector<std::string>& overrides,
+                const std::string& overrideOrigin = {}) {
         toml::table root;
         try {
             root = toml::parse(text, m_file.string());
@@ -76,7 +77,7 @@ public:
             failAt(e.source(), "TOML syntax error: ", e.description(), " (column ",
                    e.source().begin.column, ")");
         }
-        for (const std::string& o : overrides) applyOverride(root, o);
+        for (const std::string& o : overrides) applyOverride(root, o, overrideOrigin);
         Scene scene;
         scene.file = m_file;
         const auto names = sceneSectionNames();
@@ -98,12 +99,13 @@ public:
                 checkSection(params, given, key.source());
             });
         }
-        if (scene.reconstruction.method == Method::TetLinear &&
-            scene.volume.source != VolumeSource::Mesh && scene.volume.source != VolumeSource::Plot3d)
+        // Samples in memory may be a mesh: preparing them checks these two (prepared_scene.cpp).
+        const bool irregular = scene.volume.source == VolumeSource::Mesh ||
+                               scene.volume.source == VolumeSource::Plot3d ||
+                               scene.volume.source == VolumeSource::Memory;
+        if (scene.reconstruction.method == Method::TetLinear && !irregular)
             fail(m_file.string(), ": [reconstruction] method = \"tet_linear\" interpolates in the "
                  "tets of a mesh and needs [volume] source = \"mesh\" or \"plot3d\"");
-        const bool irregular = scene.volume.source == VolumeSource::Mesh ||
-                               scene.volume.source == VolumeSource::Plot3d;
         if (scene.reconstruction.supportShape == SupportShape::Ellipsoid && !irregular)
             fail(m_file.string(), ": [reconstruction] support_shape = \"ellipsoid\" fits each "
                  "sample's ellipsoid to its mesh or grid neighbours and needs [volume] source = "
@@ -129,8 +131,10 @@ private:
     }
 
     /// Applies one command-line override "table.key=value" (value in TOML syntax; a bare word
-    /// is taken as a string) on top of the file's tables.
-    static void applyOverride(toml::table& root, const std::string& text) {
+    /// is taken as a string) on top of the file's tables; messages name `origin`, by default
+    /// "--set table.key=value".
+    static void applyOverride(toml::table& root, const std::string& text,
+                              const std::string& origin) {
         const size_t eq = text.find('=');
         const size_t dot = text.find('.');
         if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 ||
@@ -139,7 +143,7 @@ private:
         const std::string table = text.substr(0, dot);
         const std::string key = text.substr(dot + 1, eq - dot - 1);
         const std::string value = text.substr(eq + 1);
-        const std::string source = "--set " + text;
+        const std::string source = origin.empty() ? "--set " + text : origin;
         const auto names = sceneSectionNames();
         if (std::find(names.begin(), names.end(), table) == names.end())
             fail(source, ": unknown table [", table,
@@ -444,6 +448,12 @@ private:
         if (volume.source != VolumeSource::Raw && rawOnly)
             failAt(*rawOnly, "[volume] ", rawOnlyName, " is only used with source = \"raw\", but "
                    "source is \"", toString(volume.source), "\"");
+        if (volume.source == VolumeSource::Memory)
+            for (const auto& [key, node] : given.keys())
+                if (key != "source" && key != "range" && key != "translate")
+                    failAt(*node, "[volume] ", key, " is given by the samples in memory (the Python "
+                           "module's scene.volume = vmls.Grid(...) and the like); with source = "
+                           "\"memory\" [volume] takes only range and translate");
     }
 
     void checkSection(IntegrationParams& integration, const GivenKeys& given,
@@ -463,6 +473,11 @@ private:
 };
 
 }  // namespace
+
+void checkSceneValue(const std::string& origin, const std::string& assignment) {
+    // No file: every message names the origin the value came from.
+    SceneParser("").parse("", {assignment}, origin);
+}
 
 Scene loadScene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
     std::error_code ec;

@@ -20,6 +20,10 @@ Scene loadScene(const std::filesystem::path& path, const std::vector<std::string
 Scene parseScene(std::string_view text, const std::filesystem::path& path,
                  const std::vector<std::string>& overrides = {});
 
+/// Checks one "table.key=value" as --set would on a default scene, with messages that name
+/// `origin` where --set's name the option ("vmls.Grid: [volume] spacing = -1 must be > 0").
+void checkSceneValue(const std::string& origin, const std::string& assignment);
+
 /// The scene as TOML text that parseScene reads back into an equal Scene (scene_writer.cpp): every
 /// table and key in the reader's spelling, optional values only when set, paths absolute, numbers
 /// in their shortest exact form. Throws Error naming the key for a value no scene file can hold

@@ -216,7 +216,7 @@ FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params,
                     double q = glm::dot(d, d) * invH2;
                     if (q >= 1.0) continue;
                     visit(d, q, d * invH2,
-                          double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
+                          double(grid.samples()[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
                 }
     });
     out.gradient /= grid.spacing;  // to world units

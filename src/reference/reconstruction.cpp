@@ -21,7 +21,7 @@ double extended(const RegularGrid& grid, int i, int j, int k) {
     if (j >= n.y) return 2.0 * extended(grid, i, n.y - 1, k) - extended(grid, i, n.y - 2, k);
     if (k < 0) return 2.0 * extended(grid, i, j, 0) - extended(grid, i, j, 1);
     if (k >= n.z) return 2.0 * extended(grid, i, j, n.z - 1) - extended(grid, i, j, n.z - 2);
-    return double(grid.values[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
+    return double(grid.samples()[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]);
 }
 
 /// The cell (its lowest corner, in [0, n-2]) and the fraction within it, per axis.

@@ -121,11 +121,11 @@ struct FinalRay {
 }  // namespace
 
 GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
-    : m_buffer(ctx, grid.values.size() * sizeof(float), texelUsage()) {
-    if (grid.values.size() > ctx.limits().maxTexelBufferElements)
-        fail("the volume has ", grid.values.size(), " samples, more than the device's ",
+    : m_buffer(ctx, grid.samples().size() * sizeof(float), texelUsage()) {
+    if (grid.samples().size() > ctx.limits().maxTexelBufferElements)
+        fail("the volume has ", grid.samples().size(), " samples, more than the device's ",
              ctx.limits().maxTexelBufferElements, " texel-buffer elements");
-    m_buffer.upload(std::span<const float>(grid.values));
+    m_buffer.upload(grid.samples());
     m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
 }
 

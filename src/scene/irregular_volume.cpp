@@ -7,8 +7,6 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "mesh/curvilinear.h"
-#include "mesh/mesh_io.h"
-#include "mesh/plot3d.h"
 #include "points/ellipsoid_supports.h"
 #include "reference/field.h"
 
@@ -56,20 +54,18 @@ void assignMeshSupports(IrregularVolume& v, const Scene& scene,
         }
         v.octree = RedundantOctree::build(v.points);
     } catch (const Error& e) {
-        fail(scene.volume.file.string(), ": ", e.what());
+        fail(v.mesh.file.string(), ": ", e.what());
     }
     v.box = v.points.box();
 }
 
 }  // namespace
 
-std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
+std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData data) {
     auto v = std::make_shared<IrregularVolume>();
     std::vector<std::vector<uint32_t>> gridRings;
-    if (scene.volume.source == VolumeSource::Plot3d) {
-        const CurvilinearGrid grid = readPlot3d(scene.volume.file, scene.volume.solution,
-                                                scene.volume.array.empty() ? "density"
-                                                                           : scene.volume.array);
+    if (data.curvilinear) {
+        const CurvilinearGrid& grid = *data.curvilinear;
         CurvilinearMesh cm = tetrahedralize(grid);
         v->mesh = std::move(cm.mesh);
         gridRings = std::move(cm.rings);
@@ -78,9 +74,7 @@ std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene) {
                                                       cm.droppedTets,      grid.mach,
                                                       grid.reynolds};
     } else {
-        MeshReadOptions options;
-        options.arrayName = scene.volume.array;
-        v->mesh = readMesh(scene.volume.file, options);
+        v->mesh = std::move(*data.mesh);
     }
     for (dvec3& x : v->mesh.points) x += scene.volume.translate;
     assignMeshSupports(*v, scene, v->curvilinear ? &gridRings : nullptr);
@@ -114,7 +108,7 @@ std::shared_ptr<IrregularVolume> gridSamples(const Scene& scene, const RegularGr
         for (uint32_t j = 0; j < grid.dims.y; ++j)
             for (uint32_t i = 0; i < grid.dims.x; ++i) {
                 v->points.positions.push_back(grid.position(i, j, k));
-                v->points.values.push_back(grid.values[grid.index(i, j, k)]);
+                v->points.values.push_back(grid.samples()[grid.index(i, j, k)]);
             }
     v->points.radii.assign(v->points.positions.size(), radius);
     v->points.unit = unit;

@@ -13,6 +13,7 @@
 #include "points/point_set.h"
 #include "reference/tet_linear.h"
 #include "render/renderer.h"
+#include "scene/volume_data.h"
 #include "volume/regular_grid.h"
 
 namespace vmls {
@@ -43,10 +44,10 @@ struct IrregularVolume {
     std::vector<dvec2> spans(const dvec3& eye, const dvec3& dir) const;
 };
 
-/// The mesh, curvilinear grid or points of scene.volume (source "mesh" or "plot3d"), translated,
-/// with the supports and octree of scene.reconstruction (and tet_linear's tets). Throws Error
-/// naming the file.
-std::shared_ptr<IrregularVolume> loadIrregular(const Scene& scene);
+/// The mesh, curvilinear grid or points of `data` (irregular), translated by scene.volume, with
+/// the supports and octree of scene.reconstruction (and tet_linear's tets). Throws Error naming
+/// the data's file.
+std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData data);
 
 /// A regular grid's samples as scattered ones with the octree over them, each with the ball of
 /// radius support x the smallest spacing (the index window's support for isotropic spacing).

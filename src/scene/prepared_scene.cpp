@@ -8,6 +8,7 @@
 #include "io/scene_file.h"
 #include "scene/camera_resolution.h"
 #include "scene/grid_loading.h"
+#include "scene/volume_data.h"
 
 namespace vmls {
 
@@ -53,16 +54,36 @@ Prepared prepare(const std::filesystem::path& scene, const std::vector<std::stri
     return prepareScene(loadScene(scene, overrides), truth);
 }
 
-Prepared prepareScene(Scene scene, bool truth) {
+Prepared prepareScene(Scene scene, bool truth, const VolumeData* samples) {
     Prepared p;
     p.scene = std::move(scene);
     if (truth) p.scene.integration.scheme = Scheme::Truth;
-    if (p.scene.volume.irregular()) {
-        const Method m = p.scene.reconstruction.method;
-        if (m != Method::Mls && m != Method::TetLinear)
-            fail(p.scene.file.string(), ": [reconstruction] method = \"", toString(m),
-                 "\" needs a regular grid; meshes are reconstructed by \"mls\" or \"tet_linear\"");
-        p.irregular = loadIrregular(p.scene);
+    const bool memory = p.scene.volume.source == VolumeSource::Memory;
+    if (samples && !memory)
+        fail(p.scene.file.string(), ": samples in memory need [volume] source = \"memory\", but "
+             "source is \"", toString(p.scene.volume.source), "\"");
+    const ReconstructionParams& rec = p.scene.reconstruction;
+    const bool irregular = samples ? samples->irregular() : p.scene.volume.irregular();
+    if (irregular && rec.method != Method::Mls && rec.method != Method::TetLinear)
+        fail(p.scene.file.string(), ": [reconstruction] method = \"", toString(rec.method),
+             "\" needs a regular grid; meshes are reconstructed by \"mls\" or \"tet_linear\"");
+    // Read here (moved from) unless given in memory (copied from, the caller keeps them).
+    VolumeData data = samples ? *samples : readVolume(p.scene);
+    if (memory && !irregular) {
+        // The reader checks these for files (it knows the source); in memory the data tells.
+        if (rec.method == Method::TetLinear)
+            fail(p.scene.file.string(), ": [reconstruction] method = \"tet_linear\" interpolates "
+                 "in the tets of a mesh, but the samples in memory are ", data.summary());
+        if (rec.supportShape == SupportShape::Ellipsoid)
+            fail(p.scene.file.string(), ": [reconstruction] support_shape = \"ellipsoid\" fits "
+                 "each sample's ellipsoid to its mesh or grid neighbours, but the samples in "
+                 "memory are ", data.summary(), "; a regular grid's supports are per axis already");
+    }
+    if (irregular) {
+        if (memory && rec.method == Method::TetLinear && data.mesh && data.mesh->scattered())
+            fail(p.scene.file.string(), ": [reconstruction] method = \"tet_linear\" interpolates "
+                 "in the tets of a mesh, but the samples are ", data.summary());
+        p.irregular = buildIrregular(p.scene, std::move(data));
         p.grid = placeholderGrid();
         p.grid.minValue = *std::min_element(p.irregular->points.values.begin(),
                                             p.irregular->points.values.end());
@@ -70,7 +91,7 @@ Prepared prepareScene(Scene scene, bool truth) {
                                             p.irregular->points.values.end());
         resolveCamera(p.scene.camera, p.irregular->box);
     } else {
-        p.grid = loadRegularGrid(p.scene.volume, p.scene.file);
+        p.grid = std::move(*data.grid);
         p.grid.origin += p.scene.volume.translate;
         resolveCamera(p.scene.camera, p.grid.box());
         if (p.scene.reconstruction.neighbourSearch == NeighbourSearch::Octree)

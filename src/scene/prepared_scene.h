@@ -37,7 +37,11 @@ struct Prepared {
 Prepared prepare(const std::filesystem::path& scene, const std::vector<std::string>& overrides,
                  bool truth);
 
-/// The same for a scene already loaded (an edited one: vmls view).
-Prepared prepareScene(Scene scene, bool truth = false);
+struct VolumeData;
+
+/// The same for a scene already loaded (an edited one: vmls view, the Python module). `samples`
+/// are the volume when [volume] source = "memory" (and only then); they are copied (a grid whose
+/// samples are borrowed stays borrowed).
+Prepared prepareScene(Scene scene, bool truth = false, const VolumeData* samples = nullptr);
 
 }  // namespace vmls

@@ -73,17 +73,9 @@ RegularGrid readRawVolume(const VolumeParams& desc, const std::filesystem::path&
     if (!ok) fail("cannot read raw volume file '", path.string(), "': ", std::strerror(err));
 
     grid.values.resize(size_t(count));
-    for (size_t n = 0; n < size_t(count); ++n) {
-        const double v = decode(bytes.data() + n * sampleBytes, desc.dtype, desc.bigEndian);
-        if (!std::isfinite(v)) {
-            const size_t i = n % grid.dims.x;
-            const size_t j = (n / grid.dims.x) % grid.dims.y;
-            const size_t k = n / (size_t(grid.dims.x) * grid.dims.y);
-            fail("raw volume file '", path.string(), "': sample (i, j, k) = (", i, ", ", j, ", ",
-                 k, ") is ", v, "; every sample must be finite (this is the first bad one)");
-        }
-        grid.values[n] = float(v);
-    }
+    for (size_t n = 0; n < size_t(count); ++n)
+        grid.values[n] = float(decode(bytes.data() + n * sampleBytes, desc.dtype, desc.bigEndian));
+    grid.checkFinite(cat("raw volume file '", path.string(), "'"));
     grid.updateValueRange();
     return grid;
 }

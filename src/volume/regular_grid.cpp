@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/error.h"
 #include "shared/marschner_lobb.h"
 
 namespace vmls {
@@ -38,8 +39,21 @@ RegularGrid sampleMarschnerLobb(const uvec3& dims, const dvec3& origin, const dv
     return sampleGrid(dims, origin, spacing, [](const dvec3& p) { return marschnerLobb(p); });
 }
 
+void RegularGrid::checkFinite(const std::string& what) const {
+    const std::span<const float> s = samples();
+    for (size_t n = 0; n < s.size(); ++n) {
+        if (std::isfinite(s[n])) continue;
+        const size_t i = n % dims.x;
+        const size_t j = (n / dims.x) % dims.y;
+        const size_t k = n / (size_t(dims.x) * dims.y);
+        fail(what, ": sample (i, j, k) = (", i, ", ", j, ", ", k, ") is ", double(s[n]),
+             "; every sample must be finite (this is the first bad one)");
+    }
+}
+
 void RegularGrid::updateValueRange() {
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    const std::span<const float> s = samples();
+    const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
     minValue = double(*lo);
     maxValue = double(*hi);
 }

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "core/math.h"
@@ -15,12 +18,21 @@ struct RegularGrid {
     uvec3 dims{0};
     dvec3 origin{0.0};
     dvec3 spacing{1.0};
-    std::vector<float> values;
+    std::vector<float> values;        // the samples, unless `borrowed` is set
+    std::span<const float> borrowed;  // samples in memory the caller owns (a Python array), kept
+    std::shared_ptr<const void> owner;  // alive by `owner`; then `values` is empty
     double minValue = 0.0;  // data min
     double maxValue = 0.0;  // data max
 
-    /// Sets minValue and maxValue from the values (which must not be empty).
+    /// The samples, wherever they are (every reader of a grid goes through this).
+    std::span<const float> samples() const {
+        return borrowed.data() ? borrowed : std::span<const float>(values);
+    }
+    /// Sets minValue and maxValue from the samples (which must not be empty).
     void updateValueRange();
+    /// Throws Error "<what>: sample (i, j, k) = (...) is nan; every sample must be finite (this
+    /// is the first bad one)" for the first non-finite sample.
+    void checkFinite(const std::string& what) const;
 
     size_t index(uint32_t i, uint32_t j, uint32_t k) const {
         return size_t(i) + size_t(dims.x) * (size_t(j) + size_t(dims.y) * size_t(k));

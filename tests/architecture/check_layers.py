@@ -21,7 +21,7 @@ import tempfile
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 LINK = re.compile(r'target_link_libraries\(\s*([\w:-]+)(.*?)\)', re.S)
-LIBRARY = re.compile(r'add_(?:library|executable)\(\s*([\w-]+)')
+LIBRARY = re.compile(r'(?:add_(?:library|executable)|pybind11_add_module)\(\s*([\w-]+)')
 BUILD_SETTINGS = {"vmls_warnings"}  # an interface target of compiler flags, not a module's code
 
 

@@ -1,0 +1,19 @@
+// A prepared scene rendered on a Vulkan device, as vmls render and the Python module do it: one
+// context, one SceneRenderer, and the checks that turn a validation message or a ray cut short
+// into an error.
+#pragma once
+
+#include "base/camera.h"
+#include "base/rendering.h"
+#include "gpu/vulkan_context.h"
+#include "preint/preint_table.h"
+#include "scene/prepared_scene.h"
+
+namespace vmls {
+
+/// Renders `p` on the device `gpu` picks. Throws Error when the validation layer (if enabled)
+/// reported anything or when a ray did not finish.
+Rendering renderOnGpu(const Prepared& p, const PreintTables& tables, const CameraBasis& camera,
+                      const GpuOptions& gpu);
+
+}  // namespace vmls
