@@ -312,13 +312,6 @@ PYBIND11_MODULE(_vmls, m) {
         })
         .def_property_readonly("samples_address", [](const PyVolume& v) {
             return uint64_t(reinterpret_cast<uintptr_t>(v.grid().samples().data()));
-        })
-        .def_property_readonly("points", [](const PyVolume& v) {
-            if (v.data->grid) fail("a regular grid has no point list; see dims, origin, spacing");
-            const std::vector<dvec3>& pts = v.data->mesh ? v.data->mesh->points
-                                                         : v.data->curvilinear->points;
-            py::bytes raw(reinterpret_cast<const char*>(pts.data()), pts.size() * sizeof(dvec3));
-            return raw;
         });
 
     m.def("make_grid", &makeGrid, py::arg("values"), py::arg("spacing"), py::arg("origin"));

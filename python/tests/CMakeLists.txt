@@ -14,3 +14,10 @@ foreach(name grid errors volumes)
 endforeach()
 # The bucky ball's tet mesh comes from the CLI tests' fixture.
 set_tests_properties(python.volumes PROPERTIES FIXTURES_REQUIRED bucky_mesh)
+
+# pip install . in a fresh virtual environment (scikit-build-core from PyPI, the Debian libraries
+# from .ci/install), then the README's example with the installed module.
+add_test(NAME python.pip_install
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/pip_install)
+set_tests_properties(python.pip_install PROPERTIES LABELS "gpu;python;packaging" TIMEOUT 1200)

@@ -81,6 +81,7 @@ def test_the_image_shows_itself_and_saves_like_vmls_render(tmp_path, ml_scene_im
     for name in ("ml.exr", "ml.png", "ml.json"):
         assert (tmp_path / name).stat().st_size > 0
     assert (tmp_path / "ml.png").read_bytes()[:8] == png[:8]
+    assert image[..., 3]._repr_png_() is None  # a slice shows as an array
 
 
 def test_progress_reaches_the_callback():

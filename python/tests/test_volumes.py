@@ -185,7 +185,7 @@ def test_bluntfin_loads_as_the_scene_reads_it():
     assert rmse(image, file_image) == 0.0
 
 
-def test_scene_keys_round_trip():
+def test_scene_keys_round_trip(tmp_path):
     scene = vmls.Scene()
     scene.set("camera.width", 256)
     scene.set("integration.scheme", "standard")
@@ -194,7 +194,9 @@ def test_scene_keys_round_trip():
     assert scene.get("camera.width") == 256
     assert scene.get("integration.scheme") == "standard"
     assert scene.get("lighting.lights")[0]["intensity"] == 0.8
-    again = vmls.Scene.from_toml  # from the text vmls writes
-    text = scene.to_toml()
+    text = scene.to_toml(tmp_path / "saved.toml")
     assert "width = 256" in text and 'scheme = "standard"' in text
-    assert again is not None
+    again = vmls.Scene.from_toml(tmp_path / "saved.toml")
+    assert again.to_toml() == text
+    assert again.get("lighting.lights") == scene.get("lighting.lights")
+    assert "camera" in str(again) and "width = 256" in str(again)

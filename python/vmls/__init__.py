@@ -226,7 +226,9 @@ class Image(np.ndarray):
     """A rendered image: float32 (height, width, 4), linear premultiplied RGBA, row 0 at the top
     (as the EXR). Notebooks show it (over black, sRGB, as the PNG preview)."""
 
-    def _repr_png_(self) -> bytes:
+    def _repr_png_(self) -> Optional[bytes]:
+        if self.ndim != 3 or self.shape[2] != 4:
+            return None  # a slice of an image: numpy's own display
         return _vmls.encode_png(np.ascontiguousarray(self, dtype=np.float32))
 
     def save(self, path: str | os.PathLike, stats: Optional[dict] = None) -> str:
