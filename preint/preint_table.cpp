@@ -24,6 +24,28 @@ constexpr double kMaxDepthPerStep = 0.25;
 constexpr double kNegligibleTransmittance = 1e-16;
 // Sub-steps per transfer-function piece are capped; kNegligibleTransmittance ends long ones early.
 constexpr double kMaxSubSteps = 1e9;
+// A piece that would need more sub-steps than this is first cut where its transmittance becomes
+// negligible (opaque pieces: an iso peak of tau 1e12 costs what one of tau 1 does). Pieces below
+// it are integrated exactly as before, bit for bit.
+constexpr double kCutSubSteps = 4096.0;
+
+// The length of the part of a piece (length L, tau linear from tauA to tauB) that matters: where
+// its optical depth tauA u + (tauB - tauA) u^2 / (2L) reaches -ln(kNegligibleTransmittance /
+// scale) plus a margin, beyond which the transmittance, times scale, is below
+// kNegligibleTransmittance and the integrals gain less than that times the piece length. L itself
+// when the whole piece matters or is cheap enough to integrate whole.
+double relevantLength(double L, double tauA, double tauB, double maxStep, double scale) {
+    const double depth = 0.5 * L * (tauA + tauB);
+    const double n = std::max({1.0, L / maxStep, depth / kMaxDepthPerStep});
+    if (n <= kCutSubSteps || !(scale > 0.0)) return L;
+    const double target = std::log(scale / kNegligibleTransmittance) + 8.0;
+    if (!(depth > target)) return L;
+    // The root in (0, L) of c2 u^2 + tauA u - target (depth increases along the piece), in the
+    // form that does not cancel.
+    const double c2 = 0.5 * (tauB - tauA) / L;
+    const double u = 2.0 * target / (tauA + std::sqrt(std::max(0.0, tauA * tauA + 4.0 * c2 * target)));
+    return std::min(L, u);
+}
 
 // 5-point Gauss-Legendre rule on [0, 1] (nodes (1 +- xi)/2, weights w/2 of the [-1, 1] rule).
 constexpr std::array<double, 5> kGlNode = {
@@ -38,6 +60,10 @@ constexpr std::array<double, 5> kGlWeight = {
 // the transmittance at the piece start; the integral stops once scale * exp(...) is negligible.
 double transmittanceIntegral(double L, double tauA, double tauB, double maxStep, double scale) {
     if (tauA == tauB) return tauA == 0.0 ? L : -std::expm1(-tauA * L) / tauA;
+    if (const double cut = relevantLength(L, tauA, tauB, maxStep, scale); cut < L) {
+        tauB = tauA + (tauB - tauA) * cut / L;
+        L = cut;
+    }
     double depth = 0.5 * L * (tauA + tauB);
     double n = std::ceil(std::max({1.0, L / maxStep, depth / kMaxDepthPerStep}));
     n = std::min(n, kMaxSubSteps);
@@ -102,6 +128,10 @@ Moments transmittanceMoments(double L, double tauA, double tauB, double maxStep,
     if (tauA == tauB) {
         double g0 = tauA == 0.0 ? L : -std::expm1(-tauA * L) / tauA;
         return {g0, L * L * firstMoment(tauA * L)};
+    }
+    if (const double cut = relevantLength(L, tauA, tauB, maxStep, scale); cut < L) {
+        tauB = tauA + (tauB - tauA) * cut / L;
+        L = cut;
     }
     double depth = 0.5 * L * (tauA + tauB);
     double n = std::ceil(std::max({1.0, L / maxStep, depth / kMaxDepthPerStep}));

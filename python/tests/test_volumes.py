@@ -62,6 +62,21 @@ def test_torso_from_pyvista_renders_as_the_file():
     assert stats["mls_evaluations"] == file_stats["mls_evaluations"]
 
 
+def test_a_legacy_file_vtk_writes_with_field_data_renders_as_the_original(tmp_path):
+    # VTK's own legacy writer, BINARY and ASCII, with the data set's FIELD data (a time value)
+    # before POINTS: vmls render's reader reads it as the original file.
+    need_pyvista()
+    file_image, _ = scene_image("torso.toml")
+    grid = pyvista.read(DATA / "utah_torso_tet" / "utahtorso_lowres_voltage_tets.vtk")
+    grid.field_data["TimeValue"] = np.array([0.5])
+    for binary in (True, False):
+        path = tmp_path / f"torso_{'binary' if binary else 'ascii'}.vtk"
+        grid.save(path, binary=binary)
+        assert b"FIELD FieldData" in path.read_bytes()[:4096]
+        image, _ = with_volume("torso.toml", vmls.load(path))
+        assert rmse(image, file_image) == 0.0, path.name
+
+
 def test_bucky_tets_as_a_pyvista_unstructured_grid_renders_as_the_file():
     need_pyvista()
     file_image, _ = scene_image("bucky_tets.toml")

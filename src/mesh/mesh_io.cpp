@@ -340,7 +340,8 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
             size_t n = in.count("the table size");
             in.numbers(4 * n, in.binary ? "unsigned_char" : "float", scratch, "LOOKUP_TABLE");
         } else if (key == "field") {
-            if (target == None) fail(in.where(), ": FIELD before POINT_DATA or CELL_DATA");
+            // Before POINT_DATA or CELL_DATA it is the data set's own FIELD data (VTK writes
+            // time values and metadata there, before POINTS): read past it.
             in.word("the FIELD name");
             size_t arrays = in.count("the FIELD array count");
             for (size_t i = 0; i < arrays; ++i) {

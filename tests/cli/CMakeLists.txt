@@ -160,6 +160,12 @@ set_tests_properties(cli.scene_torus_tets PROPERTIES FIXTURES_REQUIRED torus_mes
 vmls_cli_test(scene_bucky_tets ok "1[01][0-9][0-9][0-9][0-9][0-9] tets" cpu
               ARGS info ${PROJECT_SOURCE_DIR}/scenes/bucky_tets.toml)
 set_tests_properties(cli.scene_bucky_tets PROPERTIES FIXTURES_REQUIRED bucky_mesh)
+# An opaque isosurface of tau 2^32 - 1 (a mutated scene file hung building its tables).
+vmls_cli_test(render_opaque_iso ok "opaque_iso.exr: 32x32" gpu
+              ARGS render ${PROJECT_SOURCE_DIR}/scenes/marschner_lobb.toml --validate
+                   --set camera.width=32 --set camera.height=32
+                   --set transfer.iso=[{value=0.5,tau=4294967295}] -o ${CLI_OUT}/opaque_iso.exr
+              FILES ${CLI_OUT}/opaque_iso.exr IMAGE ${CLI_OUT}/opaque_iso.exr SIZE 32x32)
 vmls_cli_test(render_torso ok "torso.exr: 48x48" gpu
               ARGS render ${PROJECT_SOURCE_DIR}/scenes/torso.toml --validate --set camera.width=48
                    --set camera.height=48 -o ${CLI_OUT}/torso.exr

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <random>
@@ -118,6 +119,37 @@ TEST(MeshRead, TetraMeshAsciiVtk) {
     auto [lo, hi] = std::minmax_element(m.values.begin(), m.values.end());
     EXPECT_EQ(*lo, 0.0);
     EXPECT_EQ(*hi, 4.0);
+}
+
+// VTK writes the data set's own FIELD data (time values, metadata) after DATASET, before POINTS:
+// the reader reads past it, ASCII and BINARY (big-endian doubles and ints).
+TEST(MeshRead, DatasetFieldDataBeforePoints) {
+    const std::string dataset = "DATASET UNSTRUCTURED_GRID\n";
+    std::string ascii = vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"});
+    ascii.insert(ascii.find(dataset) + dataset.size(),
+                 "FIELD FieldData 2\nTimeValue 1 1 double\n0.25\nCycle 2 1 int\n3 4\n");
+    const TetMesh a = readMesh(writeFile("dataset_field.vtk", ascii));
+    EXPECT_EQ(a.points.size(), 4u);
+    EXPECT_EQ(a.values, (std::vector<double>{0, 1, 2, 3}));
+
+    std::ifstream in(kSmall / "CylinderLinear.vtk", std::ios::binary);
+    std::string binary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = binary.find(dataset);
+    ASSERT_NE(at, std::string::npos);
+    std::string field = "FIELD FieldData 2\nTimeValue 1 1 double\n";
+    const unsigned char time[8] = {0x3f, 0xd0, 0, 0, 0, 0, 0, 0};  // 0.25, big-endian
+    field.append(reinterpret_cast<const char*>(time), 8);
+    field += "\nCycle 2 1 int\n";
+    const unsigned char cycle[8] = {0, 0, 0, 3, 0, 0, 0, 4};
+    field.append(reinterpret_cast<const char*>(cycle), 8);
+    field += "\n";
+    binary.insert(at + dataset.size(), field);
+    const TetMesh b = readMesh(writeFile("dataset_field_binary.vtk", binary));
+    const TetMesh original = readMesh(kSmall / "CylinderLinear.vtk");
+    EXPECT_EQ(b.points, original.points);
+    EXPECT_EQ(b.tets, original.tets);
+    EXPECT_EQ(b.values, original.values);
+    EXPECT_EQ(b.valueName, original.valueName);
 }
 
 TEST(MeshRead, CylinderBinaryVtk) {

@@ -150,6 +150,74 @@ TEST(IntegrateSegment, MatchesBruteForce) {
                                 << ", " << cases[worst].z;
 }
 
+// An opaque isosurface: a peak of extinction tau between faint neighbours (as mergeIsoPeaks
+// makes them), for the tests of very large tau.
+TransferFunction peakTf(double tau) {
+    return TransferFunction({{0.0, {0.1, 0.2, 0.9}, 0.0},
+                             {0.49, {0.2, 0.6, 0.3}, 0.5},
+                             {0.5, {1.0, 0.9, 0.2}, tau},
+                             {0.51, {0.9, 0.3, 0.1}, 0.5},
+                             {1.0, {0.6, 0.6, 0.6}, 1.0}},
+                            {0.0, 1.0});
+}
+
+// Pieces too deep for uniform sub-steps are cut where their transmittance is negligible: at tau
+// = 1e5 (where the uncut quadrature still finishes) the cut integral matches brute force in both
+// directions and weighted, and an entry that crosses the peak is opaque.
+TEST(IntegrateSegment, OpaquePeakMatchesBruteForce) {
+    const TransferFunction tf = peakTf(1e5);
+    const std::vector<dvec3> cases = {{0.3, 0.7, 1.0}, {0.7, 0.3, 1.0}, {0.45, 0.5, 0.2},
+                                      {0.499, 0.52, 0.05}, {0.0, 1.0, 2.0}};
+    std::vector<double> err(cases.size());
+    parallelFor(cases.size(), [&](size_t i) {
+        const dvec3 c = cases[i];
+        const dvec4 got = integrateSegment(tf, c.x, c.y, c.z, 0.01);
+        const WeightedSegment w = integrateSegmentWeighted(tf, c.x, c.y, c.z, 0.01);
+        // Fine enough for an optical depth of ~2e3 over the peak's flank: 0.01 per step.
+        const dvec4 want = bruteForce(tf, c.x, c.y, c.z, 4000000);
+        err[i] = std::max(maxAbsDiff(got, want), maxAbsDiff(w.front + w.back, want));
+        EXPECT_GE(got.w, 1.0 - 1e-12) << "case " << i;
+    });
+    const size_t worst = worstIndex(err);
+    std::printf("opaque peak (tau 1e5): max abs error %.3g against brute force\n", err[worst]);
+    EXPECT_LE(err[worst], 1e-6) << "case " << worst;
+}
+
+// tau = 1e12 (and 2^32 - 1, which a mutated scene file gave): the tables of a 16-node scene table
+// build (they took minutes to hours when sub-steps grew with the optical depth), every entry is
+// finite, an entry through the peak is opaque with a colour from the transfer function's, and a
+// slab of constant tau 1e12 is exactly its colour (the analytic opaque slab).
+TEST(PreintTables, HugeTauBuildsAndIsOpaque) {
+    for (double tau : {4294967295.0, 1e12}) {
+        const TransferFunction tf = peakTf(tau);
+        const std::vector<double> lengths = standardLengths(2.0);
+        for (bool weighted : {false, true}) {
+            PreintTables t = buildPreintTables(tf, 16, lengths, lengths.back() / 4.0, nullptr,
+                                               weighted);
+            for (size_t i = 0; i < t.texels.size(); ++i) {
+                const vec4 v = t.texels[i];
+                ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+                            std::isfinite(v.w))
+                    << "tau " << tau << " texel " << i;
+            }
+            // Node 7 is below the peak, node 8 above it (s = 7/15, 8/15), at every length.
+            for (uint32_t j = 0; j < t.levels(); ++j) {
+                const float alpha = weighted ? t.texelWeighted(j, 7, 8, 0).w +
+                                                   t.texelWeighted(j, 7, 8, 1).w
+                                             : t.texel(j, 7, 8).w;
+                EXPECT_GE(alpha, 1.0f - 1e-6f) << "tau " << tau << " level " << j;
+            }
+        }
+        const dvec4 through = integrateSegment(tf, 0.45, 0.55, 1.0, 0.01);
+        EXPECT_GE(through.w, 1.0 - 1e-12);
+        for (int c = 0; c < 3; ++c) EXPECT_TRUE(through[c] >= 0.1 && through[c] <= 1.0) << c;
+        const TransferFunction slab({{0.0, {0.3, 0.6, 0.9}, tau}, {1.0, {0.3, 0.6, 0.9}, tau}},
+                                    {0.0, 1.0});
+        const dvec4 v = integrateSegment(slab, 0.2, 0.8, 0.5, 0.01);
+        EXPECT_LE(maxAbsDiff(v, dvec4(0.3, 0.6, 0.9, 1.0)), 1e-12) << "tau " << tau;
+    }
+}
+
 TEST(IntegrateSegment, StepTransferFunctionIsExact) {
     // Constant (c_a, tau_a) below s = 0.5 and (c_b, tau_b) above: the segment is two slabs.
     dvec3 ca(0.2, 0.4, 0.6), cb(0.9, 0.5, 0.1);
