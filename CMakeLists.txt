@@ -15,6 +15,7 @@ option(VMLS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF
 option(VMLS_BUILD_TESTS "Build the test suite" ON)
 option(VMLS_PYTHON "Build the Python module (python/; needs pybind11)" ON)
 option(VMLS_BUILD_APP "Build the vmls command, the window and the studies" ON)
+option(VMLS_FUZZ "Build the libFuzzer targets of the readers (clang; tests/fuzz/run_fuzz.sh)" OFF)
 if(VMLS_PYTHON)
   # The module links the static libraries into a shared object.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
@@ -61,6 +62,9 @@ if(VMLS_BUILD_APP)
 endif()
 if(VMLS_PYTHON)
   add_subdirectory(python)
+endif()
+if(VMLS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(VMLS_BUILD_TESTS AND VMLS_BUILD_APP)

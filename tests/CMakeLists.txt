@@ -10,3 +10,10 @@ add_subdirectory(cli)
 add_subdirectory(view)
 add_subdirectory(support/tests)
 add_subdirectory(architecture)
+
+# The readers under libFuzzer with the sanitizers, a fixed count of executions each (clang from
+# .ci/install; tests/fuzz/README.md for long runs).
+add_test(NAME fuzz.readers
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/fuzz 5000)
+set_tests_properties(fuzz.readers PROPERTIES LABELS "cpu;fuzz" TIMEOUT 1500)

@@ -81,7 +81,10 @@ public:
         Scene scene;
         scene.file = m_file;
         const auto names = sceneSectionNames();
-        for (auto&& [key, node] : root) {
+        // Named references, not structured bindings: lambdas below capture them (clang 14).
+        for (auto&& entry : root) {
+            const toml::key& key = entry.first;
+            const toml::node& node = entry.second;
             const std::string_view name = key.str();
             if (std::find(names.begin(), names.end(), name) == names.end()) {
                 const std::string tables = joined(names, [](auto n) { return cat("[", n, "]"); });
@@ -238,7 +241,9 @@ private:
     GivenKeys parseSection(const toml::table& table, const SettingsSection<S>& section,
                            S& params) const {
         GivenKeys given;
-        for (auto&& [key, node] : table) {
+        for (auto&& entry : table) {
+            const toml::key& key = entry.first;
+            const toml::node& node = entry.second;
             const Setting<S>* setting = section.find(key.str());
             if (!setting) unknownKey(key, section);
             const std::string what = cat(section.header, " ", setting->key);
