@@ -13,11 +13,12 @@ targets=("$@")
 command -v clang++ > /dev/null || { echo "clang++ is missing: bash .ci/install installs it" >&2; exit 1; }
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+mkdir -p "$build"
 cmake -S "$repo" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
-  -DVMLS_FUZZ=ON -DVMLS_PYTHON=OFF -DVMLS_BUILD_APP=OFF -DVMLS_BUILD_TESTS=OFF "${launcher[@]}" > "$build.configure.log" \
-  || { cat "$build.configure.log" >&2; exit 1; }
+  -DVMLS_FUZZ=ON -DVMLS_PYTHON=OFF -DVMLS_BUILD_APP=OFF -DVMLS_BUILD_TESTS=OFF "${launcher[@]}" > "$build/configure.log" \
+  || { cat "$build/configure.log" >&2; exit 1; }
 cmake --build "$build" --target fuzz_targets
 python3 "$repo/tests/fuzz/make_seeds.py" "$repo" "$build/seeds"
 status=0
