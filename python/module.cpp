@@ -284,7 +284,11 @@ PYBIND11_MODULE(_vmls, m) {
         try {
             if (p) std::rethrow_exception(p);
         } catch (const Error& e) {
-            error(e.what());
+            // Messages may quote bytes of a broken file: invalid UTF-8 is replaced, not lost.
+            const std::string message = e.what();
+            py::object text = py::reinterpret_steal<py::object>(
+                PyUnicode_DecodeUTF8(message.data(), py::ssize_t(message.size()), "replace"));
+            PyErr_SetObject(error.ptr(), text.ptr());
         }
     });
 

@@ -104,7 +104,7 @@ def test_mixed_cells_are_counted_and_skipped():
         vmls.from_pyvista(only_triangles)
 
 
-def test_image_data_from_pyvista_renders_as_the_raw_file():
+def test_image_data_from_pyvista_renders_as_the_raw_file(tmp_path):
     need_pyvista()
     file_image, _ = scene_image("bucky.toml")
     scene = vmls.Scene.from_toml(ROOT / "scenes" / "bucky.toml")
@@ -117,6 +117,15 @@ def test_image_data_from_pyvista_renders_as_the_raw_file():
     assert isinstance(grid, vmls.Grid) and grid.dims == (nx, ny, nz)
     image, _ = with_volume("bucky.toml", grid)
     assert rmse(image, file_image) == 0.0
+    # The same image as a legacy VTK STRUCTURED_POINTS file written by VTK, BINARY and ASCII.
+    for binary in (True, False):
+        path = tmp_path / f"bucky_{'binary' if binary else 'ascii'}.vtk"
+        image_data.save(path, binary=binary)
+        assert b"STRUCTURED_POINTS" in path.read_bytes()[:4096]
+        legacy = vmls.load(path)
+        assert isinstance(legacy, vmls.Grid) and legacy.dims == (nx, ny, nz)
+        image, _ = with_volume("bucky.toml", legacy)
+        assert rmse(image, file_image) == 0.0, path.name
     # vmls.load reads the same raw file with the scene's keys.
     loaded = vmls.load(scene.get("volume.file"), dims=[nx, ny, nz], dtype="u8",
                        spacing=scene.get("volume.spacing"), origin=scene.get("volume.origin"))
@@ -141,6 +150,12 @@ def test_scattered_points_render_as_an_xyzf_file(tmp_path):
         cloud = pyvista.PolyData(xyz)
         cloud.point_data["f"] = values
         scene.volume = vmls.from_pyvista(cloud)
+        image, _ = render(scene, 32)
+        assert rmse(image, file_image) == 0.0
+        # Legacy POLYDATA (points and their VERTICES) written by VTK.
+        cloud.save(tmp_path / "cloud.vtk", binary=True)
+        scene.volume = vmls.load(tmp_path / "cloud.vtk")
+        assert isinstance(scene.volume, vmls.Points)
         image, _ = render(scene, 32)
         assert rmse(image, file_image) == 0.0
 
@@ -186,6 +201,38 @@ def test_curvilinear_grid_renders_as_its_plot3d_file(tmp_path):
                                         z.astype(np.float32).astype(np.float64))
     structured.point_data["density"] = density.transpose(2, 1, 0).reshape(-1)
     scene.volume = vmls.from_pyvista(structured)
+    image, _ = render(scene, 32)
+    assert rmse(image, file_image) == 0.0
+    # Legacy STRUCTURED_GRID written by VTK, BINARY and ASCII.
+    for binary in (True, False):
+        path = tmp_path / f"bent_{'binary' if binary else 'ascii'}.vtk"
+        structured.save(path, binary=binary)
+        assert b"STRUCTURED_GRID" in path.read_bytes()[:4096]
+        scene.volume = vmls.load(path)
+        assert isinstance(scene.volume, vmls.Curvilinear)
+        image, _ = render(scene, 32)
+        # VTK's ASCII writer rounds floats to 9 significant digits: not lossless.
+        assert rmse(image, file_image) <= (0.0 if binary else 1e-5), path.name
+
+
+def test_rectilinear_grid_renders_as_the_same_curvilinear_grid(tmp_path):
+    need_pyvista()
+    x = np.array([0.0, 0.1, 0.25, 0.3, 0.5, 0.8])
+    y = np.array([0.0, 0.2, 0.3, 0.45, 0.6])
+    z = np.array([0.0, 0.15, 0.3, 0.5])
+    grid = pyvista.RectilinearGrid(x, y, z)
+    px, py, pz = np.asarray(grid.points).T
+    grid.point_data["f"] = np.sin(5 * px) + py * pz
+    grid.save(tmp_path / "rect.vtk", binary=True)
+    assert b"RECTILINEAR_GRID" in (tmp_path / "rect.vtk").read_bytes()[:4096]
+    loaded = vmls.load(tmp_path / "rect.vtk")
+    assert isinstance(loaded, vmls.Curvilinear)
+    scene = vmls.Scene()  # the default transfer function spans the data
+    scene.volume = loaded
+    file_image, _ = render(scene, 32)
+    xyz = np.asarray(grid.points).reshape(len(z), len(y), len(x), 3).transpose(2, 1, 0, 3)
+    values = np.asarray(grid.point_data["f"]).reshape(len(z), len(y), len(x)).transpose(2, 1, 0)
+    scene.volume = vmls.Curvilinear(xyz, values)
     image, _ = render(scene, 32)
     assert rmse(image, file_image) == 0.0
 

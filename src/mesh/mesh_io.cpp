@@ -1,10 +1,12 @@
 #include "mesh/mesh_io.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -184,11 +186,14 @@ private:
     size_t typeSize(const std::string& type, const char* what) const {
         if (type == "char" || type == "unsigned_char" || type == "bit") return 1;
         if (type == "short" || type == "unsigned_short") return 2;
-        if (type == "int" || type == "unsigned_int" || type == "float") return 4;
+        // VTK's legacy writer writes vtkIdType arrays as 32-bit ints (vtkDataWriter), whatever
+        // the width of vtkIdType in the build that wrote them.
+        if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtkidtype")
+            return 4;
         // "long" is written by the platform's sizeof(long); VTK's writers on LP64 systems (the
         // ones still writing it) use 8 bytes.
         if (type == "long" || type == "unsigned_long" || type == "double" ||
-            type == "vtktypeint64" || type == "vtktypeuint64" || type == "vtkidtype")
+            type == "vtktypeint64" || type == "vtktypeuint64")
             return 8;
         fail(where(), ": unknown data type '", type, "' in ", what);
     }
@@ -204,7 +209,7 @@ private:
         if (type == "unsigned_char" || type == "bit") return double(p[0]);
         if (type == "short") return double(int16_t(be(2)));
         if (type == "unsigned_short") return double(uint16_t(be(2)));
-        if (type == "int") return double(int32_t(be(4)));
+        if (type == "int" || type == "vtkidtype") return double(int32_t(be(4)));
         if (type == "unsigned_int") return double(uint32_t(be(4)));
         if (type == "unsigned_long" || type == "vtktypeuint64") return double(be(8));
         return double(int64_t(be(8)));
@@ -217,6 +222,24 @@ private:
     bool m_sawBinary = false;
 };
 
+/// At most 40 bytes of `word` with anything but printable ASCII as \xNN: a keyword read where
+/// binary data is (a block of the wrong length) stays readable in a message.
+std::string printable(std::string_view word) {
+    std::string out;
+    for (char ch : word.substr(0, 40)) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c >= 0x20 && c < 0x7f) {
+            out += ch;
+        } else {
+            char buffer[8];
+            std::snprintf(buffer, sizeof buffer, "\\x%02x", unsigned(c));
+            out += buffer;
+        }
+    }
+    if (word.size() > 40) out += "...";
+    return out;
+}
+
 struct VtkArray {
     std::string name;
     std::string kind;  // SCALARS, FIELD, VECTORS, ...
@@ -226,7 +249,7 @@ struct VtkArray {
 
 }  // namespace
 
-TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
+VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) {
     VtkCursor in(readWholeFile(file), file);
     const std::string name = file.string();
     std::string magic = in.line();
@@ -243,8 +266,24 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
     if (lower(std::string(in.word("DATASET"))) != "dataset")
         fail(in.where(), ": expected DATASET UNSTRUCTURED_GRID");
     std::string type = lower(std::string(in.word("the dataset type")));
-    if (type != "unstructured_grid")
-        fail(in.where(), ": DATASET ", type, " is not supported; vmls reads UNSTRUCTURED_GRID");
+    const bool structuredPoints = type == "structured_points";
+    const bool rectilinear = type == "rectilinear_grid";
+    if (type != "unstructured_grid" && type != "polydata" && !structuredPoints && !rectilinear &&
+        type != "structured_grid")
+        fail(in.where(), ": DATASET ", type, " is not a legacy VTK data set vmls knows "
+             "(UNSTRUCTURED_GRID, POLYDATA, STRUCTURED_POINTS, STRUCTURED_GRID, RECTILINEAR_GRID)");
+    VtkDataset out;
+    out.type = type;
+    bool haveDims = false;
+    std::array<std::vector<double>, 3> coordinates;  // rectilinear: X, Y, Z_COORDINATES
+    // Header values of structured data sets are text even in BINARY files.
+    auto textNumber = [&](const char* what) {
+        std::string_view w = in.word(what);
+        double v = 0.0;
+        if (!parseDouble(w, v) || !std::isfinite(v))
+            fail(in.where(), ": malformed number '", w, "' for ", what);
+        return v;
+    };
 
     std::vector<double> points, cells, offsets, connectivity, cellTypes;
     bool haveCells = false, newCells = false, haveTypes = false, havePoints = false;
@@ -262,7 +301,43 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
 
     while (!in.atEnd()) {
         std::string key = lower(std::string(in.word("a keyword")));
-        if (key == "points") {
+        if (key == "dimensions") {
+            for (int a = 0; a < 3; ++a) {
+                const size_t n = in.count("DIMENSIONS");
+                if (n < 1 || n > 65536)
+                    fail(in.where(), ": DIMENSIONS ", n, " must be in [1, 65536]");
+                out.dims[a] = uint32_t(n);
+            }
+            haveDims = true;
+        } else if (key == "spacing" || key == "aspect_ratio") {
+            for (int a = 0; a < 3; ++a) out.spacing[a] = textNumber("SPACING");
+        } else if (key == "origin") {
+            for (int a = 0; a < 3; ++a) out.origin[a] = textNumber("ORIGIN");
+        } else if (key == "x_coordinates" || key == "y_coordinates" || key == "z_coordinates") {
+            const int a = key[0] - 'x';
+            const size_t n = in.count("the coordinate count");
+            std::string t = lower(std::string(in.word("the coordinate type")));
+            in.numbers(n, t, coordinates[size_t(a)], key == "x_coordinates"   ? "X_COORDINATES"
+                                                     : key == "y_coordinates" ? "Y_COORDINATES"
+                                                                              : "Z_COORDINATES");
+        } else if (key == "vertices" || key == "lines" || key == "polygons" ||
+                   key == "triangle_strips") {
+            // Polydata cells: the points are the samples, the cells are not used.
+            size_t a = in.count("the cell count"), b = in.count("the cell list size");
+            if (lower(in.peek()) == "offsets") {
+                in.word("OFFSETS");
+                std::string t = lower(std::string(in.word("the OFFSETS type")));
+                in.numbers(a, t, scratch, "OFFSETS");
+                if (lower(std::string(in.word("CONNECTIVITY"))) != "connectivity")
+                    fail(in.where(), ": expected CONNECTIVITY after OFFSETS");
+                t = lower(std::string(in.word("the CONNECTIVITY type")));
+                in.numbers(b, t, scratch, "CONNECTIVITY");
+                out.skippedCells += a > 0 ? a - 1 : 0;
+            } else {
+                in.numbers(b, "int", scratch, "the cell list");
+                out.skippedCells += a;
+            }
+        } else if (key == "points") {
             nPoints = in.count("the POINTS count");
             std::string t = lower(std::string(in.word("the POINTS type")));
             if (3 * nPoints / 3 != nPoints) fail(in.where(), ": POINTS count too large");
@@ -296,6 +371,10 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
                 in.count(key == "point_data" ? "the POINT_DATA count" : "the CELL_DATA count");
             if (target == PointData && havePoints && targetCount != nPoints)
                 fail(in.where(), ": POINT_DATA ", targetCount, " does not match POINTS ", nPoints);
+            const size_t gridPoints = size_t(out.dims.x) * out.dims.y * out.dims.z;
+            if (target == PointData && haveDims && targetCount != gridPoints)
+                fail(in.where(), ": POINT_DATA ", targetCount, " does not match DIMENSIONS ",
+                     out.dims.x, " x ", out.dims.y, " x ", out.dims.z);
         } else if (key == "scalars") {
             if (target == None) fail(in.where(), ": SCALARS before POINT_DATA or CELL_DATA");
             VtkArray a{std::string(in.word("the SCALARS name")), "SCALARS", 1, {}};
@@ -333,7 +412,12 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
             a.components = in.count("the number of colour components");
             if (a.components < 1 || a.components > 4)
                 fail(in.where(), ": COLOR_SCALARS must have 1 .. 4 components");
+            // VTK keeps colour scalars as bytes: BINARY files hold them, ASCII files hold
+            // them as [0, 1] floats that VTK's reader turns into round(255 f). The same here.
             readArray(std::move(a), targetCount, in.binary ? "unsigned_char" : "float");
+            if (!in.binary && target == PointData)
+                for (double& v : pointArrays.back().data)
+                    v = std::floor(255.0 * std::clamp(v, 0.0, 1.0) + 0.5);
         } else if (key == "lookup_table") {
             // A colour table of the data set: 4 components per entry, not point values.
             in.word("the table name");
@@ -358,17 +442,46 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
         } else if (key == "metadata") {
             in.skipBlock();
         } else {
-            fail(in.where(), ": unknown or unsupported keyword '", key, "'");
+            fail(in.where(), ": unknown or unsupported keyword '", printable(key), "'");
         }
     }
 
-    TetMesh mesh;
+    TetMesh& mesh = out.mesh;
     mesh.file = file;
-    mesh.format = in.binary ? "vtk binary" : "vtk ascii";
-    if (!havePoints || nPoints == 0) fail(name, ": the mesh is empty (no POINTS)");
-    mesh.points.resize(nPoints);
-    for (size_t i = 0; i < nPoints; ++i)
-        mesh.points[i] = dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+    mesh.format = cat(in.binary ? "vtk binary" : "vtk ascii", type == "unstructured_grid" ? "" : " " + type);
+    const bool structured = structuredPoints || rectilinear || type == "structured_grid";
+    if (structured && !haveDims) fail(name, ": DATASET ", type, " without DIMENSIONS");
+    if (structured && (haveCells || haveTypes))
+        fail(name, ": DATASET ", type, " has CELLS, which only an UNSTRUCTURED_GRID has");
+    if (rectilinear) {
+        const char* axes[3] = {"X_COORDINATES", "Y_COORDINATES", "Z_COORDINATES"};
+        for (size_t a = 0; a < 3; ++a)
+            if (coordinates[a].size() != out.dims[int(a)])
+                fail(name, ": ", axes[a], " has ", coordinates[a].size(), " values for DIMENSIONS ",
+                     out.dims[int(a)]);
+        nPoints = size_t(out.dims.x) * out.dims.y * out.dims.z;
+        points.clear();
+        points.reserve(3 * nPoints);
+        for (uint32_t k = 0; k < out.dims.z; ++k)
+            for (uint32_t j = 0; j < out.dims.y; ++j)
+                for (uint32_t i = 0; i < out.dims.x; ++i) {
+                    points.push_back(coordinates[0][i]);
+                    points.push_back(coordinates[1][j]);
+                    points.push_back(coordinates[2][k]);
+                }
+        havePoints = true;
+    }
+    if (structuredPoints) {
+        nPoints = size_t(out.dims.x) * out.dims.y * out.dims.z;
+    } else {
+        if (!havePoints || nPoints == 0) fail(name, ": the mesh is empty (no POINTS)");
+        if (type == "structured_grid" && nPoints != size_t(out.dims.x) * out.dims.y * out.dims.z)
+            fail(name, ": POINTS ", nPoints, " does not match DIMENSIONS ", out.dims.x, " x ",
+                 out.dims.y, " x ", out.dims.z);
+        mesh.points.resize(nPoints);
+        for (size_t i = 0; i < nPoints; ++i)
+            mesh.points[i] = dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+    }
 
     if (haveCells) {
         if (!haveTypes) fail(name, ": has CELLS but no CELL_TYPES");
@@ -431,8 +544,11 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
         if (!chosen && !pointArrays.empty()) chosen = &pointArrays[0];
         if (!chosen) fail(name, ": has no POINT_DATA array; vmls needs one value per point");
     }
-    mesh.values.resize(nPoints);
     const size_t nc = chosen->components;
+    if (chosen->data.size() < nPoints * nc)
+        fail(name, ": point array '", chosen->name, "' has ", chosen->data.size() / nc,
+             " values for ", nPoints, " points");
+    mesh.values.resize(nPoints);
     for (size_t i = 0; i < nPoints; ++i) {
         if (nc == 1) {
             mesh.values[i] = chosen->data[i];
@@ -444,8 +560,18 @@ TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
         }
     }
     mesh.valueName = nc == 1 ? chosen->name : "|" + chosen->name + "|";
-    if (options.validate) validate(mesh, haveCells);
-    return mesh;
+    if (options.validate && !structured) validate(mesh, haveCells);
+    return out;
+}
+
+TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
+    VtkDataset d = readVtkDataset(file, options);
+    if (d.type != "unstructured_grid" && d.type != "polydata")
+        fail(file.string(), ": DATASET ", d.type, " is a ",
+             d.type == "structured_points" ? "regular" : "curvilinear",
+             " grid, not a mesh; a scene reads it with [volume] source = \"mesh\" and file = "
+             "\"", file.filename().string(), "\"");
+    return std::move(d.mesh);
 }
 
 fs::path stripMeshExtension(const fs::path& file) {

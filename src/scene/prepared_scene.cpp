@@ -63,21 +63,22 @@ Prepared prepareScene(Scene scene, bool truth, const VolumeData* samples) {
         fail(p.scene.file.string(), ": samples in memory need [volume] source = \"memory\", but "
              "source is \"", toString(p.scene.volume.source), "\"");
     const ReconstructionParams& rec = p.scene.reconstruction;
-    const bool irregular = samples ? samples->irregular() : p.scene.volume.irregular();
+    // Read here (moved from) unless given in memory (copied from, the caller keeps them).
+    VolumeData data = samples ? *samples : readVolume(p.scene);
+    const bool irregular = data.irregular();
     if (irregular && rec.method != Method::Mls && rec.method != Method::TetLinear)
         fail(p.scene.file.string(), ": [reconstruction] method = \"", toString(rec.method),
              "\" needs a regular grid; meshes are reconstructed by \"mls\" or \"tet_linear\"");
-    // Read here (moved from) unless given in memory (copied from, the caller keeps them).
-    VolumeData data = samples ? *samples : readVolume(p.scene);
-    if (memory && !irregular) {
-        // The reader checks these for files (it knows the source); in memory the data tells.
+    if (!irregular) {
+        // The reader checks these against the source; samples in memory and a .vtk file of
+        // source = "mesh" may be a grid all the same, which only the data tells.
         if (rec.method == Method::TetLinear)
             fail(p.scene.file.string(), ": [reconstruction] method = \"tet_linear\" interpolates "
-                 "in the tets of a mesh, but the samples in memory are ", data.summary());
+                 "in the tets of a mesh, but the samples are ", data.summary());
         if (rec.supportShape == SupportShape::Ellipsoid)
             fail(p.scene.file.string(), ": [reconstruction] support_shape = \"ellipsoid\" fits "
-                 "each sample's ellipsoid to its mesh or grid neighbours, but the samples in "
-                 "memory are ", data.summary(), "; a regular grid's supports are per axis already");
+                 "each sample's ellipsoid to its mesh or grid neighbours, but the samples are ",
+                 data.summary(), "; a regular grid's supports are per axis already");
     }
     if (irregular) {
         if (memory && rec.method == Method::TetLinear && data.mesh && data.mesh->scattered())

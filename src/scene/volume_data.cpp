@@ -1,6 +1,7 @@
 // Reading [volume] into VolumeData, and the checks in-memory samples share with the readers.
 #include "scene/volume_data.h"
 
+#include <cctype>
 #include <cmath>
 
 #include "core/error.h"
@@ -80,6 +81,31 @@ VolumeData curvilinearVolume(CurvilinearGrid grid) {
     return data;
 }
 
+VolumeData vtkVolume(VtkDataset d) {
+    const std::string name = d.mesh.file.string();
+    if (d.type == "structured_points") {
+        RegularGrid grid;
+        grid.dims = d.dims;
+        grid.origin = d.origin;
+        grid.spacing = d.spacing;
+        grid.values.assign(d.mesh.values.begin(), d.mesh.values.end());
+        return gridVolume(std::move(grid), name);
+    }
+    if (d.type == "structured_grid" || d.type == "rectilinear_grid") {
+        CurvilinearGrid grid;
+        grid.dims = d.dims;
+        grid.points = std::move(d.mesh.points);
+        grid.values = std::move(d.mesh.values);
+        grid.file = d.mesh.file;
+        grid.format = d.mesh.format;
+        grid.valueName = d.mesh.valueName;
+        return curvilinearVolume(std::move(grid));
+    }
+    VolumeData data;
+    data.mesh = std::move(d.mesh);
+    return data;
+}
+
 VolumeData readVolume(const Scene& scene) {
     const VolumeParams& volume = scene.volume;
     VolumeData data;
@@ -91,6 +117,9 @@ VolumeData readVolume(const Scene& scene) {
         case VolumeSource::Mesh: {
             MeshReadOptions options;
             options.arrayName = volume.array;
+            std::string ext = volume.file.extension().string();
+            for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+            if (ext == ".vtk") return vtkVolume(readVtkDataset(volume.file, options));
             data.mesh = readMesh(volume.file, options);
             break;
         }

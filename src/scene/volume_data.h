@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/scene.h"
+#include "mesh/mesh_io.h"
 #include "mesh/plot3d.h"
 #include "mesh/tet_mesh.h"
 #include "volume/regular_grid.h"
@@ -40,6 +41,10 @@ VolumeData meshVolume(TetMesh mesh, bool scattered);
 
 /// A curvilinear grid given in memory (grid.file names it): sizes and finite values checked.
 VolumeData curvilinearVolume(CurvilinearGrid grid);
+
+/// A legacy VTK data set as samples: STRUCTURED_POINTS a regular grid, STRUCTURED_GRID and
+/// RECTILINEAR_GRID a curvilinear grid (checked as in memory), the others a mesh or points.
+VolumeData vtkVolume(VtkDataset dataset);
 
 /// The samples [volume] names, read from its file (or sampled: Marschner-Lobb), as vmls render
 /// reads them. Throws Error naming the file; source = "memory" has no file and is refused.

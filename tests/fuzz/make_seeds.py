@@ -25,6 +25,15 @@ put("mesh", "tetgen", b"\x01" + b"4 3 1 0\n0 0 0 0 1\n1 1 0 0 2\n2 0 1 0 3\n3 0 
     + b"\n#ele\n" + b"1 4 0\n0 0 1 2 3\n")
 put("mesh", "tetgen_one_based", b"\x01" + b"4 3 1 0\n1 0 0 0 1\n2 1 0 0 2\n3 0 1 0 3\n4 0 0 1 4\n"
     + b"\n#ele\n" + b"# one-based\n1 4 0\n1 1 2 3 4\n")
+put("mesh", "structured_points", b"\x00# vtk DataFile Version 2.0\ng\nASCII\nDATASET STRUCTURED_POINTS\n"
+    b"DIMENSIONS 2 2 2\nSPACING 1 1 2\nORIGIN 0 0 0\nFIELD FieldData 1\nTimeValue 1 1 double\n0.5\n"
+    b"POINT_DATA 8\nSCALARS f float 1\nLOOKUP_TABLE default\n0 1 2 3 4 5 6 7\n")
+put("mesh", "rectilinear", b"\x00# vtk DataFile Version 3.0\nr\nASCII\nDATASET RECTILINEAR_GRID\n"
+    b"DIMENSIONS 2 2 1\nX_COORDINATES 2 float\n0 1\nY_COORDINATES 2 float\n0 3\n"
+    b"Z_COORDINATES 1 float\n0\nPOINT_DATA 4\nCOLOR_SCALARS c 1\n0 0.5 1 0.25\n")
+put("mesh", "polydata", b"\x00# vtk DataFile Version 5.1\np\nASCII\nDATASET POLYDATA\n"
+    b"POINTS 3 float\n0 0 0 1 0 0 0 1 0\nVERTICES 4 3\nOFFSETS vtktypeint64\n0 1 2 3\n"
+    b"CONNECTIVITY vtktypeint64\n0 1 2\nPOINT_DATA 3\nSCALARS f double\nLOOKUP_TABLE default\n1 2 3\n")
 put("mesh", "xyzf", b"\x02" + b"# points\n0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n0.5 0.5 0.5 5\n")
 
 # A small PLOT3D pair: 3x3x2, big-endian float32, whole grid, no record markers, then with them.

@@ -152,6 +152,64 @@ TEST(MeshRead, DatasetFieldDataBeforePoints) {
     EXPECT_EQ(b.valueName, original.valueName);
 }
 
+// The structured legacy data sets: STRUCTURED_POINTS keeps its geometry (scene/volume_data makes
+// it a grid), RECTILINEAR_GRID gets its points from the coordinates, and readVtk (a mesh) refuses
+// both by name.
+TEST(MeshRead, StructuredLegacyDatasets) {
+    const fs::path sp = writeFile("grid.vtk",
+                                  "# vtk DataFile Version 2.0\ngrid\nASCII\nDATASET STRUCTURED_POINTS\n"
+                                  "DIMENSIONS 3 2 2\nASPECT_RATIO 0.5 1 2\nORIGIN -1 0 4\n"
+                                  "POINT_DATA 12\nSCALARS rho float 1\nLOOKUP_TABLE default\n"
+                                  "0 1 2 3 4 5 6 7 8 9 10 11\n");
+    const VtkDataset d = readVtkDataset(sp);
+    EXPECT_EQ(d.type, "structured_points");
+    EXPECT_EQ(d.dims, glm::uvec3(3, 2, 2));
+    EXPECT_EQ(d.origin, dvec3(-1, 0, 4));
+    EXPECT_EQ(d.spacing, dvec3(0.5, 1, 2));
+    EXPECT_EQ(d.mesh.values.size(), 12u);
+    EXPECT_EQ(d.mesh.values[11], 11.0);
+    EXPECT_EQ(d.mesh.valueName, "rho");
+    EXPECT_NE(errorOf([&] { readVtk(sp); }).find("DATASET structured_points is a regular grid"),
+              std::string::npos);
+
+    const fs::path rect = writeFile("rect.vtk",
+                                    "# vtk DataFile Version 3.0\nr\nASCII\nDATASET RECTILINEAR_GRID\n"
+                                    "DIMENSIONS 2 2 2\nX_COORDINATES 2 float\n0 1\n"
+                                    "Y_COORDINATES 2 float\n0 3\nZ_COORDINATES 2 double\n-1 1\n"
+                                    "POINT_DATA 8\nSCALARS f double\nLOOKUP_TABLE default\n"
+                                    "0 1 2 3 4 5 6 7\n");
+    const VtkDataset r = readVtkDataset(rect);
+    ASSERT_EQ(r.mesh.points.size(), 8u);
+    EXPECT_EQ(r.mesh.points[3], dvec3(1, 3, -1));  // i fastest
+    EXPECT_EQ(r.mesh.points[4], dvec3(0, 0, 1));
+
+    // Bad structured files: a value count that does not match DIMENSIONS, no DIMENSIONS, a
+    // coordinate axis of the wrong length, cells in a structured set.
+    const std::string head = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n";
+    EXPECT_NE(errorOf([&] {
+                  readVtkDataset(writeFile("count.vtk", head + "DIMENSIONS 2 2 2\nPOINT_DATA 7\n"
+                                                               "SCALARS f float\n0 1 2 3 4 5 6\n"));
+              }).find("POINT_DATA 7 does not match DIMENSIONS 2 x 2 x 2"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  readVtkDataset(writeFile("nodims.vtk", head + "POINT_DATA 1\nSCALARS f float\n0\n"));
+              }).find("without DIMENSIONS"),
+              std::string::npos);
+    EXPECT_NE(errorOf([&] {
+                  readVtkDataset(writeFile(
+                      "axis.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET RECTILINEAR_GRID\n"
+                                  "DIMENSIONS 2 2 2\nX_COORDINATES 3 float\n0 1 2\n"
+                                  "Y_COORDINATES 2 float\n0 1\nZ_COORDINATES 2 float\n0 1\n"
+                                  "POINT_DATA 8\nSCALARS f float\n0 1 2 3 4 5 6 7\n"));
+              }).find("X_COORDINATES has 3 values for DIMENSIONS 2"),
+              std::string::npos);
+    // A keyword read out of binary data is quoted printably.
+    const std::string junk = errorOf([&] {
+        readVtkDataset(writeFile("junk.vtk", head + std::string("DIMENSIONS 1 1 1\n\x01\xfe\x80k\n")));
+    });
+    EXPECT_NE(junk.find("unknown or unsupported keyword '\\x01\\xfe\\x80k'"), std::string::npos) << junk;
+}
+
 TEST(MeshRead, CylinderBinaryVtk) {
     TetMesh m = readMesh(kSmall / "CylinderLinear.vtk");
     EXPECT_EQ(m.points.size(), 465u);
