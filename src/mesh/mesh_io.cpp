@@ -299,6 +299,18 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
         if (target == PointData) pointArrays.push_back(std::move(a));
     };
 
+    // VTK 5.1 layout of a cell list: OFFSETS (a entries) and CONNECTIVITY (b entries) arrays.
+    auto readCellArrays = [&](size_t a, size_t b, std::vector<double>& offs,
+                              std::vector<double>& conn) {
+        in.word("OFFSETS");
+        std::string t = lower(std::string(in.word("the OFFSETS type")));
+        in.numbers(a, t, offs, "OFFSETS");
+        if (lower(std::string(in.word("CONNECTIVITY"))) != "connectivity")
+            fail(in.where(), ": expected CONNECTIVITY after OFFSETS");
+        t = lower(std::string(in.word("the CONNECTIVITY type")));
+        in.numbers(b, t, conn, "CONNECTIVITY");
+    };
+
     while (!in.atEnd()) {
         std::string key = lower(std::string(in.word("a keyword")));
         if (key == "dimensions") {
@@ -325,13 +337,7 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
             // Polydata cells: the points are the samples, the cells are not used.
             size_t a = in.count("the cell count"), b = in.count("the cell list size");
             if (lower(in.peek()) == "offsets") {
-                in.word("OFFSETS");
-                std::string t = lower(std::string(in.word("the OFFSETS type")));
-                in.numbers(a, t, scratch, "OFFSETS");
-                if (lower(std::string(in.word("CONNECTIVITY"))) != "connectivity")
-                    fail(in.where(), ": expected CONNECTIVITY after OFFSETS");
-                t = lower(std::string(in.word("the CONNECTIVITY type")));
-                in.numbers(b, t, scratch, "CONNECTIVITY");
+                readCellArrays(a, b, scratch, scratch);
                 out.skippedCells += a > 0 ? a - 1 : 0;
             } else {
                 in.numbers(b, "int", scratch, "the cell list");
@@ -347,15 +353,8 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
             size_t a = in.count("the CELLS count"), b = in.count("the CELLS size");
             haveCells = true;
             if (lower(in.peek()) == "offsets") {
-                // VTK 5.1 layout: OFFSETS (a entries) and CONNECTIVITY (b entries) arrays.
                 newCells = true;
-                in.word("OFFSETS");
-                std::string t = lower(std::string(in.word("the OFFSETS type")));
-                in.numbers(a, t, offsets, "OFFSETS");
-                if (lower(std::string(in.word("CONNECTIVITY"))) != "connectivity")
-                    fail(in.where(), ": expected CONNECTIVITY after OFFSETS");
-                t = lower(std::string(in.word("the CONNECTIVITY type")));
-                in.numbers(b, t, connectivity, "CONNECTIVITY");
+                readCellArrays(a, b, offsets, connectivity);
                 nCells = a > 0 ? a - 1 : 0;
             } else {
                 nCells = a;
