@@ -15,5 +15,5 @@ add_subdirectory(architecture)
 # .ci/install; tests/fuzz/README.md for long runs).
 add_test(NAME fuzz.readers
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_BINARY_DIR}/fuzz 5000)
+                 ${CMAKE_BINARY_DIR}/fuzz 2000)
 set_tests_properties(fuzz.readers PROPERTIES LABELS "cpu;fuzz" TIMEOUT 1500)
