@@ -163,6 +163,41 @@ PyVolume makeMesh(const py::buffer& xyz, const std::optional<py::buffer>& cells,
     return share(meshVolume(std::move(mesh), !cells));
 }
 
+/// A VTK cell list (pyvista's celltypes, offsets with one entry more, connectivity) over points.
+PyVolume makeCellMesh(const py::buffer& xyz, const py::buffer& types, const py::buffer& offsets,
+                      const py::buffer& connectivity, const py::buffer& values,
+                      const std::string& what, const std::string& valueName) {
+    TetMesh mesh;
+    mesh.file = what;
+    mesh.format = "memory";
+    mesh.valueName = valueName;
+    const std::string pointsWhat = what + " points", valuesWhat = what + " values";
+    mesh.points = positions(xyz, pointsWhat.c_str());
+    mesh.values = scalars(values, valuesWhat.c_str());
+    if (mesh.values.size() != mesh.points.size())
+        fail(what, ": ", mesh.points.size(), " points but ", mesh.values.size(),
+             " values; every point needs one value");
+    auto ints = [&](const py::buffer& b, const char* name) {
+        const std::string label = cat(what, " ", name);
+        py::buffer_info info = contiguous<int64_t>(b, 1, label.c_str());
+        const auto* p = static_cast<const int64_t*>(info.ptr);
+        std::vector<uint64_t> out(size_t(info.shape[0]));
+        for (size_t i = 0; i < out.size(); ++i) {
+            if (p[i] < 0) fail(label, ": entry ", i, " is ", p[i], ", not an index or type");
+            out[i] = uint64_t(p[i]);
+        }
+        return out;
+    };
+    VtkCells cells;
+    for (uint64_t t : ints(types, "cell types")) {
+        if (t > 255) fail(what, " cell types: ", t, " is not a VTK cell type (0 .. 255)");
+        cells.types.push_back(uint32_t(t));
+    }
+    cells.offsets = ints(offsets, "cell offsets");
+    cells.connectivity = ints(connectivity, "cell connectivity");
+    return share(cellsVolume(std::move(mesh), cells));
+}
+
 PyVolume makeCurvilinear(const py::buffer& xyz, const py::buffer& values,
                          const std::array<uint32_t, 3>& dims, const std::string& valueName) {
     CurvilinearGrid grid;
@@ -321,6 +356,9 @@ PYBIND11_MODULE(_vmls, m) {
     m.def("make_grid", &makeGrid, py::arg("values"), py::arg("spacing"), py::arg("origin"));
     m.def("make_mesh", &makeMesh, py::arg("points"), py::arg("cells"), py::arg("values"),
           py::arg("what"), py::arg("value_name"), py::arg("skipped_cells"));
+    m.def("make_cell_mesh", &makeCellMesh, py::arg("points"), py::arg("types"),
+          py::arg("offsets"), py::arg("connectivity"), py::arg("values"), py::arg("what"),
+          py::arg("value_name"));
     m.def("make_curvilinear", &makeCurvilinear, py::arg("xyz"), py::arg("values"),
           py::arg("dims"), py::arg("value_name"));
     m.def("settings_keys", [] {

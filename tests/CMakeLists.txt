@@ -17,3 +17,11 @@ add_test(NAME fuzz.readers
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/fuzz 2000)
 set_tests_properties(fuzz.readers PROPERTIES LABELS "cpu;fuzz" TIMEOUT 1500)
+
+# The conversion corpus: VTK 9.1 (Debian python3-vtk9) writes the shared data sets in every format
+# and encoding vmls reads, and each renders equal to its original (tests/corpus/run_corpus.py).
+add_test(NAME corpus.conversions
+         COMMAND bash -c "/usr/bin/python3 \"$0\"/make_corpus.py \"$1\" \"$2\"/files && /usr/bin/python3 \"$0\"/run_corpus.py \"$3\" \"$4\" \"$2\"/files \"$2\"/renders"
+                 ${PROJECT_SOURCE_DIR}/tests/corpus ${PROJECT_SOURCE_DIR}/../shared/data
+                 ${CMAKE_BINARY_DIR}/corpus $<TARGET_FILE:vmls> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(corpus.conversions PROPERTIES LABELS "gpu;corpus" TIMEOUT 1200)

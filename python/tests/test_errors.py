@@ -130,7 +130,7 @@ def test_a_memory_scene_file_is_refused_by_the_cli(vmls_bin, tmp_path):
 
 
 def test_load_errors_name_the_file(tmp_path):
-    assert "cannot tell the format" in message(lambda: vmls.load(tmp_path / "x.unknown"))
+    assert "the extension does not tell the format" in message(lambda: vmls.load(tmp_path / "x.unknown"))
     missing = tmp_path / "missing.vtk"
     assert str(missing) in message(lambda: vmls.load(missing))
     raw = tmp_path / "short.raw"

@@ -88,19 +88,23 @@ def test_bucky_tets_as_a_pyvista_unstructured_grid_renders_as_the_file():
     assert rmse(image, file_image) == 0.0
 
 
-def test_mixed_cells_are_counted_and_skipped():
+def test_mixed_cells_are_split_counted_and_skipped():
     need_pyvista()
-    pts = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]], dtype=float)
-    grid = pyvista.UnstructuredGrid({pyvista.CellType.TETRA: np.array([[0, 1, 2, 3]]),
-                                     pyvista.CellType.TRIANGLE: np.array([[1, 2, 4]])}, pts)
-    grid.point_data["f"] = np.arange(5.0)
-    with pytest.warns(UserWarning, match="1 non-tetrahedral cells skipped"):
+    cube = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
+                     [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=float)
+    pts = np.vstack([cube, [[0.5, 0.5, 2.0]]])
+    grid = pyvista.UnstructuredGrid({pyvista.CellType.HEXAHEDRON: np.array([np.arange(8)]),
+                                     pyvista.CellType.PYRAMID: np.array([[4, 5, 6, 7, 8]]),
+                                     pyvista.CellType.TRIANGLE: np.array([[1, 2, 8]])}, pts)
+    grid.point_data["f"] = np.arange(9.0)
+    with pytest.warns(UserWarning, match="1 cells skipped: not linear solids"):
         mesh = vmls.from_pyvista(grid)
-    assert "1 tets" in repr(mesh)
+    # The hexahedron is 6 tets, the pyramid 2, sharing the split of their common face.
+    assert "8 tets" in repr(mesh)
     only_triangles = pyvista.UnstructuredGrid({pyvista.CellType.TRIANGLE: np.array([[0, 1, 2]])},
                                               pts)
-    only_triangles.point_data["f"] = np.arange(5.0)
-    with pytest.warns(UserWarning), pytest.raises(ValueError, match="no tetrahedra"):
+    only_triangles.point_data["f"] = np.arange(9.0)
+    with pytest.raises(ValueError, match="no cell is a linear solid"):
         vmls.from_pyvista(only_triangles)
 
 

@@ -32,10 +32,11 @@ __all__ = [
     "save", "devices",
 ]
 
+# VTK's linear solids, the cells the readers split into tets: tetra .. pyramid.
+_VTK_TETRA, _VTK_PYRAMID = 10, 14
+
 #: Raised for bad input (a ValueError): the message names the key, file or array and the problem.
 Error = _vmls.Error
-
-_VTK_TETRA = 10
 
 
 def _numeric(array: Any, what: str) -> np.ndarray:
@@ -339,25 +340,15 @@ class Scene:
 # The scene files' sections and their keys, from the settings table (src/base/scene_settings).
 _KEYS = dict(_vmls.settings_keys())
 
-_SOURCES = {".raw": "raw", ".vtk": "mesh", ".node": "mesh", ".ele": "mesh", ".xyzf": "mesh",
-            ".txt": "mesh", ".x": "plot3d", ".xyz": "plot3d", ".g": "plot3d", ".grid": "plot3d"}
-
 
 def load(path: str | os.PathLike, **keys: Any) -> _Volume:
     """Reads any file vmls reads, as [volume] would: a raw grid (give dims, dtype, spacing, ...),
-    a mesh or points file (.vtk, .node, .ele, .xyzf, .txt; `array` picks the VTK array) or a
-    PLOT3D grid (give solution = the q file). The source follows from the extension (or from
-    `solution`) unless `source` is given. Returns a Grid, Points, Mesh or Curvilinear."""
+    a data file that describes itself (.vtk, .vti, .vts, .vtr, .vtu, .vtp, .nrrd, .nhdr, .node,
+    .ele, .xyzf, .txt; `array` picks the VTK array) or a PLOT3D grid (give solution = the q file).
+    The scene reader picks the format from the extension (or from `solution`) unless `source` is
+    given. Returns a Grid, Points, Mesh or Curvilinear, as the file's data are."""
     file = os.path.abspath(os.fspath(path))
     lines = ["[volume]"]
-    if "source" not in keys and "solution" in keys:
-        keys = {"source": "plot3d", **keys}
-    if "source" not in keys:
-        ext = os.path.splitext(file)[1].lower()
-        if ext not in _SOURCES:
-            raise Error(f"{file}: cannot tell the format from the extension '{ext}'; give "
-                        "source = \"raw\", \"mesh\" or \"plot3d\"")
-        keys = {"source": _SOURCES[ext], **keys}
     keys["file"] = file
     for key, value in keys.items():
         if key == "solution":
@@ -387,8 +378,9 @@ def _point_array(dataset: Any, array: Optional[str], what: str) -> tuple[np.ndar
 
 def from_pyvista(dataset: Any, array: Optional[str] = None) -> _Volume:
     """A pyvista (or VTK-backed) dataset as a vmls volume, by duck typing (pyvista is not a
-    dependency): ImageData -> Grid, UnstructuredGrid -> Mesh (its tetrahedra; other cells are
-    skipped and counted), StructuredGrid -> Curvilinear, PolyData -> Points. `array` names the
+    dependency): ImageData -> Grid, UnstructuredGrid -> Mesh (its tetrahedra, hexahedra, voxels,
+    wedges and pyramids, split into tets as the VTK readers split them; other cells are skipped
+    and counted; vertices alone give Points), StructuredGrid -> Curvilinear, PolyData -> Points. `array` names the
     point array (default: the active scalars)."""
     what = f"vmls.from_pyvista({type(dataset).__name__})"
     if hasattr(dataset, "spacing") and hasattr(dataset, "dimensions"):
@@ -401,20 +393,17 @@ def from_pyvista(dataset: Any, array: Optional[str] = None) -> _Volume:
         return Grid(values.reshape(nz, ny, nx), spacing=dataset.spacing, origin=dataset.origin)
     if hasattr(dataset, "celltypes"):
         values, name = _point_array(dataset, array, what)
-        types = np.asarray(dataset.celltypes)
-        offsets = np.asarray(getattr(dataset, "cell_offsets", None) if
-                             hasattr(dataset, "cell_offsets") else dataset.offset)
-        connectivity = np.asarray(dataset.cell_connectivity)
-        tets = types == _VTK_TETRA
-        skipped = int(np.count_nonzero(~tets))
-        starts = offsets[:-1][tets]
-        if np.any(offsets[1:][tets] - starts != 4):
-            raise Error(f"{what}: a tetrahedron without 4 points")
-        cells = connectivity[starts[:, None] + np.arange(4)] if len(starts) else \
-            np.zeros((0, 4), dtype=np.int64)
-        if skipped:
-            warnings.warn(f"{what}: {skipped} non-tetrahedral cells skipped", stacklevel=2)
-        return Mesh(dataset.points, cells, values, value_name=name, skipped_cells=skipped)
+        types = np.ascontiguousarray(dataset.celltypes, dtype=np.int64)
+        offsets = np.ascontiguousarray(dataset.cell_offsets if hasattr(dataset, "cell_offsets")
+                                       else dataset.offset, dtype=np.int64)
+        connectivity = np.ascontiguousarray(dataset.cell_connectivity, dtype=np.int64)
+        skipped = int(np.count_nonzero((types < _VTK_TETRA) | (types > _VTK_PYRAMID)))
+        if skipped and np.any((types >= _VTK_TETRA) & (types <= _VTK_PYRAMID)):
+            warnings.warn(f"{what}: {skipped} cells skipped: not linear solids", stacklevel=2)
+        # Split as the VTK readers split them (tetra, hexahedron, voxel, wedge, pyramid).
+        return _Volume._wrap(_vmls.make_cell_mesh(_points(dataset.points, f"{what} points"),
+                                                  types, offsets, connectivity, values, what,
+                                                  name))
     if hasattr(dataset, "dimensions") and hasattr(dataset, "points"):
         ni, nj, nk = (int(d) for d in dataset.dimensions)
         values, name = _point_array(dataset, array, what)

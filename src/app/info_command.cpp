@@ -1,5 +1,7 @@
 // vmls info: what a scene resolves to (volume, units, supports, octree, hull, camera, tables),
 // without rendering.
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <ostream>
@@ -9,6 +11,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "io/scene_file.h"
+#include "mesh/cells.h"
 #include "reference/reconstruction.h"
 #include "scene/prepared_scene.h"
 #include "scene/stability_warnings.h"
@@ -85,13 +88,21 @@ void printIrregular(std::ostream& out, const Prepared& p) {
         << v.points.size() << " " << (v.mesh.scattered() ? "scattered points" : "vertices") << ", "
         << v.mesh.tets.size() << " tets, values '" << v.mesh.valueName << "' " << p.grid.minValue
         << " .. " << p.grid.maxValue << "\n";
+    if (!v.mesh.cellCounts.empty())
+        out << "cells:        " << describeCells(v.mesh.cellCounts) << "\n";
     if (v.curvilinear) {
         const auto& c = *v.curvilinear;
         out << "curvilinear:  " << c.dims.x << " x " << c.dims.y << " x " << c.dims.z
             << " grid, solution " << p.scene.volume.solution.string() << " (Mach " << c.mach
             << ", Re " << c.reynolds << "); " << c.cells << " cells as 5 tets each, "
             << c.weldedPoints << " coincident points welded, " << c.droppedTets
-            << " degenerate tets dropped, " << c.blankedPoints << " points blanked\n";
+            << " degenerate tets dropped, " << c.blankedPoints << " points blanked"
+            << (c.blocks > 1 ? cat("; ", c.blocks, " blocks (the first's dims above), ",
+                                   c.duplicateCells, " cells shared by two blocks left out")
+                             : std::string())
+            << (c.foldedCells > 0 ? cat("; ", c.foldedCells, " folded cells left out")
+                                  : std::string())
+            << "\n";
     }
     out << "box:          [" << v.box.lo.x << ", " << v.box.lo.y << ", " << v.box.lo.z << "] .. ["
         << v.box.hi.x << ", " << v.box.hi.y << ", " << v.box.hi.z << "]\n"
@@ -142,9 +153,29 @@ void printInfo(std::ostream& out, const Prepared& p) {
         << sceneSettingsText(p.scene);
 }
 
+/// A scene file (.toml), or a data file as a scene of it alone with every other key at its
+/// default: what vmls sees in the file.
+Prepared prepareInput(const std::filesystem::path& input, const InfoArgs& args) {
+    std::string ext = input.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".toml") return prepare(input, args.overrides, args.truth);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(input, ec))
+        fail("vmls info: cannot open ", input.string(), " (no such file)");
+    std::string quoted;  // a TOML basic string
+    for (char c : std::filesystem::absolute(input).string()) {
+        if (c == '"' || c == '\\') quoted += '\\';
+        quoted += c;
+    }
+    return prepareScene(parseScene(cat("[volume]\nfile = \"", quoted, "\"\n"), input,
+                                   args.overrides),
+                        args.truth);
+}
+
 int runInfo(const CLI::App& app, const InfoArgs& args) {
     rejectUnknown(app);
-    Prepared p = prepare(oneInput(app, args.inputs, "scene file"), args.overrides, args.truth);
+    Prepared p = prepareInput(oneInput(app, args.inputs, "scene or data file"), args);
     for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
     printInfo(std::cout, p);
     return 0;
@@ -155,10 +186,12 @@ int runInfo(const CLI::App& app, const InfoArgs& args) {
 Command addInfoCommand(CLI::App& vmls) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* app = vmls.add_subcommand("info", "prints what a scene resolves to");
-    setUsage(*app, "vmls info SCENE [--set TABLE.KEY=VALUE ...] [--truth]");
+    setUsage(*app, "vmls info SCENE|FILE [--set TABLE.KEY=VALUE ...] [--truth]");
     app->footer(
-        "Prints what SCENE resolves to (volume, units, camera, tables), without rendering.");
-    addInputs(*app, "SCENE", "the scene file (TOML)", args->inputs);
+        "Prints what SCENE resolves to (volume, units, camera, tables), without rendering. Given "
+        "a data file (.vtk, .vti, .vtu, .nrrd, ...) instead, prints what vmls sees in it, as a "
+        "scene of that file alone renders it.");
+    addInputs(*app, "SCENE", "the scene file (TOML) or a data file", args->inputs);
     addOverrides(*app, args->overrides);
     app->add_flag("--truth", args->truth, "describes the scene as vmls render --truth renders it");
     return {app, [app, args] { return runInfo(*app, *args); }};

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "io/scene_file.h"
+#include "mesh/cells.h"
 #include "mesh/mesh_io.h"
 #include "mesh/mesher.h"
 #include "reference/reconstruction.h"
@@ -50,9 +51,11 @@ void printStats(const TetMesh& mesh, double ms) {
     double statsMs = nowMs() - t0;
     std::cout << "file:          " << mesh.file.string() << " (" << mesh.format << ")\n"
               << "points:        " << s.points << "\n";
+    if (!mesh.cellCounts.empty())
+        std::cout << "cells:         " << describeCells(mesh.cellCounts) << "\n";
     if (s.tets > 0 || mesh.skippedCells > 0)
         std::cout << "tets:          " << s.tets << " (" << mesh.skippedCells
-                  << " non-tet cells skipped)\n";
+                  << " cells skipped: not linear solids)\n";
     std::cout << "values:        '" << mesh.valueName << "' " << s.minValue << " .. " << s.maxValue
               << "\n"
               << "bbox:          [" << s.box.lo.x << ", " << s.box.lo.y << ", " << s.box.lo.z

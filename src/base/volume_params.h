@@ -23,6 +23,7 @@ struct VolumeParams {
     std::string array;                // mesh (VTK): the point array of the values; empty = first;
                                       // plot3d: the variable (default "density")
     std::filesystem::path solution;   // plot3d: the q file (file is the xyz grid)
+    uint32_t block = 0;               // plot3d: the grid to read, 1-based; 0 = every block
     dvec3 translate{0.0};             // added to every position of the data (world)
     DType dtype = DType::U8;          // raw: sample type
     bool bigEndian = false;           // raw: byte_order = "little" | "big"

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "base/data_format.h"
 #include "base/scene_settings.h"
 #include "core/error.h"
 #include "core/format_vec.h"
@@ -434,12 +435,27 @@ private:
             }
         const toml::node* fileNode = given["file"];
         const toml::node* solutionNode = given["solution"];
+        if (!given["source"] && fileNode) {
+            // The format follows from the file (data_format.h); source still overrides.
+            const std::optional<DataFormat> format = dataFormatOf(volume.file);
+            if (solutionNode)
+                volume.source = VolumeSource::Plot3d;
+            else if (format)
+                volume.source = sourceOf(*format);
+            else if (rawOnly)
+                volume.source = VolumeSource::Raw;
+            else
+                failAt(*fileNode, "[volume] file = \"", volume.file.filename().string(),
+                       "\": the extension does not tell the format (vmls knows ",
+                       knownDataExtensions(), "); name it with source = \"raw\" (and dims and "
+                       "dtype), \"mesh\" or \"plot3d\" (and solution)");
+        }
         if (volume.source == VolumeSource::Raw && !fileNode)
             failAt(tableKey, "[volume] source = \"raw\" needs file = \"...\" (the raw sample file, "
                              "relative to the scene file's folder)");
         if (volume.source == VolumeSource::Mesh && !fileNode)
-            failAt(tableKey, "[volume] source = \"mesh\" needs file = \"...\" (a .vtk, .node, .ele, "
-                             ".xyzf or .txt file, relative to the scene file's folder)");
+            failAt(tableKey, "[volume] source = \"mesh\" needs file = \"...\" (one of ",
+                   knownDataExtensions(), ", relative to the scene file's folder)");
         if (volume.source == VolumeSource::Plot3d && (!fileNode || !solutionNode))
             failAt(tableKey, "[volume] source = \"plot3d\" needs file = \"...\" (the xyz grid) "
                              "and solution = \"...\" (the q file), relative to the scene file's "

@@ -16,6 +16,8 @@
 #include <tetgen.h>
 
 #include "core/error.h"
+#include "mesh/cells.h"
+#include "mesh/vtk_xml.h"
 
 namespace fs = std::filesystem;
 
@@ -160,6 +162,40 @@ public:
         }
     }
 
+    /// Skips n strings of a string array (FIELD data: names, units): ASCII files hold one per
+    /// line, binary files a length (1, 2, 4 or 8 big-endian bytes, the size in its top two bits)
+    /// before each, as vtkDataWriter writes them.
+    void skipStrings(size_t n, const char* what) {
+        if (!binary) {
+            line();  // the rest of the array's header line
+            for (size_t i = 0; i < n; ++i) {
+                if (m_pos >= m_data.size())
+                    fail(where(), ": truncated: ", what, " ends after ", i, " of ", n, " strings");
+                line();
+            }
+            return;
+        }
+        startBinary();
+        const auto* p = reinterpret_cast<const unsigned char*>(m_data.data());
+        for (size_t i = 0; i < n; ++i) {
+            if (m_pos >= m_data.size())
+                fail(m_file.string(), ": truncated: ", what, " ends after ", i, " of ", n,
+                     " strings");
+            const unsigned tag = p[m_pos] >> 6;
+            const size_t bytes = tag == 3 ? 1 : tag == 2 ? 2 : tag == 1 ? 4 : 8;
+            if (bytes > m_data.size() - m_pos)
+                fail(m_file.string(), ": truncated: the length of string ", i, " of ", what);
+            uint64_t length = p[m_pos] & (tag == 0 ? 0xffu : 0x3fu);
+            for (size_t b = 1; b < bytes; ++b) length = length << 8 | p[m_pos + b];
+            m_pos += bytes;
+            if (length > m_data.size() - m_pos)
+                fail(m_file.string(), ": truncated: string ", i, " of ", what, " needs ", length,
+                     " bytes from byte ", m_pos, ", but only ", m_data.size() - m_pos,
+                     " are left");
+            m_pos += size_t(length);
+        }
+    }
+
     /// Skips to after the next empty line (a METADATA block ends with one).
     void skipBlock() {
         // The METADATA keyword's own line first, then INFORMATION lines until a blank one.
@@ -256,13 +292,13 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
     if (magic.rfind("# vtk DataFile", 0) != 0)
         fail(name, ": not a legacy VTK file (the first line is not '# vtk DataFile Version ...')");
     in.line();  // title
-    std::string enc = lower(in.line());
-    enc.erase(0, enc.find_first_not_of(" \t"));
-    enc.erase(enc.find_last_not_of(" \t") + 1);
+    // The encoding is the next word, as VTK reads it: version 1.0 files (ironProt.vtk) put blank
+    // lines around it.
+    std::string enc = in.atEnd() ? "" : lower(std::string(in.word("ASCII or BINARY")));
     if (enc == "binary")
         in.binary = true;
     else if (enc != "ascii")
-        fail(name, ":3: the encoding line must be ASCII or BINARY, not '", enc, "'");
+        fail(in.where(), ": the encoding must be ASCII or BINARY, not '", printable(enc), "'");
     if (lower(std::string(in.word("DATASET"))) != "dataset")
         fail(in.where(), ": expected DATASET UNSTRUCTURED_GRID");
     std::string type = lower(std::string(in.word("the dataset type")));
@@ -433,6 +469,14 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
                 a.components = in.count("the FIELD array components");
                 size_t tuples = in.count("the FIELD array tuples");
                 std::string t(in.word("the FIELD array type"));
+                if (lower(t) == "string" || lower(t) == "utf8_string") {
+                    // Names and descriptions, not values: read past them.
+                    if (a.components == 0 || tuples > SIZE_MAX / a.components)
+                        fail(in.where(), ": FIELD array ", a.name, " has ", a.components, " x ",
+                             tuples, " strings");
+                    in.skipStrings(a.components * tuples, cat("FIELD ", a.name).c_str());
+                    continue;
+                }
                 if (a.components == 0 || (target == PointData && tuples != targetCount))
                     fail(in.where(), ": FIELD array ", a.name, " has ", a.components, " x ", tuples,
                          " values; expected ", targetCount, " tuples of >= 1 component");
@@ -486,42 +530,45 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
         if (!haveTypes) fail(name, ": has CELLS but no CELL_TYPES");
         if (cellTypes.size() != nCells)
             fail(name, ": CELL_TYPES has ", cellTypes.size(), " entries for ", nCells, " cells");
-        auto addCell = [&](size_t c, const double* idx, size_t k) {
-            if (cellTypes[c] != 10.0 || k != 4) {
-                ++mesh.skippedCells;
-                return;
-            }
-            Tet t;
-            for (size_t j = 0; j < 4; ++j) {
-                if (idx[j] < 0 || idx[j] >= double(nPoints))
-                    fail(name, ": cell ", c, " (a tet) corner ", j, " has point index ", idx[j],
-                         ", but there are only ", nPoints, " points (indices 0 .. ", nPoints - 1,
-                         ")");
-                t[j] = uint32_t(idx[j]);
-            }
-            mesh.tets.push_back(t);
+        VtkCells list;
+        list.types.resize(nCells);
+        for (size_t c = 0; c < nCells; ++c) {
+            const double t = cellTypes[c];
+            if (!(t >= 0 && t <= 255) || t != std::floor(t))
+                fail(name, ": CELL_TYPES entry ", c, " is ", t, ", not a VTK cell type (0 .. 255)");
+            list.types[c] = uint32_t(t);
+        }
+        // Both layouts become VTK 5.1's offsets + connectivity; ids are checked by addVtkCells.
+        auto id = [&](double v, size_t c) {
+            if (!(v >= 0 && v < 4294967296.0) || v != std::floor(v))
+                fail(name, ": cell ", c, " has point index ", v, ", which is not an index");
+            return uint64_t(v);
         };
         if (newCells) {
-            for (size_t c = 0; c < nCells; ++c) {
-                double b = offsets[c], e = offsets[c + 1];
-                if (b < 0 || e < b || e > double(connectivity.size()))
-                    fail(name, ": OFFSETS of cell ", c, " (", b, " .. ", e, ") are out of range");
-                addCell(c, connectivity.data() + size_t(b), size_t(e - b));
-            }
+            if (offsets.size() != nCells + 1)
+                fail(name, ": OFFSETS has ", offsets.size(), " entries for ", nCells, " cells");
+            list.offsets.resize(nCells + 1);
+            for (size_t c = 0; c <= nCells; ++c) list.offsets[c] = id(offsets[c], c);
+            list.connectivity.reserve(connectivity.size());
+            for (double v : connectivity) list.connectivity.push_back(id(v, 0));
         } else {
             size_t pos = 0;
+            list.connectivity.reserve(cells.size());
             for (size_t c = 0; c < nCells; ++c) {
                 if (pos >= cells.size())
                     fail(name, ": CELLS ends after ", c, " of ", nCells, " cells");
                 double k = cells[pos];
                 if (k < 0 || k > double(cells.size() - pos - 1))
                     fail(name, ": cell ", c, " has ", k, " points, more than CELLS holds");
-                addCell(c, cells.data() + pos + 1, size_t(k));
+                for (size_t j = 0; j < size_t(k); ++j)
+                    list.connectivity.push_back(id(cells[pos + 1 + j], c));
+                list.offsets.push_back(list.connectivity.size());
                 pos += 1 + size_t(k);
             }
             if (pos != cells.size())
                 fail(name, ": CELLS size ", cells.size(), " does not match its ", nCells, " cells");
         }
+        addVtkCells(mesh, list, name);
     }
 
     // The value: the named array, or the first SCALARS, or the first one-component array.
@@ -559,18 +606,26 @@ VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) 
         }
     }
     mesh.valueName = nc == 1 ? chosen->name : "|" + chosen->name + "|";
-    if (options.validate && !structured) validate(mesh, haveCells);
+    if (options.validate && !structured) validate(mesh, hasLinearSolids(mesh.cellCounts));
     return out;
 }
 
-TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
-    VtkDataset d = readVtkDataset(file, options);
+namespace {
+
+/// The mesh or points of a VTK data set; a structured one is an error naming its type.
+TetMesh meshOf(VtkDataset d, const fs::path& file) {
     if (d.type != "unstructured_grid" && d.type != "polydata")
         fail(file.string(), ": DATASET ", d.type, " is a ",
              d.type == "structured_points" ? "regular" : "curvilinear",
-             " grid, not a mesh; a scene reads it with [volume] source = \"mesh\" and file = "
-             "\"", file.filename().string(), "\"");
+             " grid, not a mesh; a scene reads it as one with [volume] file = \"",
+             file.filename().string(), "\"");
     return std::move(d.mesh);
+}
+
+}  // namespace
+
+TetMesh readVtk(const fs::path& file, const MeshReadOptions& options) {
+    return meshOf(readVtkDataset(file, options), file);
 }
 
 fs::path stripMeshExtension(const fs::path& file) {
@@ -762,6 +817,8 @@ TetMesh readXyzf(const fs::path& file, const MeshReadOptions& options) {
 TetMesh readMesh(const fs::path& file, const MeshReadOptions& options) {
     std::string ext = lower(file.extension().string());
     if (ext == ".vtk") return readVtk(file, options);
+    if (ext == ".vti" || ext == ".vts" || ext == ".vtr" || ext == ".vtu" || ext == ".vtp")
+        return meshOf(readVtkXml(file, options), file);
     if (ext == ".ele") return readTetGen(stripMeshExtension(file), true, options);
     if (ext == ".node") {
         fs::path base = stripMeshExtension(file);
@@ -769,7 +826,7 @@ TetMesh readMesh(const fs::path& file, const MeshReadOptions& options) {
     }
     if (ext == ".xyzf" || ext == ".txt") return readXyzf(file, options);
     fail(file.string(), ": unknown mesh format '", ext,
-         "' (vmls reads .vtk, .node/.ele, .xyzf and .txt)");
+         "' (vmls reads .vtk, .vtu, .vtp, .node/.ele, .xyzf and .txt)");
 }
 
 std::vector<fs::path> writeTetGen(const TetMesh& mesh, const fs::path& base) {

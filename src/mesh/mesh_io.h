@@ -20,7 +20,8 @@ struct MeshReadOptions {
     bool validate = true;
 };
 
-/// Reads by extension: .vtk, .node (with the .ele beside it if there is one), .ele (with its
+/// Reads by extension: .vtk and VTK XML (unstructured grids and polydata; a structured data set is
+/// an error naming its type), .node (with the .ele beside it if there is one), .ele (with its
 /// .node), .xyzf / .txt (scattered points).
 TetMesh readMesh(const std::filesystem::path& file, const MeshReadOptions& options = {});
 

@@ -147,10 +147,19 @@ struct Detected {
 std::string endianName(bool big) { return big ? "big-endian" : "little-endian"; }
 std::string dimsText(uvec3 n) { return cat(n.x, "x", n.y, "x", n.z); }
 
+std::string dimsText(const std::vector<uvec3>& dims) {
+    if (dims.size() == 1) return dimsText(dims[0]);
+    std::string s = cat(dims.size(), " blocks ");
+    for (size_t b = 0; b < dims.size() && b < 4; ++b) s += cat(b ? ", " : "", dimsText(dims[b]));
+    return s + (dims.size() > 4 ? ", ..." : "");
+}
+
 /// Finds the layout of an xyz (solution = false) or q file from its header and exact size; a q
 /// file may end in zero bytes. preferDbl orders the precisions tried (the grid's, for its q file).
-/// Throws Error for a multi-block file and for one that fits no layout (why, with the sizes).
-Detected detect(const std::string& d, const fs::path& file, bool solution, bool preferDbl) {
+/// Throws Error for a file that fits no layout (why, with the sizes; for a q file, by the reading
+/// with the grid's dims `grid` when there is one).
+Detected detect(const std::string& d, const fs::path& file, bool solution, bool preferDbl,
+                const std::vector<uvec3>* grid = nullptr) {
     const std::string name = file.string();
     if (d.size() < 12)
         fail(name, ": too short for a PLOT3D header: the dimensions alone need 12 bytes, the file ",
@@ -170,29 +179,38 @@ Detected detect(const std::string& d, const fs::path& file, bool solution, bool 
                     if (solution && iblank) continue;
                     std::optional<size_t> end = dataEnd(d, h, solution, dbl, iblank);
                     if (!end || (*end != d.size() && !(padded && zeroFrom(d, *end)))) continue;
-                    if (h.dims.size() > 1)
-                        fail(name, ": multi-block PLOT3D (", h.dims.size(),
-                             " blocks) is not supported; vmls reads single-block files");
                     return {h, dbl, iblank};
                 }
     }
 
+    // The reading to explain the failure by: the one whose smallest layout is nearest the file's
+    // size (a truncated multi-block file also reads as a small single block, far from its size).
     const Header* h = nullptr;
-    for (const Header& c : headers)
-        if (c.dims.size() == 1) {
+    size_t nearest = SIZE_MAX;
+    for (const Header& c : headers) {
+        if (grid && c.dims == *grid) {
             h = &c;
             break;
         }
+        const size_t need = expectedSize(c, solution, false, false);
+        const size_t off = need > d.size() ? need - d.size() : d.size() - need;
+        if (off < nearest) {
+            nearest = off;
+            h = &c;
+        }
+    }
     if (!h) {
-        if (!headers.empty())  // only a block count > 1 reads as a header, sizes aside
-            fail(name, ": multi-block PLOT3D (", headers[0].dims.size(),
-                 " blocks) is not supported; vmls reads single-block files");
         Decoder be{d, true}, le{d, false};
+        std::string asCount;
+        const uint32_t count = std::min(be.u32(0), le.u32(0));
+        if (count > 1 && 12 * uint64_t(count) + 4 > d.size())
+            asCount = cat("; nor is it a block count: ", count, " blocks need ",
+                          12 * uint64_t(count), " bytes of dimensions, the file has ", d.size());
         fail(name, ": implausible PLOT3D dimensions ", be.i32(0), "x", be.i32(4), "x", be.i32(8),
              " (read big-endian; little-endian: ", le.i32(0), "x", le.i32(4), "x", le.i32(8),
-             "): each must be at least 1 and the grid at most ", kMaxPoints, " points");
+             "): each must be at least 1 and the grid at most ", kMaxPoints, " points", asCount);
     }
-    const std::string dims = dimsText(h->dims[0]);
+    const std::string dims = dimsText(h->dims);
     const std::string how = h->records ? " with Fortran record markers" : "";
     if (solution) {
         size_t need = expectedSize(*h, true, preferDbl, false);
@@ -223,9 +241,10 @@ std::string describe(const Detected& f, bool solution) {
     return s;
 }
 
-/// "(i, j, k) = (3, 1, 0)" of point p.
-std::string pointText(size_t p, uvec3 n) {
-    return cat("(i, j, k) = (", p % n.x, ", ", p / n.x % n.y, ", ", p / (size_t(n.x) * n.y), ")");
+/// "(i, j, k) = (3, 1, 0)" of point p, after "block 2 " in a file of several blocks.
+std::string pointText(size_t p, uvec3 n, uint32_t block = 1, size_t blocks = 1) {
+    return cat(blocks > 1 ? cat("block ", block, " ") : std::string(), "(i, j, k) = (", p % n.x,
+               ", ", p / n.x % n.y, ", ", p / (size_t(n.x) * n.y), ")");
 }
 
 }  // namespace
@@ -237,7 +256,25 @@ const std::vector<std::string>& plot3dVariables() {
     return names;
 }
 
-CurvilinearGrid readPlot3d(const fs::path& xyz, const fs::path& q, const std::string& variable) {
+namespace {
+
+/// Where each block's record(s) start in a file of header h and a layout (markers included).
+std::vector<size_t> blockStarts(const Header& h, bool solution, bool dbl, bool iblank) {
+    const size_t real = dbl ? 8 : 4, marks = h.records ? 8 : 0;
+    std::vector<size_t> starts;
+    size_t pos = h.bytes;
+    for (uvec3 n : h.dims) {
+        starts.push_back(pos);
+        pos += solution ? marks + 4 * real + marks + 5 * pointCount(n) * real
+                        : marks + pointCount(n) * (3 * real + (iblank ? 4 : 0));
+    }
+    return starts;
+}
+
+}  // namespace
+
+CurvilinearGrid readPlot3d(const fs::path& xyz, const fs::path& q, const std::string& variable,
+                           uint32_t block) {
     const auto& names = plot3dVariables();
     size_t var = size_t(std::find(names.begin(), names.end(), variable) - names.begin());
     if (var == names.size()) {
@@ -248,94 +285,126 @@ CurvilinearGrid readPlot3d(const fs::path& xyz, const fs::path& q, const std::st
 
     const std::string xyzData = readBytes(xyz, "grid file"), qData = readBytes(q, "q file");
     const Detected g = detect(xyzData, xyz, false, false);
-    const Detected s = detect(qData, q, true, g.dbl);
+    const Detected s = detect(qData, q, true, g.dbl, &g.h.dims);
     if (s.h.big != g.h.big)
         fail(q.string(), " is ", endianName(s.h.big), " but ", xyz.string(), " is ",
              endianName(g.h.big),
              "; both files of a PLOT3D data set must have the same byte order");
-    if (s.h.dims[0] != g.h.dims[0])
-        fail(q.string(), ": wrong dimensions: q file ", dimsText(s.h.dims[0]), " but grid ",
-             dimsText(g.h.dims[0]), " (", xyz.string(), ")");
+    const size_t blocks = g.h.dims.size();
+    if (s.h.dims.size() != blocks)
+        fail(q.string(), ": wrong block count: q file ", s.h.dims.size(), " block(s) but grid ",
+             blocks, " (", xyz.string(), ")");
+    for (size_t b = 0; b < blocks; ++b)
+        if (s.h.dims[b] != g.h.dims[b])
+            fail(q.string(), ": wrong dimensions: q file ",
+                 blocks > 1 ? cat("block ", b + 1, " ") : std::string(), dimsText(s.h.dims[b]),
+                 " but grid ", dimsText(g.h.dims[b]), " (", xyz.string(), ")");
+    if (block > blocks)
+        fail(xyz.string(), ": [volume] block = ", block, " but the file has ", blocks,
+             " block(s); blocks are numbered from 1, and 0 reads every block");
 
-    CurvilinearGrid grid;
-    grid.dims = g.h.dims[0];
+    std::string format = "plot3d " + describe(g, false);
+    if (describe(s, true) != describe(Detected{g.h, g.dbl, false}, true))
+        format += "; q file " + describe(s, true);
+    if (blocks > 1) format += cat(", ", blocks, " blocks");
+    const std::vector<size_t> gStarts = blockStarts(g.h, false, g.dbl, g.iblank);
+    const std::vector<size_t> qStarts = blockStarts(s.h, true, s.dbl, false);
+
+    // One block b (0-based) of both files.
+    auto readBlock = [&](size_t b) {
+        CurvilinearGrid grid;
+        grid.dims = g.h.dims[b];
+        grid.block = uint32_t(b + 1);
+        grid.fileBlocks = uint32_t(blocks);
+        const size_t n = pointCount(grid.dims);
+        auto where = [&](size_t p) { return pointText(p, grid.dims, grid.block, blocks); };
+
+        // Grid: one record of X[N], Y[N], Z[N] and IBLANK int32[N].
+        Decoder gr{xyzData, g.h.big};
+        const size_t greal = g.dbl ? 8 : 4;
+        size_t pos = gStarts[b] + (g.h.records ? 4 : 0);
+        grid.points.resize(n);
+        for (int a = 0; a < 3; ++a)
+            for (size_t p = 0; p < n; ++p, pos += greal) grid.points[p][a] = gr.real(pos, g.dbl);
+        if (g.iblank) {
+            grid.blank.resize(n);
+            for (size_t p = 0; p < n; ++p, pos += 4) grid.blank[p] = gr.i32(pos);
+        }
+        for (size_t p = 0; p < n; ++p) {
+            if (!grid.used(p)) continue;
+            for (int a = 0; a < 3; ++a)
+                if (!std::isfinite(grid.points[p][a]))
+                    fail(xyz.string(), ": point ", where(p), " has a non-finite ", "XYZ"[a],
+                         " coordinate (", grid.points[p][a], ")");
+        }
+
+        // q: a record of fsmach, alpha, re, time, then one record of the 5 arrays.
+        Decoder qr{qData, s.h.big};
+        const size_t qreal = s.dbl ? 8 : 4;
+        pos = qStarts[b] + (s.h.records ? 4 : 0);
+        grid.mach = qr.real(pos, s.dbl);
+        grid.alpha = qr.real(pos + qreal, s.dbl);
+        grid.reynolds = qr.real(pos + 2 * qreal, s.dbl);
+        grid.time = qr.real(pos + 3 * qreal, s.dbl);
+        pos += 4 * qreal + (s.h.records ? 8 : 0);
+        std::array<std::vector<double>, 5> qa;
+        for (int a = 0; a < 5; ++a) {
+            qa[a].resize(n);
+            for (size_t p = 0; p < n; ++p, pos += qreal) {
+                qa[a][p] = qr.real(pos, s.dbl);
+                if (grid.used(p) && !std::isfinite(qa[a][p]))
+                    fail(q.string(), ": point ", where(p), " has a non-finite ", kQNames[a], " (",
+                         qa[a][p], ")");
+            }
+        }
+
+        // Derived variables: velocity |rho u| / rho, pressure p = (gamma - 1)(rho E - |rho u|^2 /
+        // (2 rho)), Mach |u| / c with the speed of sound c = sqrt(gamma p / rho).
+        grid.values.resize(n);
+        for (size_t p = 0; p < n; ++p) {
+            const double rho = qa[0][p];
+            const dvec3 m(qa[1][p], qa[2][p], qa[3][p]);
+            if (var < 5) {
+                grid.values[p] = qa[var][p];
+                continue;
+            }
+            if (!(rho > 0.0)) {
+                if (!grid.used(p)) continue;
+                fail(q.string(), ": density ", rho, " at point ", where(p), " is not positive; ",
+                     variable, " needs rho > 0");
+            }
+            const double speed = glm::length(m) / rho;
+            const double pressure = (kGamma - 1.0) * (qa[4][p] - 0.5 * glm::dot(m, m) / rho);
+            if (var > 5 && !(pressure > 0.0)) {
+                if (!grid.used(p)) continue;
+                fail(q.string(), ": pressure ", pressure, " at point ", where(p),
+                     " is not positive (rho E ", qa[4][p], ", kinetic energy |rho u|^2 / 2 rho ",
+                     0.5 * glm::dot(m, m) / rho, "); ", variable, " needs p > 0");
+            }
+            grid.values[p] = var == 5   ? speed
+                             : var == 6 ? pressure
+                                        : speed / std::sqrt(kGamma * pressure / rho);
+        }
+        return grid;
+    };
+
+    CurvilinearGrid grid = readBlock(block > 0 ? block - 1 : 0);
+    if (block == 0)
+        for (size_t b = 1; b < blocks; ++b) grid.moreBlocks.push_back(readBlock(b));
     grid.file = xyz;
     grid.solution = q;
     grid.valueName = variable;
-    grid.format = "plot3d " + describe(g, false);
-    if (describe(s, true) != describe(Detected{g.h, g.dbl, false}, true))
-        grid.format += "; q file " + describe(s, true);
-    const size_t n = pointCount(grid.dims);
-
-    // Grid: one record of X[N], Y[N], Z[N] and IBLANK int32[N].
-    Decoder gr{xyzData, g.h.big};
-    const size_t greal = g.dbl ? 8 : 4;
-    size_t pos = g.h.bytes + (g.h.records ? 4 : 0);
-    grid.points.resize(n);
-    for (int a = 0; a < 3; ++a)
-        for (size_t p = 0; p < n; ++p, pos += greal) grid.points[p][a] = gr.real(pos, g.dbl);
-    if (g.iblank) {
-        grid.blank.resize(n);
-        for (size_t p = 0; p < n; ++p, pos += 4) grid.blank[p] = gr.i32(pos) != 0;
-    }
-    size_t usedCount = 0;
-    for (size_t p = 0; p < n; ++p) {
-        if (!grid.used(p)) continue;
-        ++usedCount;
-        for (int a = 0; a < 3; ++a)
-            if (!std::isfinite(grid.points[p][a]))
-                fail(xyz.string(), ": point ", pointText(p, grid.dims), " has a non-finite ",
-                     "XYZ"[a], " coordinate (", grid.points[p][a], ")");
-    }
-    if (usedCount == 0) fail(xyz.string(), ": IBLANK blanks all ", n, " points");
-
-    // q: a record of fsmach, alpha, re, time, then one record of the 5 arrays.
-    Decoder qr{qData, s.h.big};
-    const size_t qreal = s.dbl ? 8 : 4;
-    pos = s.h.bytes + (s.h.records ? 4 : 0);
-    grid.mach = qr.real(pos, s.dbl);
-    grid.alpha = qr.real(pos + qreal, s.dbl);
-    grid.reynolds = qr.real(pos + 2 * qreal, s.dbl);
-    grid.time = qr.real(pos + 3 * qreal, s.dbl);
-    pos += 4 * qreal + (s.h.records ? 8 : 0);
-    std::array<std::vector<double>, 5> qa;
-    for (int a = 0; a < 5; ++a) {
-        qa[a].resize(n);
-        for (size_t p = 0; p < n; ++p, pos += qreal) {
-            qa[a][p] = qr.real(pos, s.dbl);
-            if (grid.used(p) && !std::isfinite(qa[a][p]))
-                fail(q.string(), ": point ", pointText(p, grid.dims), " has a non-finite ",
-                     kQNames[a], " (", qa[a][p], ")");
-        }
-    }
-
-    // Derived variables: velocity |rho u| / rho, pressure p = (gamma - 1)(rho E - |rho u|^2 /
-    // (2 rho)), Mach |u| / c with the speed of sound c = sqrt(gamma p / rho).
-    grid.values.resize(n);
-    for (size_t p = 0; p < n; ++p) {
-        const double rho = qa[0][p];
-        const dvec3 m(qa[1][p], qa[2][p], qa[3][p]);
-        if (var < 5) {
-            grid.values[p] = qa[var][p];
-            continue;
-        }
-        if (!(rho > 0.0)) {
-            if (!grid.used(p)) continue;
-            fail(q.string(), ": density ", rho, " at point ", pointText(p, grid.dims),
-                 " is not positive; ", variable, " needs rho > 0");
-        }
-        const double speed = glm::length(m) / rho;
-        const double pressure = (kGamma - 1.0) * (qa[4][p] - 0.5 * glm::dot(m, m) / rho);
-        if (var > 5 && !(pressure > 0.0)) {
-            if (!grid.used(p)) continue;
-            fail(q.string(), ": pressure ", pressure, " at point ", pointText(p, grid.dims),
-                 " is not positive (rho E ", qa[4][p], ", kinetic energy |rho u|^2 / 2 rho ",
-                 0.5 * glm::dot(m, m) / rho, "); ", variable, " needs p > 0");
-        }
-        grid.values[p] = var == 5   ? speed
-                         : var == 6 ? pressure
-                                    : speed / std::sqrt(kGamma * pressure / rho);
-    }
+    grid.format = format;
+    size_t used = 0, total = 0;
+    auto count = [&](const CurvilinearGrid& part) {
+        total += part.points.size();
+        for (size_t p = 0; p < part.points.size(); ++p) used += part.used(p) ? 1 : 0;
+    };
+    count(grid);
+    for (const CurvilinearGrid& part : grid.moreBlocks) count(part);
+    if (used == 0)
+        fail(xyz.string(), ": IBLANK blanks all ", total, " points",
+             block > 0 && blocks > 1 ? cat(" of block ", block) : std::string());
     return grid;
 }
 
@@ -369,53 +438,67 @@ struct Encoder {
     }
 };
 
-void writeHeader(Encoder& e, uvec3 dims, bool blockCount) {
-    if (blockCount) {
+void writeHeader(Encoder& e, const std::vector<Plot3dBlock>& blocks, bool blockCount) {
+    if (blockCount || blocks.size() > 1) {
         e.mark(4);
-        e.i32(1);
+        e.i32(int64_t(blocks.size()));
         e.mark(4);
     }
-    e.mark(12);
-    for (int a = 0; a < 3; ++a) e.i32(dims[a]);
-    e.mark(12);
+    e.mark(12 * blocks.size());
+    for (const Plot3dBlock& b : blocks)
+        for (int a = 0; a < 3; ++a) e.i32(b.dims[a]);
+    e.mark(12 * blocks.size());
 }
 
 }  // namespace
 
-void writePlot3d(const fs::path& xyz, const fs::path& q, uvec3 dims,
-                 const std::vector<dvec3>& points, const std::vector<uint8_t>& blank,
-                 const std::array<std::vector<double>, 5>& qArrays, const Plot3dLayout& layout,
-                 double mach, double alpha, double re, double time) {
-    const size_t n = pointCount(dims), real = layout.doublePrecision ? 8 : 4;
-    if (points.size() != n || (!blank.empty() && blank.size() != n))
-        fail(xyz.string(), ": writePlot3d got ", points.size(), " points and ", blank.size(),
-             " IBLANK values for dims ", dimsText(dims));
+void writePlot3d(const fs::path& xyz, const fs::path& q, const std::vector<Plot3dBlock>& blocks,
+                 const Plot3dLayout& layout, double mach, double alpha, double re, double time) {
+    const size_t real = layout.doublePrecision ? 8 : 4;
+    if (blocks.empty()) fail(xyz.string(), ": writePlot3d got no blocks");
     Encoder e{layout.bigEndian, layout.doublePrecision, layout.fortranRecords, {}};
-    writeHeader(e, dims, layout.blockCount);
-    size_t len = n * (3 * real + (layout.iblank ? 4 : 0));
-    e.mark(len);
-    for (int a = 0; a < 3; ++a)
-        for (const dvec3& p : points) e.real(p[a]);
-    if (layout.iblank)
-        for (size_t p = 0; p < n; ++p) e.i32(blank.empty() ? 1 : blank[p]);
-    e.mark(len);
+    writeHeader(e, blocks, layout.blockCount);
+    for (const Plot3dBlock& b : blocks) {
+        const size_t n = pointCount(b.dims);
+        if (b.points.size() != n || (!b.blank.empty() && b.blank.size() != n))
+            fail(xyz.string(), ": writePlot3d got ", b.points.size(), " points and ",
+                 b.blank.size(), " IBLANK values for dims ", dimsText(b.dims));
+        const size_t len = n * (3 * real + (layout.iblank ? 4 : 0));
+        e.mark(len);
+        for (int a = 0; a < 3; ++a)
+            for (const dvec3& p : b.points) e.real(p[a]);
+        if (layout.iblank)
+            for (size_t p = 0; p < n; ++p) e.i32(b.blank.empty() ? 1 : b.blank[p]);
+        e.mark(len);
+    }
     e.save(xyz);
     if (q.empty()) return;
 
-    for (const auto& a : qArrays)
-        if (a.size() != n)
-            fail(q.string(), ": writePlot3d got a q array of ", a.size(), " values for ", n,
-                 " points");
     Encoder f{layout.bigEndian, layout.doublePrecision, layout.fortranRecords, {}};
-    writeHeader(f, dims, layout.blockCount);
-    f.mark(4 * real);
-    for (double v : {mach, alpha, re, time}) f.real(v);
-    f.mark(4 * real);
-    f.mark(5 * n * real);
-    for (const auto& a : qArrays)
-        for (double v : a) f.real(v);
-    f.mark(5 * n * real);
+    writeHeader(f, blocks, layout.blockCount);
+    for (const Plot3dBlock& b : blocks) {
+        const size_t n = pointCount(b.dims);
+        for (const auto& a : b.q)
+            if (a.size() != n)
+                fail(q.string(), ": writePlot3d got a q array of ", a.size(), " values for ", n,
+                     " points");
+        f.mark(4 * real);
+        for (double v : {mach, alpha, re, time}) f.real(v);
+        f.mark(4 * real);
+        f.mark(5 * n * real);
+        for (const auto& a : b.q)
+            for (double v : a) f.real(v);
+        f.mark(5 * n * real);
+    }
     f.save(q);
+}
+
+void writePlot3d(const fs::path& xyz, const fs::path& q, uvec3 dims,
+                 const std::vector<dvec3>& points, const std::vector<int32_t>& blank,
+                 const std::array<std::vector<double>, 5>& qArrays, const Plot3dLayout& layout,
+                 double mach, double alpha, double re, double time) {
+    writePlot3d(xyz, q, {Plot3dBlock{dims, points, blank, qArrays}}, layout, mach, alpha, re,
+                time);
 }
 
 }  // namespace vmls

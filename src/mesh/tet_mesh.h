@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,8 @@ struct TetMesh {
     std::filesystem::path file;     // where it came from (messages name it)
     std::string format;             // "vtk ascii", "vtk binary", "tetgen", "xyzf", "generated"
     std::string valueName;          // the array the values came from ("|velocity|" for a norm)
-    size_t skippedCells = 0;        // non-tetrahedral cells the reader dropped
+    size_t skippedCells = 0;        // cells the reader dropped (not linear solids)
+    std::map<uint32_t, size_t> cellCounts;  // VTK cell type id -> cells of it in the file
     size_t invertedFixed = 0;       // tets validate() found inverted and reoriented
 
     bool scattered() const { return tets.empty(); }

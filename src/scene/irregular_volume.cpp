@@ -69,10 +69,10 @@ std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData d
         CurvilinearMesh cm = tetrahedralize(grid);
         v->mesh = std::move(cm.mesh);
         gridRings = std::move(cm.rings);
-        v->curvilinear = IrregularVolume::Curvilinear{grid.dims,           cm.cells,
-                                                      cm.weldedPoints,     cm.blankedPoints,
-                                                      cm.droppedTets,      grid.mach,
-                                                      grid.reynolds};
+        v->curvilinear = IrregularVolume::Curvilinear{
+            grid.dims,      cm.cells,   cm.weldedPoints,      cm.blankedPoints,
+            cm.droppedTets, grid.mach,  grid.reynolds,        1 + grid.moreBlocks.size(),
+            cm.foldedCells, cm.duplicateCells};
     } else {
         v->mesh = std::move(*data.mesh);
     }

@@ -35,6 +35,7 @@ struct IrregularVolume {
         uvec3 dims{0};
         size_t cells = 0, weldedPoints = 0, blankedPoints = 0, droppedTets = 0;
         double mach = 0.0, reynolds = 0.0;
+        size_t blocks = 1, foldedCells = 0, duplicateCells = 0;  // cells left out
     };
     std::optional<Curvilinear> curvilinear;
     double hullMs = 0.0;  // boundary extraction, validation and BVH build

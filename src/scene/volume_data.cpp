@@ -4,10 +4,13 @@
 #include <cctype>
 #include <cmath>
 
+#include "base/data_format.h"
 #include "core/error.h"
 #include "core/format_vec.h"
 #include "mesh/mesh_io.h"
+#include "mesh/vtk_xml.h"
 #include "scene/grid_loading.h"
+#include "volume/nrrd.h"
 
 namespace vmls {
 
@@ -15,7 +18,10 @@ std::string VolumeData::summary() const {
     if (grid) return cat("a ", grid->dims.x, "x", grid->dims.y, "x", grid->dims.z, " grid");
     if (curvilinear)
         return cat("a ", curvilinear->dims.x, "x", curvilinear->dims.y, "x", curvilinear->dims.z,
-                   " curvilinear grid");
+                   " curvilinear grid",
+                   curvilinear->moreBlocks.empty()
+                       ? std::string()
+                       : cat(" and ", curvilinear->moreBlocks.size(), " more blocks"));
     if (mesh && mesh->scattered()) return cat(mesh->points.size(), " scattered points");
     if (mesh) return cat(mesh->points.size(), " points, ", mesh->tets.size(), " tets");
     return "no samples";
@@ -58,24 +64,39 @@ VolumeData meshVolume(TetMesh mesh, bool scattered) {
     return data;
 }
 
+VolumeData cellsVolume(TetMesh mesh, const VtkCells& cells) {
+    if (mesh.points.empty()) fail(mesh.file.string(), ": no points");
+    addVtkCells(mesh, cells, mesh.file.string());
+    const bool scattered = !hasLinearSolids(mesh.cellCounts);
+    return meshVolume(std::move(mesh), scattered);
+}
+
 VolumeData curvilinearVolume(CurvilinearGrid grid) {
-    const size_t count = size_t(grid.dims.x) * grid.dims.y * grid.dims.z;
-    for (int a = 0; a < 3; ++a)
-        if (grid.dims[a] < 2)
-            fail(grid.file.string(), ": dims = [", grid.dims.x, ", ", grid.dims.y, ", ",
-                 grid.dims.z, "]: every axis needs at least 2 points");
-    if (grid.points.size() != count || grid.values.size() != count)
-        fail(grid.file.string(), ": ", grid.points.size(), " points and ", grid.values.size(),
-             " values for a ", grid.dims.x, " x ", grid.dims.y, " x ", grid.dims.z, " grid of ",
-             count, " points");
-    for (size_t n = 0; n < count; ++n) {
-        const dvec3& x = grid.points[n];
-        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) ||
-            !std::isfinite(grid.values[n]))
-            fail(grid.file.string(), ": point ", n, " (i fastest) at ", formatVec(x),
-                 " with value ", grid.values[n],
-                 "; every position and value must be finite (this is the first bad one)");
-    }
+    // Each block of a multi-block grid (moreBlocks) is checked as the first is.
+    auto check = [&](const CurvilinearGrid& b) {
+        const std::string name =
+            grid.file.string() + (grid.moreBlocks.empty() ? "" : cat(" block ", b.block));
+        const size_t count = size_t(b.dims.x) * b.dims.y * b.dims.z;
+        for (int a = 0; a < 3; ++a)
+            if (b.dims[a] < 2)
+                fail(name, ": dims = [", b.dims.x, ", ", b.dims.y, ", ", b.dims.z,
+                     "]: every axis needs at least 2 points");
+        if (b.points.size() != count || b.values.size() != count ||
+            (!b.blank.empty() && b.blank.size() != count))
+            fail(name, ": ", b.points.size(), " points, ", b.values.size(), " values and ",
+                 b.blank.size(), " IBLANK values for a ", b.dims.x, " x ", b.dims.y, " x ",
+                 b.dims.z, " grid of ", count, " points");
+        for (size_t n = 0; n < count; ++n) {
+            const dvec3& x = b.points[n];
+            if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) ||
+                !std::isfinite(b.values[n]))
+                fail(name, ": point ", n, " (i fastest) at ", formatVec(x), " with value ",
+                     b.values[n],
+                     "; every position and value must be finite (this is the first bad one)");
+        }
+    };
+    check(grid);
+    for (const CurvilinearGrid& b : grid.moreBlocks) check(b);
     VolumeData data;
     data.curvilinear = std::move(grid);
     return data;
@@ -106,6 +127,28 @@ VolumeData vtkVolume(VtkDataset d) {
     return data;
 }
 
+VolumeData readDataFile(const std::filesystem::path& file, const std::string& array) {
+    MeshReadOptions options;
+    options.arrayName = array;
+    const std::optional<DataFormat> format = dataFormatOf(file);
+    if (!format || *format == DataFormat::Raw)
+        fail(file.string(), ": ", format ? "a raw file does not describe itself"
+                                         : "the extension does not tell the format",
+             "; vmls reads ", knownDataExtensions(), " (raw files with source = \"raw\" and "
+             "their dims and dtype, PLOT3D with source = \"plot3d\")");
+    switch (*format) {
+        case DataFormat::LegacyVtk: return vtkVolume(readVtkDataset(file, options));
+        case DataFormat::VtkXml: return vtkVolume(readVtkXml(file, options));
+        case DataFormat::Nrrd: return gridVolume(readNrrd(file), file.string());
+        case DataFormat::TetGen:
+        case DataFormat::PointTable:
+        case DataFormat::Raw: break;
+    }
+    VolumeData data;
+    data.mesh = readMesh(file, options);
+    return data;
+}
+
 VolumeData readVolume(const Scene& scene) {
     const VolumeParams& volume = scene.volume;
     VolumeData data;
@@ -114,18 +157,11 @@ VolumeData readVolume(const Scene& scene) {
         case VolumeSource::Raw:
             data.grid = loadRegularGrid(volume, scene.file);
             break;
-        case VolumeSource::Mesh: {
-            MeshReadOptions options;
-            options.arrayName = volume.array;
-            std::string ext = volume.file.extension().string();
-            for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-            if (ext == ".vtk") return vtkVolume(readVtkDataset(volume.file, options));
-            data.mesh = readMesh(volume.file, options);
-            break;
-        }
+        case VolumeSource::Mesh: return readDataFile(volume.file, volume.array);
         case VolumeSource::Plot3d:
             data.curvilinear = readPlot3d(volume.file, volume.solution,
-                                          volume.array.empty() ? "density" : volume.array);
+                                          volume.array.empty() ? "density" : volume.array,
+                                          volume.block);
             break;
         case VolumeSource::Memory:
             fail(scene.file.string(), ": [volume] source = \"memory\" takes its samples from the "

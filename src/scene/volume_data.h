@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/scene.h"
+#include "mesh/cells.h"
 #include "mesh/mesh_io.h"
 #include "mesh/plot3d.h"
 #include "mesh/tet_mesh.h"
@@ -39,12 +40,22 @@ VolumeData gridVolume(RegularGrid grid, const std::string& what);
 /// them in messages): validate()d as the mesh readers do (inverted tets are reoriented).
 VolumeData meshVolume(TetMesh mesh, bool scattered);
 
+/// Points with values and a VTK cell list over them (mesh/cells.h), given in memory (mesh.file
+/// names them): the linear solids split into tets and the rest counted, as the VTK readers do,
+/// then checked as meshVolume does; a list of vertices only gives scattered points.
+VolumeData cellsVolume(TetMesh mesh, const VtkCells& cells);
+
 /// A curvilinear grid given in memory (grid.file names it): sizes and finite values checked.
 VolumeData curvilinearVolume(CurvilinearGrid grid);
 
 /// A legacy VTK data set as samples: STRUCTURED_POINTS a regular grid, STRUCTURED_GRID and
 /// RECTILINEAR_GRID a curvilinear grid (checked as in memory), the others a mesh or points.
 VolumeData vtkVolume(VtkDataset dataset);
+
+/// A file that describes itself (base/data_format.h: VTK, VTK XML, NRRD, TetGen, x y z f) as
+/// samples: its extension picks the reader and its data decide grid, mesh or points; `array`
+/// picks a VTK point array by name (empty: the first scalars). Throws Error naming the file.
+VolumeData readDataFile(const std::filesystem::path& file, const std::string& array);
 
 /// The samples [volume] names, read from its file (or sampled: Marschner-Lobb), as vmls render
 /// reads them. Throws Error naming the file; source = "memory" has no file and is refused.

@@ -198,6 +198,11 @@ vmls_cli_test(plot3d_grid_as_solution fail "bluntfinxyz.bin" cpu
               ARGS info ${BLUNTFIN} --set volume.solution=../../shared/data/bluntfin_plot3d/bluntfinxyz.bin)
 vmls_cli_test(plot3d_needs_solution fail "source = \"plot3d\" needs file.*solution" cpu
               ARGS info ${DATA}/ml_small.toml --set volume.source=plot3d)
+vmls_cli_test(plot3d_block_out_of_range fail "bluntfinxyz.bin: \\[volume\\] block = 2 but the file has 1 block" cpu
+              ARGS info ${BLUNTFIN} --set volume.block=2)
+vmls_cli_test(plot3d_block_negative fail "block = -1 must be in \\[0, 2147483647\\]" cpu
+              ARGS info ${BLUNTFIN} --set volume.block=-1)
+vmls_cli_test(plot3d_block_one ok "40 x 32 x 32 grid" cpu ARGS info ${BLUNTFIN} --set volume.block=1)
 vmls_cli_test(torso_ellipsoids ok "supports: +ellipsoids from the one-ring" cpu
               ARGS info ${PROJECT_SOURCE_DIR}/scenes/torso.toml
                    --set reconstruction.support_shape=ellipsoid)
@@ -268,3 +273,30 @@ vmls_cli_test(mesh_missing_value fail "option --tets needs a value" cpu
               ARGS mesh box ${DATA}/ml_tiny.toml -o ${CLI_OUT}/x --tets)
 vmls_cli_test(mesh_not_whole fail "--tets needs a whole number, got '2.5'" cpu
               ARGS mesh box ${DATA}/ml_tiny.toml -o ${CLI_OUT}/x --tets 2.5)
+
+# Data files by their extension (issue 16): `vmls info FILE` shows what vmls sees in any readable
+# file, a scene names a file without a source, and bad files fail with one sentence.
+set(XML ${PROJECT_SOURCE_DIR}/tests/mesh/data/vtk_xml)
+set(NRRD ${PROJECT_SOURCE_DIR}/tests/data/nrrd)
+vmls_cli_test(info_file_vti ok "img_raw_zlib_32_le.vti.*volume: +5 x 4 x 3 regular grid" cpu
+              ARGS info ${XML}/img_raw_zlib_32_le.vti)
+vmls_cli_test(info_file_vtu_mixed ok "cells: +1 tetra, 1 voxel, 1 hexahedron, 1 wedge, 1 pyramid; skipped: 1 vertex" cpu
+              ARGS info ${XML}/mixed_binary_zlib.vtu)
+vmls_cli_test(info_file_vts ok "curvilinear: " cpu ARGS info ${XML}/sgrid_binary_zlib.vts)
+vmls_cli_test(info_file_vtp ok "scattered points" cpu
+              ARGS info ${XML}/cloud.vtp --set reconstruction.neighbours=4)
+vmls_cli_test(info_file_nrrd ok "regular grid" cpu ARGS info ${NRRD}/slicer.nrrd)
+vmls_cli_test(info_file_nhdr ok "regular grid" cpu ARGS info ${NRRD}/detached_gz.nhdr)
+vmls_cli_test(info_file_legacy_grid ok "68 x 68 x 68 regular grid, values 0 .. 255" cpu
+              ARGS info ${PROJECT_SOURCE_DIR}/../shared/data/iron_protein_68/ironProt.vtk)
+vmls_cli_test(info_file_unknown fail "make_fixtures.py\": the extension does not tell the format" cpu
+              ARGS info ${DATA}/make_fixtures.py)
+vmls_cli_test(info_file_missing fail "vmls info: cannot open .*no_such.vti" cpu
+              ARGS info ${XML}/no_such.vti)
+vmls_cli_test(info_file_nan fail "img_nan.vti: the value of point 5 .* is nan" cpu
+              ARGS info ${XML}/img_nan.vti)
+vmls_cli_test(info_file_rotated_nrrd fail "bad_rotated.nrrd.*not axis-aligned" cpu
+              ARGS info ${NRRD}/bad_rotated.nrrd)
+vmls_cli_test(render_vti_no_source ok "vti_grid.exr: 32x32" gpu
+              ARGS render ${DATA}/vti_grid.toml --validate -o ${CLI_OUT}/vti_grid.exr
+              FILES ${CLI_OUT}/vti_grid.exr IMAGE ${CLI_OUT}/vti_grid.exr SIZE 32x32)

@@ -55,8 +55,52 @@ def record(payload: bytes) -> bytes:
 put("plot3d", "small_records", record(head) + record(x_bytes[12:]) + b"#q-file#" + record(head)
     + record(q_bytes[12:28]) + record(q_bytes[28:]))
 
+def le_record(payload: bytes) -> bytes:
+    return struct.pack("<i", len(payload)) + payload + struct.pack("<i", len(payload))
+
+
+# Two blocks sharing the plane i = 2 (a welded interface), with IBLANK 1, 2 (wall) and -1 (fringe),
+# little-endian with record markers: the block count, the dims, then per block its record(s).
+blocks = [(0, 2), (2, 4)]
+dims = [(hi - lo + 1, 2, 2) for lo, hi in blocks]
+m_head = le_record(struct.pack("<i", 2)) + le_record(struct.pack("<6i", *[d for b in dims for d in b]))
+m_xyz, m_q = m_head, m_head
+for (lo, hi), (a, b, c) in zip(blocks, dims):
+    pts = [(lo + i, j, k) for k in range(c) for j in range(b) for i in range(a)]
+    blank = [[1, 2, -1][p % 3] for p in range(len(pts))]
+    coords = [p[0] for p in pts] + [p[1] for p in pts] + [p[2] for p in pts]
+    m_xyz += le_record(struct.pack(f"<{len(coords)}f", *coords) + struct.pack(f"<{len(pts)}i", *blank))
+    m_q += le_record(struct.pack("<4f", 0.5, 0.0, 1e6, 0.0))
+    m_q += le_record(struct.pack(f"<{5 * len(pts)}f", *[1.0 + 0.1 * (p % 5) for p in range(5 * len(pts))]))
+put("plot3d", "two_blocks_iblank", m_xyz + b"#q-file#" + m_q)
+
 put("raw", "u8_4x4x4", bytes([3, 3, 3, 0, 0]) + bytes(range(64)))
 put("raw", "f32_2x2x2", bytes([1, 1, 1, 3, 1]) + struct.pack(">8f", *[0.5 * i for i in range(8)]))
 
+# NRRD: attached files as they are; a detached header with its one data file named @DATA@ and
+# the data after "\n#data#\n" (fuzz_nrrd.cpp).
+nrrd_dir = repo / "tests" / "data" / "nrrd"
+for f in sorted(nrrd_dir.glob("*.nrrd")):
+    put("nrrd", f.name, f.read_bytes())
+for f in sorted(nrrd_dir.glob("*.nhdr")):
+    head = f.read_text(encoding="latin-1")
+    named = [l.split(":", 1)[1].strip() for l in head.splitlines() if l.startswith("data file:")]
+    if len(named) == 1 and (nrrd_dir / named[0]).is_file():
+        head = head.replace("data file: " + named[0], "data file: @DATA@")
+        put("nrrd", f.name, head.encode("latin-1") + b"\n#data#\n" + (nrrd_dir / named[0]).read_bytes())
+    else:
+        put("nrrd", f.name, head.encode("latin-1"))
+
 for toml in sorted((repo / "scenes").glob("*.toml")) + sorted((repo / "tests").rglob("*.toml")):
     put("scene", toml.parent.name + "_" + toml.name, toml.read_bytes())
+
+# VTK XML files VTK wrote (tests/mesh/make_vtk_xml_fixtures.py), the first byte picking the
+# extension (fuzz_vtk_xml.cpp): one of each data set type and encoding, not the whole matrix.
+XML_EXT = [".vti", ".vts", ".vtr", ".vtu", ".vtp"]
+xml_dir = repo / "tests" / "mesh" / "data" / "vtk_xml"
+for f in sorted(xml_dir.glob("*.vt?")):
+    if f.name.startswith("img_") and not f.name.endswith(("_32_le.vti", "_64_be.vti")) \
+            and f.name not in ("img_ascii.vti", "img_pieces.vti"):
+        continue
+    if f.suffix in XML_EXT:
+        put("vtk_xml", f.name, bytes([XML_EXT.index(f.suffix)]) + f.read_bytes())

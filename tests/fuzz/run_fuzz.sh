@@ -9,7 +9,7 @@ build=$2
 runs=$3
 shift 3
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(mesh plot3d raw scene)
+[ ${#targets[@]} -gt 0 ] || targets=(mesh plot3d raw scene vtk_xml nrrd)
 command -v clang++ > /dev/null || { echo "clang++ is missing: bash .ci/install installs it" >&2; exit 1; }
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

@@ -26,3 +26,9 @@ add_executable(io_test_scene_settings test_scene_settings.cpp)
 target_link_libraries(io_test_scene_settings PRIVATE vmls_io GTest::gtest_main vmls_warnings)
 target_compile_definitions(io_test_scene_settings PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(io_test_scene_settings PROPERTIES LABELS cpu)
+
+# NRRD files written by pynrrd and by hand (tests/data/nrrd/make_nrrd_fixtures.py).
+add_executable(io_test_nrrd test_nrrd.cpp)
+target_link_libraries(io_test_nrrd PRIVATE vmls_volume GTest::gtest_main vmls_warnings)
+target_compile_definitions(io_test_nrrd PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(io_test_nrrd PROPERTIES LABELS cpu)

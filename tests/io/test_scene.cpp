@@ -314,9 +314,27 @@ TEST(SceneErrors, CameraGeometry) {
     EXPECT_ERROR("[camera]\nup = [0, 0, 0]\n", "x.toml:2:", "[camera] up = [0, 0, 0] must not be zero");
 }
 
+// Without a source, the file decides: its extension, a PLOT3D solution, or raw keys; an
+// explicit source overrides.
+TEST(SceneParse, SourceFollowsFromTheFile) {
+    auto sourceOf = [](const std::string& volume) {
+        return parseScene("[volume]\n" + volume, kPath).volume.source;
+    };
+    EXPECT_EQ(sourceOf("file = \"a.vti\"\n"), VolumeSource::Mesh);
+    EXPECT_EQ(sourceOf("file = \"a.VTU\"\n"), VolumeSource::Mesh);
+    EXPECT_EQ(sourceOf("file = \"a.nhdr\"\n"), VolumeSource::Mesh);
+    EXPECT_EQ(sourceOf("file = \"a.vtk\"\narray = \"rho\"\n"), VolumeSource::Mesh);
+    EXPECT_EQ(sourceOf("file = \"a.raw\"\ndims = [2, 2, 2]\n"), VolumeSource::Raw);
+    EXPECT_EQ(sourceOf("file = \"a.dat\"\ndtype = \"u16\"\n"), VolumeSource::Raw);
+    EXPECT_EQ(sourceOf("file = \"g.bin\"\nsolution = \"q.bin\"\n"), VolumeSource::Plot3d);
+    EXPECT_EQ(sourceOf("source = \"raw\"\nfile = \"a.vtk\"\n"), VolumeSource::Raw);
+    EXPECT_EQ(sourceOf(""), VolumeSource::MarschnerLobb);
+    EXPECT_EQ(parseScene("", kPath, {"volume.file=x.vti"}).volume.source, VolumeSource::Mesh);
+}
+
 TEST(SceneErrors, RawKeys) {
     EXPECT_ERROR("\n[volume]\nsource = \"raw\"\n", "x.toml:2:", "needs file");
-    EXPECT_ERROR("[volume]\nfile = \"a.raw\"\n", "x.toml:2:",
+    EXPECT_ERROR("[volume]\nsource = \"marschner_lobb\"\nfile = \"a.raw\"\n", "x.toml:3:",
                  "[volume] file is only used with source = \"raw\"");
     EXPECT_ERROR("[volume]\nsource = \"raw\"\nfile = \"a\"\nheader_bytes = -1\n", "x.toml:4:",
                  "[volume] header_bytes = -1");

@@ -68,7 +68,7 @@ TEST(SceneSettings, RangesAreTheirText) {
             EXPECT_LT(s.range.lo, s.range.hi);
         }
     });
-    EXPECT_EQ(ranges, 26u);
+    EXPECT_EQ(ranges, 27u);
     constexpr SettingRange open = SettingRange::of("(0, 180)");
     static_assert(!open.contains(0.0) && open.contains(1e-300) && !open.contains(180.0));
     constexpr SettingRange closed = SettingRange::of("[1e-8, 0.5]");
@@ -146,7 +146,7 @@ TEST(SceneSettings, RowsAreConsistent) {
         }
         EXPECT_EQ(section.find("no such key"), nullptr);
     });
-    EXPECT_EQ(keys, 54u);
+    EXPECT_EQ(keys, 55u);
     EXPECT_EQ(settingsOf<CameraParams>().keyList(), "eye, target, up, fov, width, height");
     EXPECT_EQ(&settingsOf<LightingParams>().of(&LightingParams::shininess),
               settingsOf<LightingParams>().find("shininess"));
@@ -279,7 +279,7 @@ TEST(SceneSettings, ReadmeDocumentsEveryKey) {
     for (const auto& [name, rows] : readme)
         EXPECT_TRUE(sections.count(name))
             << "scenes/README.md documents a section [" << name << "]";
-    EXPECT_EQ(checked, 54u);
+    EXPECT_EQ(checked, 55u);
 }
 
 struct MessageCase {
@@ -304,7 +304,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"[camera]\nfvo = 30\n", {},
          "scenes/x.toml:2: unknown key 'fvo' in [camera] (known keys: eye, target, up, fov, width, height)"},
         {"[volume]\ndim = 3\n", {},
-         "scenes/x.toml:2: unknown key 'dim' in [volume] (known keys: source, dims, origin, spacing, range, file, solution, array, translate, dtype, byte_order, header_bytes)"},
+         "scenes/x.toml:2: unknown key 'dim' in [volume] (known keys: source, dims, origin, spacing, range, file, solution, array, block, translate, dtype, byte_order, header_bytes)"},
         {"[reconstruction]\nsuport = 2\n", {},
          "scenes/x.toml:2: unknown key 'suport' in [reconstruction] (known keys: method, basis, weight, support, neighbours, neighbour_search, gradient, support_shape, anisotropy_limit, pivot, gpu_frame)"},
         {"[transfer]\npoint = 1\n", {},
@@ -430,15 +430,17 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"\n[volume]\nsource = \"raw\"\n", {},
          "scenes/x.toml:2: [volume] source = \"raw\" needs file = \"...\" (the raw sample file, relative to the scene file's folder)"},
         {"[volume]\nsource = \"mesh\"\n", {},
-         "scenes/x.toml:1: [volume] source = \"mesh\" needs file = \"...\" (a .vtk, .node, .ele, .xyzf or .txt file, relative to the scene file's folder)"},
+         "scenes/x.toml:1: [volume] source = \"mesh\" needs file = \"...\" (one of vtk, vti, vts, vtr, vtu, vtp, nrrd, nhdr, node, ele, xyzf, txt, raw, relative to the scene file's folder)"},
         {"[volume]\nsource = \"plot3d\"\nfile = \"g.xyz\"\n", {},
          "scenes/x.toml:1: [volume] source = \"plot3d\" needs file = \"...\" (the xyz grid) and solution = \"...\" (the q file), relative to the scene file's folder"},
         {"[volume]\nsource = \"plot3d\"\nsolution = \"g.q\"\n", {},
          "scenes/x.toml:1: [volume] source = \"plot3d\" needs file = \"...\" (the xyz grid) and solution = \"...\" (the q file), relative to the scene file's folder"},
         {"[volume]\nsource = \"raw\"\nfile = \"a\"\nsolution = \"q\"\n", {},
          "scenes/x.toml:4: [volume] solution (a PLOT3D q file) is only used with source = \"plot3d\""},
-        {"[volume]\nfile = \"a.raw\"\n", {},
-         "scenes/x.toml:2: [volume] file is only used with source = \"raw\", \"mesh\" or \"plot3d\""},
+        {"[volume]\nsource = \"marschner_lobb\"\nfile = \"a.raw\"\n", {},
+         "scenes/x.toml:3: [volume] file is only used with source = \"raw\", \"mesh\" or \"plot3d\""},
+        {"[volume]\nfile = \"a.foo\"\n", {},
+         "scenes/x.toml:2: [volume] file = \"a.foo\": the extension does not tell the format (vmls knows vtk, vti, vts, vtr, vtu, vtp, nrrd, nhdr, node, ele, xyzf, txt, raw); name it with source = \"raw\" (and dims and dtype), \"mesh\" or \"plot3d\" (and solution)"},
         {"[volume]\ndtype = \"u8\"\n", {},
          "scenes/x.toml:2: [volume] dtype is only used with source = \"raw\", but source is \"marschner_lobb\""},
         {"[volume]\nsource = \"mesh\"\nfile = \"m.vtk\"\nheader_bytes = 4\nbyte_order = \"big\"\n", {},
@@ -681,7 +683,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         }
         EXPECT_EQ(message, c.message) << "for\n" << c.text;
     }
-    EXPECT_EQ(cases.size(), 190u);
+    EXPECT_EQ(cases.size(), 191u);
 }
 
 TEST(SceneSettingsText, ListsEveryKey) {

@@ -122,12 +122,13 @@ TEST(MeshRead, TetraMeshAsciiVtk) {
 }
 
 // VTK writes the data set's own FIELD data (time values, metadata) after DATASET, before POINTS:
-// the reader reads past it, ASCII and BINARY (big-endian doubles and ints).
+// the reader reads past it, ASCII and BINARY (big-endian doubles and ints, and strings).
 TEST(MeshRead, DatasetFieldDataBeforePoints) {
     const std::string dataset = "DATASET UNSTRUCTURED_GRID\n";
     std::string ascii = vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"});
     ascii.insert(ascii.find(dataset) + dataset.size(),
-                 "FIELD FieldData 2\nTimeValue 1 1 double\n0.25\nCycle 2 1 int\n3 4\n");
+                 "FIELD FieldData 3\nTimeValue 1 1 double\n0.25\nCycle 2 1 int\n3 4\n"
+                 "Names 1 2 string\nfirst\nwritten%20by%20VTK\n");
     const TetMesh a = readMesh(writeFile("dataset_field.vtk", ascii));
     EXPECT_EQ(a.points.size(), 4u);
     EXPECT_EQ(a.values, (std::vector<double>{0, 1, 2, 3}));
@@ -136,12 +137,18 @@ TEST(MeshRead, DatasetFieldDataBeforePoints) {
     std::string binary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const size_t at = binary.find(dataset);
     ASSERT_NE(at, std::string::npos);
-    std::string field = "FIELD FieldData 2\nTimeValue 1 1 double\n";
+    std::string field = "FIELD FieldData 3\nTimeValue 1 1 double\n";
     const unsigned char time[8] = {0x3f, 0xd0, 0, 0, 0, 0, 0, 0};  // 0.25, big-endian
     field.append(reinterpret_cast<const char*>(time), 8);
     field += "\nCycle 2 1 int\n";
     const unsigned char cycle[8] = {0, 0, 0, 3, 0, 0, 0, 4};
     field.append(reinterpret_cast<const char*>(cycle), 8);
+    // Strings: a length with its size in the top two bits (0xc0 | n: one byte), then the bytes.
+    field += "\nNames 1 2 string\n";
+    field += char(0xc0 | 5);
+    field += "first";
+    field += char(0xc0 | 9);
+    field += "a\nname\x01 x";
     field += "\n";
     binary.insert(at + dataset.size(), field);
     const TetMesh b = readMesh(writeFile("dataset_field_binary.vtk", binary));
@@ -382,7 +389,7 @@ TEST(MeshBad, IndexOutOfRange) {
     fs::path p = writeFile("bad_index.vtk", vtk(kTetPoints, {{0, 1, 2, 9}}, {"0", "1", "2", "3"}));
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("bad_index.vtk"), std::string::npos) << e;
-    EXPECT_NE(e.find("cell 0 (a tet) corner 3 has point index 9"), std::string::npos) << e;
+    EXPECT_NE(e.find("cell 0 (tetra) point 3 has index 9"), std::string::npos) << e;
     // The same in a .ele file (checked before TetGen's loader, with the line).
     writeFile("bad_index.node", "4 3 1 0\n0 0 0 0 1\n1 1 0 0 1\n2 0 1 0 1\n3 0 0 1 1\n");
     writeFile("bad_index.ele", "1 4 0\n0 0 1 2 7\n");
@@ -445,12 +452,11 @@ TEST(MeshBad, EmptyMesh) {
                                         "POINTS 0 float\n");
     std::string e = errorOf([&] { readMesh(p); });
     EXPECT_NE(e.find("empty.vtk: the mesh is empty"), std::string::npos) << e;
-    // Cells, but none a tet (VTK_TRIANGLE = 5 with 4 indices would be wrong; use type 12 hex
-    // with 4 entries: skipped all the same).
+    // Cells, but none a solid (VTK_QUAD = 9): nothing to render a volume from.
     fs::path q = writeFile("no_tets.vtk", vtk(kTetPoints, {{0, 1, 2, 3}}, {"0", "1", "2", "3"},
-                                              12));
+                                              9));
     e = errorOf([&] { readMesh(q); });
-    EXPECT_NE(e.find("no_tets.vtk: the mesh has no tetrahedra (1 non-tetrahedral cells skipped)"),
+    EXPECT_NE(e.find("no_tets.vtk: no cell is a linear solid (1 quad)"),
               std::string::npos)
         << e;
     fs::path r = writeFile("empty.xyzf", "# nothing\n\n");

@@ -1,6 +1,7 @@
 // Tests of the PLOT3D reader and writer and of the curvilinear grid as a tet mesh: the blunt fin
-// (its README's numbers), round trips of every layout, IBLANK, bad files (each error names the
-// file and the problem), and the mesh's counts, closed boundary, volume and one-rings.
+// (its README's numbers), round trips of every layout, multi-block files (one block, the union,
+// welded interfaces), IBLANK 0, 1, 2 and fringe values, folded cells, bad files (each error names
+// the file and the problem), and the mesh's counts, closed boundary, volume and one-rings.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "hull/hull.h"
 #include "mesh/curvilinear.h"
 #include "mesh/plot3d.h"
 #include "mesh/tet_mesh.h"
@@ -77,7 +79,7 @@ Synthetic synthetic(uvec3 dims = {5, 4, 3}) {
 
 /// Writes s as name_xyz.bin and name_q.bin (big-endian float32 unless told) in scratch().
 std::pair<fs::path, fs::path> writeSynthetic(const std::string& name, const Synthetic& s,
-                                             const std::vector<uint8_t>& blank = {},
+                                             const std::vector<int32_t>& blank = {},
                                              Plot3dLayout layout = {}) {
     fs::path xyz = scratch() / (name + "_xyz.bin"), q = scratch() / (name + "_q.bin");
     layout.iblank = layout.iblank || !blank.empty();
@@ -95,6 +97,14 @@ double enclosedVolume(const TetMesh& m, const std::vector<Tri>& faces) {
     for (const Tri& f : faces)
         v += glm::dot(m.points[f[0]], glm::cross(m.points[f[1]], m.points[f[2]])) / 6.0;
     return v;
+}
+
+/// The hull of a mesh's boundary faces, as the renderer builds it.
+HullSurface hullOf(const TetMesh& m, const std::vector<Tri>& faces) {
+    HullSurface h;
+    h.vertices = m.points;
+    for (const Tri& f : faces) h.triangles.emplace_back(f[0], f[1], f[2]);
+    return h;
 }
 
 double meshVolume(const TetMesh& m) {
@@ -211,15 +221,16 @@ TEST(Plot3dMesh, BluntFin) {
 
 TEST(Plot3dRead, RoundTripEveryLayout) {
     const Synthetic s = synthetic();
-    std::vector<uint8_t> blank(s.points.size(), 1);
+    std::vector<int32_t> blank(s.points.size(), 1);
     blank[7] = 0;
-    blank[11] = 2;  // overset boundary: used
+    blank[11] = 2;   // a solid wall point: used
+    blank[13] = -3;  // a fringe point interpolated from grid 3: used
     for (int bits = 0; bits < 32; ++bits) {
         Plot3dLayout l{(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0,
                        (bits & 16) != 0};
         SCOPED_TRACE(cat("layout ", bits));
         auto [xyz, q] =
-            writeSynthetic(cat("layout", bits), s, l.iblank ? blank : std::vector<uint8_t>{}, l);
+            writeSynthetic(cat("layout", bits), s, l.iblank ? blank : std::vector<int32_t>{}, l);
         std::string expect = cat("plot3d ", l.bigEndian ? "big" : "little", "-endian ",
                                  l.doublePrecision ? "float64" : "float32",
                                  l.iblank ? ", iblank" : ", no iblank",
@@ -237,7 +248,7 @@ TEST(Plot3dRead, RoundTripEveryLayout) {
             EXPECT_EQ(g.reynolds, 1e6);
             EXPECT_EQ(g.time, 0.125);
             ASSERT_EQ(g.blank.size(), l.iblank ? s.points.size() : 0u);
-            for (size_t p = 0; p < g.blank.size(); ++p) EXPECT_EQ(g.blank[p], blank[p] != 0);
+            for (size_t p = 0; p < g.blank.size(); ++p) EXPECT_EQ(g.blank[p], blank[p]);
         }
     }
 }
@@ -285,7 +296,7 @@ TEST(Plot3dMesh, BlankedPointsAreLeftOut) {
     CurvilinearGrid probe;
     probe.dims = s.dims;
     const size_t hole = probe.index(2, 1, 1);
-    std::vector<uint8_t> blank(s.points.size(), 1);
+    std::vector<int32_t> blank(s.points.size(), 1);
     blank[hole] = 0;
     auto [xyz, q] = writeSynthetic("blanked", s, blank);
     CurvilinearGrid g = readPlot3d(xyz, q, "density");
@@ -315,7 +326,7 @@ TEST(Plot3dMesh, BlankedPointsAreLeftOut) {
     EXPECT_FALSE(findOddBoundaryEdge(faces).found);
     EXPECT_NEAR(meshVolume(c.mesh), enclosedVolume(c.mesh, faces), 1e-12);
 
-    std::vector<uint8_t> none(s.points.size(), 0);
+    std::vector<int32_t> none(s.points.size(), 0);
     auto [xyz0, q0] = writeSynthetic("allblank", s, none);
     EXPECT_TRUE(failsWith([&] { readPlot3d(xyz0, q0, "density"); },
                           {"allblank_xyz.bin", "IBLANK blanks all 60 points"}));
@@ -403,7 +414,7 @@ TEST(Plot3dBad, NonFiniteCoordinateOrValue) {
                           {"nan_xyz.bin", "point (i, j, k) = (3, 2, 1)",
                            "non-finite Y coordinate"}));
     // A NaN at a blanked point is no error: the point is not used.
-    std::vector<uint8_t> blank(s.points.size(), 1);
+    std::vector<int32_t> blank(s.points.size(), 1);
     blank[probe.index(3, 2, 1)] = 0;
     auto [xyzB, qB] = writeSynthetic("nan_blanked", s, blank);
     EXPECT_NO_THROW(readPlot3d(xyzB, qB, "density"));
@@ -434,19 +445,295 @@ TEST(Plot3dBad, NonPositiveDensityOrPressure) {
                            "is not positive"}));
 }
 
-TEST(Plot3dBad, MultiBlock) {
-    // Two blocks, 2x2x2 and 3x2x2, big-endian float32 without records: nblocks, dims, coordinates.
+TEST(Plot3dBad, BlockCountAbsurd) {
+    // A block count of 2^31 - 1 in a file of 40 bytes: neither a block count nor dimensions.
     std::string bytes;
     auto i32 = [&](uint32_t v) {
         for (int s = 24; s >= 0; s -= 8) bytes += char((v >> s) & 0xff);
     };
-    for (uint32_t v : {2u, 2u, 2u, 2u, 3u, 2u, 2u}) i32(v);
-    for (int p = 0; p < 3 * (8 + 12); ++p) i32(std::bit_cast<uint32_t>(float(p) * 0.5f));
-    fs::path xyz = scratch() / "multi_xyz.bin";
+    for (uint32_t v : {0x7fffffffu, 2u, 2u, 2u, 0u, 0u, 0u, 0u, 0u, 0u}) i32(v);
+    fs::path xyz = scratch() / "absurd_xyz.bin";
     std::ofstream(xyz, std::ios::binary) << bytes;
-    auto [unused, q] = writeSynthetic("multi_good", synthetic());
+    auto [unused, q] = writeSynthetic("absurd_good", synthetic());
     EXPECT_TRUE(failsWith([&] { readPlot3d(xyz, q, "density"); },
-                          {"multi_xyz.bin", "multi-block PLOT3D (2 blocks) is not supported"}));
+                          {"absurd_xyz.bin", "implausible PLOT3D dimensions",
+                           "nor is it a block count: 2147483647 blocks need 25769803764 bytes"}));
+}
+
+// ---- multi-block files
+
+/// Blocks cut out of one synthetic grid along i: block b holds the columns cuts[b] .. cuts[b+1]
+/// (both ends; neighbouring blocks share that plane of points, or more when cuts overlap).
+std::vector<Plot3dBlock> cutAlongI(const Synthetic& s,
+                                   const std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
+    std::vector<Plot3dBlock> blocks;
+    for (auto [lo, hi] : ranges) {
+        Plot3dBlock b;
+        b.dims = {hi - lo + 1, s.dims.y, s.dims.z};
+        for (uint32_t k = 0; k < s.dims.z; ++k)
+            for (uint32_t j = 0; j < s.dims.y; ++j)
+                for (uint32_t i = lo; i <= hi; ++i) {
+                    const size_t p = i + s.dims.x * (j + size_t(s.dims.y) * k);
+                    b.points.push_back(s.points[p]);
+                    for (int a = 0; a < 5; ++a) b.q[a].push_back(s.q[a][p]);
+                }
+        blocks.push_back(std::move(b));
+    }
+    return blocks;
+}
+
+std::pair<fs::path, fs::path> writeBlocks(const std::string& name,
+                                          const std::vector<Plot3dBlock>& blocks,
+                                          Plot3dLayout layout = {}) {
+    fs::path xyz = scratch() / (name + "_xyz.bin"), q = scratch() / (name + "_q.bin");
+    writePlot3d(xyz, q, blocks, layout, 0.75, 2.5, 1e6, 0.125);
+    return {xyz, q};
+}
+
+TEST(Plot3dMultiBlock, RoundTripEveryLayout) {
+    std::vector<Plot3dBlock> blocks = cutAlongI(synthetic(), {{0, 2}, {2, 4}});
+    blocks.push_back(cutAlongI(synthetic({3, 2, 2}), {{0, 2}})[0]);
+    for (Plot3dBlock& b : blocks) b.blank.assign(b.points.size(), 1);
+    blocks[1].blank[3] = 0;
+    blocks[1].blank[4] = 2;
+    blocks[2].blank[1] = -1;
+    for (int bits = 0; bits < 32; ++bits) {
+        Plot3dLayout l{(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0,
+                       (bits & 16) != 0};
+        SCOPED_TRACE(cat("layout ", bits));
+        auto [xyz, q] = writeBlocks(cat("mlayout", bits), blocks, l);
+        const std::string expect =
+            cat("plot3d ", l.bigEndian ? "big" : "little", "-endian ",
+                l.doublePrecision ? "float64" : "float32", l.iblank ? ", iblank" : ", no iblank",
+                l.fortranRecords ? ", fortran records" : "", ", block count, 3 blocks");
+        const CurvilinearGrid all = readPlot3d(xyz, q, "momentum_x");
+        EXPECT_EQ(all.format, expect);
+        EXPECT_EQ(all.fileBlocks, 3u);
+        ASSERT_EQ(all.moreBlocks.size(), 2u);
+        for (uint32_t b = 0; b < 3; ++b) {
+            SCOPED_TRACE(cat("block ", b + 1));
+            const CurvilinearGrid& g = b == 0 ? all : all.moreBlocks[b - 1];
+            const CurvilinearGrid one = readPlot3d(xyz, q, "momentum_x", b + 1);
+            for (const CurvilinearGrid* r : {&g, &one}) {
+                EXPECT_EQ(r->block, b + 1);
+                EXPECT_EQ(r->dims, blocks[b].dims);
+                EXPECT_EQ(r->points, blocks[b].points);
+                EXPECT_EQ(r->values, blocks[b].q[1]);
+                EXPECT_EQ(r->blank, l.iblank ? blocks[b].blank : std::vector<int32_t>{});
+                EXPECT_EQ(r->mach, 0.75);
+                EXPECT_EQ(r->time, 0.125);
+            }
+            EXPECT_TRUE(one.moreBlocks.empty());
+            EXPECT_EQ(one.fileBlocks, 3u);
+            EXPECT_EQ(one.format, expect);
+        }
+    }
+}
+
+TEST(Plot3dMultiBlock, UnionWeldsTheInterfaceIntoOneConformingMesh) {
+    // The synthetic 5x4x3 grid as blocks i = 0..1 and 1..4: block 2's (0, j, k) is the grid's
+    // (1, j, k), of the other parity, so block 2's split is mirrored to match at the interface.
+    const Synthetic s = synthetic();
+    for (uint32_t cut : {1u, 2u}) {
+        SCOPED_TRACE(cat("cut at i = ", cut));
+        auto [xyz, q] = writeBlocks(cat("union", cut), cutAlongI(s, {{0, cut}, {cut, 4}}));
+        const CurvilinearGrid g = readPlot3d(xyz, q, "density");
+        ASSERT_EQ(g.moreBlocks.size(), 1u);
+        const CurvilinearMesh c = tetrahedralize(g);
+        EXPECT_EQ(c.weldedPoints, 12u);  // the interface plane, 4 x 3 points
+        EXPECT_EQ(c.mesh.points.size(), 60u);
+        EXPECT_EQ(c.cells, 24u);
+        EXPECT_EQ(c.mesh.tets.size(), 120u);
+        EXPECT_EQ(c.foldedCells, 0u);
+        EXPECT_EQ(c.duplicateCells, 0u);
+        // Conforming: the same 104 outer triangles as the single-block grid, none inside.
+        const std::vector<Tri> faces = boundaryFaces(c.mesh);
+        EXPECT_EQ(faces.size(), 104u);
+        EXPECT_NEAR(meshVolume(c.mesh), enclosedVolume(c.mesh, faces), 1e-12);
+        // An interface point's ring has its neighbours from both blocks: 6 in the interior.
+        const size_t second = g.points.size();  // block 2's grid indices follow block 1's
+        const uint32_t v = c.vertexOf[g.index(cut, 1, 1)];
+        EXPECT_EQ(c.vertexOf[second + g.moreBlocks[0].index(0, 1, 1)], v);
+        EXPECT_EQ(c.rings[v].size(), 6u);
+        EXPECT_NO_THROW(Hull(hullOf(c.mesh, faces), "union"));
+
+        // One block alone: its own cells.
+        const CurvilinearMesh one = tetrahedralize(readPlot3d(xyz, q, "density", 2));
+        EXPECT_EQ(one.cells, (4u - cut) * 3u * 2u);
+        EXPECT_EQ(one.weldedPoints, 0u);
+    }
+}
+
+TEST(Plot3dMultiBlock, TheBluntFinInTwoBlocksIsTheSameMesh) {
+    // The blunt fin cut at i = 19 into blocks i = 0..19 and 19..39 (written as a fixture for the
+    // CLI too): the union welds the interface plane back and gives the single block's mesh.
+    std::array<std::vector<double>, 5> q;
+    const char* raw[5] = {"density", "momentum_x", "momentum_y", "momentum_z", "energy"};
+    for (int a = 0; a < 5; ++a) q[a] = readPlot3d(kFinXyz, kFinQ, raw[a]).values;
+    const CurvilinearGrid fin = readPlot3d(kFinXyz, kFinQ, "density");
+    std::vector<Plot3dBlock> blocks;
+    for (auto [lo, hi] : {std::pair<uint32_t, uint32_t>{0, 19}, {19, 39}}) {
+        Plot3dBlock b;
+        b.dims = {hi - lo + 1, fin.dims.y, fin.dims.z};
+        for (uint32_t k = 0; k < fin.dims.z; ++k)
+            for (uint32_t j = 0; j < fin.dims.y; ++j)
+                for (uint32_t i = lo; i <= hi; ++i) {
+                    b.points.push_back(fin.points[fin.index(i, j, k)]);
+                    for (int a = 0; a < 5; ++a) b.q[a].push_back(q[a][fin.index(i, j, k)]);
+                }
+        blocks.push_back(std::move(b));
+    }
+    auto [xyz, qf] = writeBlocks("bluntfin_2blocks", blocks);
+    const CurvilinearGrid g = readPlot3d(xyz, qf, "density");
+    EXPECT_EQ(g.format, "plot3d big-endian float32, no iblank, block count, 2 blocks");
+    const CurvilinearMesh whole = tetrahedralize(fin), both = tetrahedralize(g);
+    EXPECT_EQ(both.weldedPoints, whole.weldedPoints + 32u * 32u);
+    EXPECT_EQ(both.mesh.points.size(), whole.mesh.points.size());
+    EXPECT_EQ(both.mesh.tets.size(), whole.mesh.tets.size());
+    EXPECT_EQ(both.droppedTets, whole.droppedTets);
+    const std::vector<Tri> faces = boundaryFaces(both.mesh);
+    EXPECT_EQ(faces.size(), boundaryFaces(whole.mesh).size());
+    EXPECT_NEAR(meshVolume(both.mesh), meshVolume(whole.mesh), 1e-9 * meshVolume(whole.mesh));
+}
+
+TEST(Plot3dMultiBlock, BlocksSharingACellLayerKeepItOnce) {
+    // Blocks i = 0..2 and 1..4 share the cells between i = 1 and 2: 6 cells twice.
+    auto [xyz, q] = writeBlocks("layer", cutAlongI(synthetic(), {{0, 2}, {1, 4}}));
+    const CurvilinearMesh c = tetrahedralize(readPlot3d(xyz, q, "density"));
+    EXPECT_EQ(c.weldedPoints, 24u);
+    EXPECT_EQ(c.duplicateCells, 6u);
+    EXPECT_EQ(c.mesh.tets.size(), 120u);
+    EXPECT_EQ(boundaryFaces(c.mesh).size(), 104u);
+}
+
+TEST(Plot3dMultiBlock, OverlappingOversetBlocksAreTheirUnion) {
+    // Block 2 is block 1 moved by half a cell: no point coincides; fringe points (-1) at its
+    // first column are used, and the hull of the union is valid (two overlapping closed shells).
+    const Synthetic s = synthetic();
+    std::vector<Plot3dBlock> blocks = cutAlongI(s, {{0, 4}, {0, 4}});
+    for (dvec3& x : blocks[1].points) x += dvec3(0.5, 0.25, 0.125);
+    blocks[1].blank.assign(blocks[1].points.size(), 1);
+    for (size_t p = 0; p < blocks[1].points.size(); p += 5) blocks[1].blank[p] = -1;
+    Plot3dLayout layout;
+    layout.iblank = true;
+    auto [xyz, q] = writeBlocks("overset", blocks, layout);
+    const CurvilinearGrid g = readPlot3d(xyz, q, "density");
+    const CurvilinearMesh c = tetrahedralize(g);
+    EXPECT_EQ(c.weldedPoints, 0u);
+    EXPECT_EQ(c.blankedPoints, 0u);
+    EXPECT_EQ(c.cells, 48u);
+    EXPECT_EQ(c.mesh.tets.size(), 240u);
+    const std::vector<Tri> faces = boundaryFaces(c.mesh);
+    EXPECT_EQ(faces.size(), 208u);
+    EXPECT_NO_THROW(Hull(hullOf(c.mesh, faces), "overset"));
+}
+
+TEST(Plot3dBad, MultiBlockBlockOutOfRange) {
+    auto [xyz, q] = writeBlocks("range", cutAlongI(synthetic(), {{0, 2}, {2, 4}}));
+    EXPECT_TRUE(failsWith([&] { readPlot3d(xyz, q, "density", 3); },
+                          {"range_xyz.bin", "block = 3 but the file has 2 block(s)"}));
+    EXPECT_NO_THROW(readPlot3d(xyz, q, "density", 2));
+}
+
+TEST(Plot3dBad, TruncatedMultiBlock) {
+    auto [xyz, q] = writeBlocks("mtrunc", cutAlongI(synthetic(), {{0, 2}, {2, 4}}));
+    // 4 + 24 bytes of header and 2 x 36 x 12 of coordinates: 892.
+    fs::resize_file(xyz, 800);
+    EXPECT_TRUE(failsWith([&] { readPlot3d(xyz, q, "density"); },
+                          {"mtrunc_xyz.bin is truncated: dims 2 blocks 3x4x3, 3x4x3 need 892 "
+                           "bytes, the file has 800"}));
+    auto [xyz2, q2] = writeBlocks("mtruncq", cutAlongI(synthetic(), {{0, 2}, {2, 4}}));
+    fs::resize_file(q2, 1000);
+    EXPECT_TRUE(failsWith([&] { readPlot3d(xyz2, q2, "density"); },
+                          {"mtruncq_q.bin is truncated: dims 2 blocks 3x4x3, 3x4x3 need",
+                           "the file has 1000"}));
+}
+
+TEST(Plot3dBad, MultiBlockCountsOrDimsDiffer) {
+    auto [xyz, q] = writeBlocks("mcount", cutAlongI(synthetic(), {{0, 2}, {2, 4}}));
+    auto [xyz3, q3] = writeBlocks("mcount3", cutAlongI(synthetic(), {{0, 1}, {1, 2}, {2, 4}}));
+    EXPECT_TRUE(failsWith([&] { readPlot3d(xyz, q3, "density"); },
+                          {"mcount3_q.bin", "wrong block count: q file 3 block(s) but grid 2"}));
+    auto [xyzD, qD] = writeBlocks("mdims", cutAlongI(synthetic(), {{0, 1}, {1, 4}}));
+    EXPECT_TRUE(failsWith([&] { readPlot3d(xyz, qD, "density"); },
+                          {"mdims_q.bin",
+                           "wrong dimensions: q file block 1 2x4x3 but grid 3x4x3"}));
+}
+
+// ---- IBLANK values other than 0 and 1
+
+TEST(Plot3dMesh, WallAndFringePointsAreUsed) {
+    const Synthetic s = synthetic();
+    CurvilinearGrid probe;
+    probe.dims = s.dims;
+    std::vector<int32_t> blank(s.points.size(), 1);
+    blank[probe.index(0, 0, 0)] = 2;   // a solid wall point
+    blank[probe.index(2, 1, 1)] = -2;  // a fringe point, interpolated from grid 2
+    blank[probe.index(4, 3, 2)] = -7;  // a fringe point naming a grid the file does not have
+    auto [xyz, q] = writeSynthetic("fringe", s, blank);
+    const CurvilinearGrid g = readPlot3d(xyz, q, "density");
+    EXPECT_EQ(g.blank[probe.index(2, 1, 1)], -2);
+    for (size_t p = 0; p < g.points.size(); ++p) EXPECT_TRUE(g.used(p)) << p;
+    const CurvilinearMesh c = tetrahedralize(g);
+    EXPECT_EQ(c.blankedPoints, 0u);
+    EXPECT_EQ(c.cells, 24u);
+    EXPECT_EQ(c.mesh.tets.size(), 120u);
+    EXPECT_EQ(c.mesh.points.size(), 60u);
+}
+
+// ---- folded cells
+
+/// The blunt fin with its last grid point (39, 31, 31) moved through its cell to the far side of
+/// the opposite corner (38, 30, 30): that cell folds, the others stay as they were.
+std::pair<fs::path, fs::path> writeFoldedFin() {
+    CurvilinearGrid g = readPlot3d(kFinXyz, kFinQ, "density");
+    std::array<std::vector<double>, 5> q;
+    const char* raw[5] = {"density", "momentum_x", "momentum_y", "momentum_z", "energy"};
+    for (int a = 0; a < 5; ++a) q[a] = readPlot3d(kFinXyz, kFinQ, raw[a]).values;
+    dvec3& corner = g.points[g.index(39, 31, 31)];
+    const dvec3 opposite = g.points[g.index(38, 30, 30)];
+    corner = opposite + 0.5 * (opposite - corner);
+    const fs::path xyz = scratch() / "bluntfin_folded_xyz.bin",
+                   qf = scratch() / "bluntfin_folded_q.bin";
+    writePlot3d(xyz, qf, g.dims, g.points, {}, q, {}, g.mach, g.alpha, g.reynolds, g.time);
+    return {xyz, qf};
+}
+
+TEST(Plot3dMesh, AFoldedCellIsLeftOutWithAWarning) {
+    auto [xyz, q] = writeFoldedFin();
+    const CurvilinearGrid g = readPlot3d(xyz, q, "density");
+    testing::internal::CaptureStderr();
+    CurvilinearMesh c = tetrahedralize(g);
+    const std::string warning = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(c.foldedCells, 1u);
+    EXPECT_EQ(c.cells, 37479u);
+    EXPECT_EQ(c.mesh.tets.size(), 37478u * 5u - 77u);
+    EXPECT_EQ(c.foldedWhere, "block 1 (i, j, k) = (38, 30, 30)");
+    EXPECT_NE(warning.find("bluntfin_folded_xyz.bin: 1 of 37479 cells are folded or inverted"),
+              std::string::npos)
+        << warning;
+    EXPECT_NE(warning.find("block 1 (i, j, k) = (38, 30, 30)"), std::string::npos) << warning;
+    // The moved point stays a sample; the mesh and its boundary are valid, and so is the hull
+    // that rays use.
+    EXPECT_EQ(c.mesh.points.size(), 40921u);
+    EXPECT_NE(c.vertexOf[g.index(39, 31, 31)], kNone);
+    const ValidationReport r = validate(c.mesh, true);
+    EXPECT_EQ(r.inverted, 0u);
+    const std::vector<Tri> faces = boundaryFaces(c.mesh);
+    EXPECT_NO_THROW(Hull(hullOf(c.mesh, faces), "folded fin"));
+    EXPECT_NEAR(meshVolume(c.mesh), enclosedVolume(c.mesh, faces), 1e-9 * meshVolume(c.mesh));
+}
+
+TEST(Plot3dBad, MostCellsFoldedIsRefused) {
+    // Points in the wrong order (i and j coordinates swapped every other k plane): each cell
+    // between two planes is turned inside out; that is no grid.
+    Synthetic s = synthetic({4, 4, 4});
+    for (size_t p = 0; p < s.points.size(); ++p)
+        if ((p / 16) % 2 == 1) std::swap(s.points[p].x, s.points[p].y);
+    auto [xyz, q] = writeSynthetic("mostfolded", s);
+    EXPECT_TRUE(failsWith([&] { tetrahedralize(readPlot3d(xyz, q, "density")); },
+                          {"mostfolded_xyz.bin", "cells are folded or inverted",
+                           "no usable grid"}));
 }
 
 }  // namespace
