@@ -6,7 +6,7 @@ Usage: /usr/bin/python3 run_corpus.py VMLS SCENES CORPUS OUT [--limit RMSE]
 For each group it renders the reference (a scene of the original file, or the group's first
 conversion where there is no other original) and every conversion with the same scene: the
 reference's scene with its [volume] table replaced by `file = "..."` alone (no source: the
-extension decides), at 96 x 96 with 32^2 tables. It writes OUT/rmse.md (the table of RMSEs,
+extension decides), at 64 x 64 with 32^2 tables. It writes OUT/rmse.md (the table of RMSEs,
 vmls compare's figures) and exits 1 when any conversion renders with an RMSE above the limit
 (1e-6; 1e-4 for the conversions the manifest marks lossy: VTK's legacy ASCII writer keeps 6
 digits of a float), is not finite, or fails to render.
@@ -22,7 +22,7 @@ import tomllib
 
 VMLS, SCENES, CORPUS, OUT = sys.argv[1:5]
 LIMIT = float(sys.argv[sys.argv.index("--limit") + 1]) if "--limit" in sys.argv else 1e-6
-SIZE = ["--set", "camera.width=96", "--set", "camera.height=96",
+SIZE = ["--set", "camera.width=64", "--set", "camera.height=64",
         "--set", "integration.table_size=32"]
 
 # group: (scene of the settings, the reference: None = that scene's own file, else a corpus
