@@ -16,6 +16,7 @@
 #include <tetgen.h>
 
 #include "core/error.h"
+#include "core/file_bytes.h"
 #include "mesh/cells.h"
 #include "mesh/vtk_xml.h"
 
@@ -24,17 +25,6 @@ namespace fs = std::filesystem;
 namespace vmls {
 
 namespace {
-
-std::string readWholeFile(const fs::path& file) {
-    std::error_code ec;
-    if (fs::is_directory(file, ec)) fail(file.string(), ": is a directory, not a mesh file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in) fail("cannot open mesh file ", file.string());
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) fail(file.string(), ": read error");
-    return s.str();
-}
 
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(),
@@ -286,7 +276,7 @@ struct VtkArray {
 }  // namespace
 
 VtkDataset readVtkDataset(const fs::path& file, const MeshReadOptions& options) {
-    VtkCursor in(readWholeFile(file), file);
+    VtkCursor in(readFileBytes(file, "mesh file"), file);
     const std::string name = file.string();
     std::string magic = in.line();
     if (magic.rfind("# vtk DataFile", 0) != 0)
@@ -639,7 +629,7 @@ namespace {
 
 /// The non-empty lines of a TetGen text file, '#' comments removed, as (line number, words).
 std::vector<std::pair<size_t, std::vector<std::string>>> tetgenLines(const fs::path& file) {
-    std::istringstream in(readWholeFile(file));
+    std::istringstream in(readFileBytes(file, "mesh file"));
     std::vector<std::pair<size_t, std::vector<std::string>>> lines;
     std::string line;
     size_t no = 0;
@@ -783,7 +773,7 @@ TetMesh readTetGen(const fs::path& base, bool withEle, const MeshReadOptions& op
 }
 
 TetMesh readXyzf(const fs::path& file, const MeshReadOptions& options) {
-    std::string text = readWholeFile(file);
+    std::string text = readFileBytes(file, "mesh file");
     TetMesh mesh;
     mesh.file = file;
     mesh.format = "xyzf (scattered)";

@@ -16,6 +16,7 @@
 #include <tetgen.h>
 
 #include "core/error.h"
+#include "core/file_bytes.h"
 #include "core/progress.h"
 
 namespace fs = std::filesystem;
@@ -206,16 +207,8 @@ double number(const std::string& s, const fs::path& file, size_t line) {
     return v;
 }
 
-std::string slurp(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) fail("cannot open surface file ", file.string());
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 Surface readOff(const fs::path& file) {
-    auto t = tokens(slurp(file), '#');
+    auto t = tokens(readFileBytes(file, "surface file"), '#');
     size_t i = 0;
     auto next = [&](const char* what) -> const std::pair<std::string, size_t>& {
         if (i >= t.size()) fail(file.string(), ": unexpected end of file reading ", what,
@@ -264,7 +257,7 @@ Surface readOff(const fs::path& file) {
 }
 
 Surface readStl(const fs::path& file) {
-    std::string data = slurp(file);
+    std::string data = readFileBytes(file, "surface file");
     Surface s;
     s.file = file;
     std::map<std::tuple<double, double, double>, uint32_t> index;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file_bytes.h"
 
 namespace fs = std::filesystem;
 
@@ -19,17 +20,6 @@ constexpr double kGamma = 1.4;  // ratio of specific heats (air), PLOT3D's conve
 // Mesh vertices are uint32; a header that claims more points is a misread, not a grid.
 constexpr uint64_t kMaxPoints = uint64_t(1) << 31;
 const char* const kQNames[5] = {"rho", "rho*u", "rho*v", "rho*w", "rho*E"};
-
-std::string readBytes(const fs::path& file, const char* what) {
-    std::error_code ec;
-    if (fs::is_directory(file, ec)) fail(file.string(), ": is a directory, not a PLOT3D ", what);
-    std::ifstream in(file, std::ios::binary);
-    if (!in) fail("cannot open PLOT3D ", what, " ", file.string());
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) fail(file.string(), ": read error");
-    return s.str();
-}
 
 /// Reads int32 and reals of one byte order from a file's bytes (positions checked by callers).
 struct Decoder {
@@ -283,7 +273,8 @@ CurvilinearGrid readPlot3d(const fs::path& xyz, const fs::path& q, const std::st
         fail(q.string(), ": unknown PLOT3D variable '", variable, "'; use one of ", list);
     }
 
-    const std::string xyzData = readBytes(xyz, "grid file"), qData = readBytes(q, "q file");
+    const std::string xyzData = readFileBytes(xyz, "PLOT3D grid file"),
+                      qData = readFileBytes(q, "PLOT3D q file");
     const Detected g = detect(xyzData, xyz, false, false);
     const Detected s = detect(qData, q, true, g.dbl, &g.h.dims);
     if (s.h.big != g.h.big)

@@ -25,6 +25,7 @@
 #include <pugixml.hpp>
 
 #include "core/error.h"
+#include "core/file_bytes.h"
 #include "mesh/cells.h"
 
 namespace fs = std::filesystem;
@@ -38,17 +39,6 @@ constexpr std::string_view kAppendedClose = "</AppendedData>";
 // Per-axis point count of a grid, as the legacy reader allows for DIMENSIONS.
 constexpr long long kMaxDim = 65536;
 constexpr uint64_t kLzmaMemory = uint64_t(512) << 20;
-
-std::string readWholeFile(const fs::path& file) {
-    std::error_code ec;
-    if (fs::is_directory(file, ec)) fail(file.string(), ": is a directory, not a VTK XML file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in) fail("cannot open VTK XML file ", file.string());
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) fail(file.string(), ": read error");
-    return s.str();
-}
 
 enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
 
@@ -652,7 +642,7 @@ std::string compressorName(Compressor c) {
 /// Reads the document: the appended section cut out, the XML parsed, the VTKFile attributes.
 void openFile(XmlFile& f, const fs::path& file) {
     f.name = file.string();
-    f.bytes = readWholeFile(file);
+    f.bytes = readFileBytes(file, "VTK XML file");
     std::string_view all = f.bytes;
     std::string text;
     const size_t open = all.find(kAppendedOpen);
