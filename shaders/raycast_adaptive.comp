@@ -8,6 +8,11 @@
 // iteration first judges intervals with plain table lookups (no composed-length lookup anywhere in
 // the loop) until one needs an MLS evaluation, then makes that one evaluation at a single call
 // site. Mirrors src/reference/adaptive_integrator.cpp decision for decision (see the comment there).
+//
+// Empty-space skipping keeps the l_max intervals where they were: at the start of an l_max
+// interval inside a transparent stretch of macrocells, the intervals that lie wholly inside it
+// (they compose to nothing, however they would be split) are passed, and the interval after them
+// starts with an evaluation of its start.
 #extension GL_GOOGLE_include_directive : require
 
 #include "lib/bindings.glsl"
@@ -15,10 +20,19 @@
 #include "lib/reconstruct.glsl"
 #include "lib/preint.glsl"
 #include "lib/shading.glsl"
+#include "lib/skip.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
 layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
 layout(push_constant) uniform Band { BandPush band; };
+
+// The start of the first l_max interval from t0 (intervals at t0 + q period) that does not lie
+// wholly inside the transparent stretch at t0; tEnd when the stretch reaches tEnd.
+float skipWholeIntervals(vec3 eye, vec3 dir, float t0, float tEnd, float period) {
+    float tb = transparentRunEnd(eye, dir, t0, tEnd);
+    if (tb >= tEnd) return tEnd;
+    return t0 + floor((tb - t0) / period) * period;
+}
 
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
@@ -47,16 +61,37 @@ void main() {
     int piece = 0;
     bool toExit = false, virtualEnd = false;
     uint spanIndex = 0u;
+    float skipped = 0.0, entered = 0.0;  // world lengths leapt over and entered
+    float leapChecked = -1.0;  // the l_max interval start where the last leap ended
+    float period = lMax * unit;
     if (state == VMLS_RAY_START) {
         vec2 span;
-        if (!raySpan(pixel, 0u, eye, dir, span)) {
+        bool have = raySpan(pixel, 0u, eye, dir, span);
+        float tStart = span.x;
+        for (uint s = 0u; kSkip != 0 && have && s < uint(VMLS_MAX_SPANS); ++s) {
+            tStart = skipWholeIntervals(eye, dir, span.x, span.y, period);
+            if (tStart < span.y) break;
+            skipped += span.y - span.x;
+            entered += span.y - span.x;
+            spanIndex += 1u;
+            have = raySpan(pixel, spanIndex, eye, dir, span);
+            tStart = span.x;
+        }
+        if (!have) {
             rays[index].info = uvec4(VMLS_RAY_DONE, 0u, 0u, 0u);
             rays[index].color = vec4(0.0);
+            rays[index].span = uvec4(spanIndex, floatBitsToUint(skipped), floatBitsToUint(entered), 0u);
             return;
         }
-        segment = vec4(span.x, span.y, 0.0, 0.0);
+        skipped += tStart - span.x;
+        entered += span.y - span.x;
+        leapChecked = tStart;
+        segment = vec4(tStart, span.y, 0.0, 0.0);
     } else {
         spanIndex = rays[index].span.x;
+        skipped = uintBitsToFloat(rays[index].span.y);
+        entered = uintBitsToFloat(rays[index].span.z);
+        leapChecked = uintBitsToFloat(rays[index].span.w);
         acc = rays[index].color;
         segment = rays[index].segment;
         start = rays[index].start;
@@ -72,8 +107,10 @@ void main() {
         virtualEnd = depth.w != 0u;
     }
 
-    // What the next MLS evaluation is for.
+    // What the next MLS evaluation is for; a leap over transparent macrocells comes first (at an
+    // l_max interval's start, or at a span's entry, whose start is then evaluated).
     const uint kNone = 0u, kEntry = 1u, kEnd = 2u, kClipEnd = 3u, kRealize = 4u, kMid = 5u;
+    const uint kLeap = 6u, kLeapEntry = 7u;
     bool done = false;
     for (uint it = 0u; it < params.tableInfo.z && !done; ++it) {
         uint kind = kNone;
@@ -97,12 +134,18 @@ void main() {
                         break;
                     }
                     spanIndex += 1u;
+                    entered += next.y - next.x;
                     segment = vec4(next, 0.0, 0.0);
-                    kind = kEntry;
+                    kind = kSkip != 0 ? kLeapEntry : kEntry;
                     tEval = next.x;
                     break;
                 }
                 offset = 0u;
+                if (kSkip != 0 && segment.w == 0.0 && segment.x != leapChecked &&
+                    skipTransparent(skipCell(eye + segment.x * dir))) {
+                    kind = kLeap;  // the leap itself is made outside this loop
+                    break;
+                }
                 if (segment.w == 0.0 && remaining >= lMax * (1.0 - 1e-4)) {
                     toExit = remaining <= lMax * (1.0 + 1e-4);
                     piece = 0;
@@ -184,6 +227,18 @@ void main() {
             }
         }
         if (done || kind == kNone) continue;
+        if (kind == kLeap || kind == kLeapEntry) {
+            // The l_max intervals wholly inside the transparent stretch are passed; the start of
+            // the next one is evaluated (also where nothing was passed at a span's entry).
+            float t0 = segment.x;
+            segment.x = skipWholeIntervals(eye, dir, t0, segment.y, period);
+            skipped += segment.x - t0;
+            leapChecked = segment.x;
+            if (segment.x >= segment.y) continue;  // transparent to the exit
+            if (segment.x == t0 && kind == kLeap) continue;  // nothing to pass: judge on
+            kind = kEntry;
+            tEval = segment.x;
+        }
 
         // The one MLS evaluation of this iteration, reached by all lanes together.
         MlsResult m = reconstruct(eye + tEval * dir);
@@ -218,6 +273,7 @@ void main() {
     rays[index].shade = shade;
     rays[index].info = uvec4(done ? VMLS_RAY_DONE : VMLS_RAY_LIVE, offset, evaluations, fallbacks);
     rays[index].depth = uvec4(n, uint(piece), toExit ? 1u : 0u, virtualEnd ? 1u : 0u);
-    rays[index].span = uvec4(spanIndex, 0u, 0u, 0u);
+    rays[index].span = uvec4(spanIndex, floatBitsToUint(skipped), floatBitsToUint(entered),
+                             floatBitsToUint(leapChecked));
     if (!done) atomicAdd(counters.rays.x, 1u);
 }

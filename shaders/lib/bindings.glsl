@@ -15,6 +15,7 @@ layout(constant_id = VMLS_SC_NEIGHBOURS) const int kNeighbours = VMLS_NEIGHBOURS
 layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = VMLS_DOMAIN_BOX;
 layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = VMLS_SUPPORT_BALL;
 layout(constant_id = VMLS_SC_PIVOT) const float kPivot = float(VMLS_PIVOT_RELATIVE);
+layout(constant_id = VMLS_SC_SKIP) const int kSkip = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;

@@ -24,6 +24,8 @@
 #define VMLS_BINDING_VERTEX_GRADIENTS 19  // uniform texel buffer RGBA32F: vertex gradients (tet_linear)
 #define VMLS_BINDING_POINT_METRICS 20  // uniform texel buffer RGBA32F: ellipsoidal supports M_i
                                        // (world^-2), VMLS_METRIC_TEXELS each (metricTexel0, 1)
+#define VMLS_BINDING_SKIP 21  // uniform texel buffer R32UI: 1 per transparent macrocell, index
+                              // x + dims.x * (y + dims.y * z) (src/skip/value_ranges.h)
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -47,6 +49,11 @@
 #define VMLS_SC_SUPPORT 9      // VMLS_SUPPORT_*: supports of scattered samples, balls (radii) or
                                // ellipsoids (metrics, Eq. 7)
 #define VMLS_SC_PIVOT 10       // float: the relative LDL^T pivot threshold (VMLS_PIVOT_RELATIVE)
+#define VMLS_SC_SKIP 11        // int: 1 to leap over transparent macrocells (empty-space skipping)
+
+// Macrocells one leap over transparent space crosses at most (lib/skip.glsl; the host's pass
+// budget counts them); a longer empty stretch takes several leaps.
+#define VMLS_SKIP_MAX_CELLS 32u
 
 // Directional lights besides the headlight.
 #define VMLS_MAX_LIGHTS 4
@@ -111,8 +118,11 @@ struct RenderParams {
     vec4 shadingMisc;     // x = |grad f| (per world unit) below which the normal is undefined
     vec4 octreeRoot;      // xyz lowest corner of the octree's root cube (world), w = its edge
     uvec4 octreeInfo;     // x = number of samples, y = deepest leaf, zw unused
+    vec4 skipLo;          // xyz lowest corner of the macrocell grid of empty-space skipping, w unused
+    vec4 skipInvCell;     // xyz 1 / macrocell edge (1/world), w unused
+    uvec4 skipDims;       // xyz macrocells per axis, w unused
 };
-VMLS_ASSERT_SIZE(RenderParams, 352);
+VMLS_ASSERT_SIZE(RenderParams, 400);
 
 /// State of one ray between passes (Sec. 5: a pass advances every live ray by a bounded amount).
 struct RayState {
@@ -122,7 +132,8 @@ struct RayState {
     uvec4 info;     // x = VMLS_RAY_* state, y = index k of the next sample at k*step, z = MLS
                     // evaluations, w = fallbacks to the constant basis
     vec4 shade;     // xy = shading factors (k_d, k_s) at the last evaluated point, zw unused
-    uvec4 span;     // x = index of the current span (state 0: the span to enter next), yzw unused
+    uvec4 span;     // x = index of the current span (state 0: the span to enter next), y, z = bits
+                    // of the float lengths (world) leapt over and of the spans entered, w unused
 };
 VMLS_ASSERT_SIZE(RayState, 80);
 
@@ -146,7 +157,8 @@ struct AdaptiveRayState {
     vec4 stack[VMLS_MAX_LEVELS];  // pending ends: x = scalar, y = derivative, z = level of the
                                   // interval ending there, w unused
     vec4 stackShade[VMLS_MAX_LEVELS];  // xy = shading factors (k_d, k_s) of those ends
-    uvec4 span;    // x = index of the current span, yzw unused
+    uvec4 span;    // x = index of the current span, y, z = as RayState.span, w = bits of the
+                   // float t where the last leap ended (no leap is tried there again)
 };
 VMLS_ASSERT_SIZE(AdaptiveRayState, 544);
 

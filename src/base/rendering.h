@@ -23,6 +23,10 @@ struct RenderStats {
     double laneOccupancy = 1.0;      // sum of evaluations / (8 x the most in each group of 8
                                      // neighbouring rays): the share of SIMD lanes kept busy
     uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
+    bool skipEmpty = false;          // empty-space skipping was on
+    double skippedShare = 0.0;       // of the ray length inside the domain, the share leapt over
+    double transparentCells = 0.0;   // share of the macrocells the transfer function makes
+                                     // transparent
     double tableMs = 0.0;            // preintegration table build, host wall time
     double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)
     std::string device;

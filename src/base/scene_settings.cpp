@@ -126,6 +126,7 @@ constexpr Setting<IntegrationParams> kIntegration[] = {
     {.key = "extrema", .type = T::Boolean, .member = &IntegrationParams::extrema},
     {.key = "truth_step", .type = T::Number, .member = &IntegrationParams::truthStep,
      .range = R::of("> 0"), .note = kUnits},
+    {.key = "skip_empty", .type = T::Boolean, .member = &IntegrationParams::skipEmpty},
 };
 
 constexpr Setting<LightingParams> kLighting[] = {

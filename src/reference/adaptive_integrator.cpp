@@ -39,7 +39,8 @@ End lerpEnd(const End& a, const End& b, double u) {
 }  // namespace
 
 RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
-                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir) {
+                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir,
+                            const SkipMask* skip) {
     const IntegrationParams& adaptive = settings.integration;
     RayResult out;
     const double unit = field.unit;
@@ -65,7 +66,22 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
     // Each span inside the domain on its own, from its entry point, with the opacity carried on.
     for (const dvec2& span : field.spans(eye, dir)) {
     if (acc.w >= adaptive.opacityCutoff) break;
-    const double tEnter = span.x, tExit = span.y;
+    const double tExit = span.y;
+    // The start of the first l_max interval from t0 that is not wholly inside the transparent
+    // stretch at t0; tExit when the stretch reaches the exit.
+    auto skipWholeIntervals = [&](double t0) {
+        double tb = transparentRunEnd(*skip, eye, dir, t0, tExit);
+        if (tb >= tExit) return tExit;
+        return t0 + std::floor((tb - t0) / (lMax * unit)) * (lMax * unit);
+    };
+    double tEnter = span.x;
+    double leapChecked = -1.0;  // where the last leap ended: none is tried there again
+    if (skip) {
+        tEnter = skipWholeIntervals(span.x);
+        out.skipped += tEnter - span.x;
+        leapChecked = tEnter;
+        if (tEnter >= tExit) continue;  // transparent throughout
+    }
     End a = evaluate(tEnter);  // start of the current interval
     End stack[VMLS_MAX_LEVELS];
     int n = 0;
@@ -82,6 +98,19 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
             double remaining = (tExit - tTop) / unit;
             if (remaining <= 1e-5 || acc.w >= adaptive.opacityCutoff) break;
             offset = 0;
+            if (skip && !clipped && tTop != leapChecked) {
+                // The l_max intervals wholly inside a transparent stretch are passed, and the
+                // next one's start is evaluated.
+                double t0 = tTop;
+                tTop = skipWholeIntervals(t0);
+                out.skipped += tTop - t0;
+                leapChecked = tTop;
+                if (tTop >= tExit) break;  // the span is finished
+                if (tTop > t0) {
+                    a = evaluate(tTop);
+                    continue;
+                }
+            }
             if (!clipped && remaining >= lMax * (1.0 - 1e-4)) {
                 toExit = remaining <= lMax * (1.0 + 1e-4);
                 piece = 0;

@@ -9,6 +9,7 @@
 #include "points/octree.h"
 #include "points/point_set.h"
 #include "reference/reconstruction.h"
+#include "skip/value_ranges.h"
 
 namespace vmls {
 
@@ -17,6 +18,8 @@ struct Field {
     double unit = 1.0;  // world length of one unit along rays
     /// The [t_in, t_out] spans of the ray eye + t dir (t >= 0, ascending, disjoint).
     std::function<std::vector<dvec2>(const dvec3& eye, const dvec3& dir)> spans;
+    /// Value ranges per macrocell for empty-space skipping (not owned), or none.
+    const ValueRangeGrid* ranges = nullptr;
 };
 
 /// The box's one span (none when the ray misses it).

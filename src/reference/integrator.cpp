@@ -4,10 +4,11 @@
 namespace vmls {
 
 RayResult integrateRay(const Field& field, const PreintTables& tables,
-                       const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir) {
+                       const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir,
+                       const SkipMask* skip) {
     if (settings.integration.scheme == Scheme::Adaptive)
-        return integrateAdaptive(field, tables, settings, eye, dir);
-    return integrateStandard(field, tables, settings, eye, dir);
+        return integrateAdaptive(field, tables, settings, eye, dir, skip);
+    return integrateStandard(field, tables, settings, eye, dir, skip);
 }
 
 RayResult integrateRay(const RegularGrid& grid, const ReconstructionParams& mls,

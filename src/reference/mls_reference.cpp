@@ -61,8 +61,13 @@ void basisAt(const dvec3& d, double b[N]) {
 // d = x_i - x in the caller's local units and g = -grad_x q / 2 in them: d / h_i^2 for a ball of
 // radius h_i, M_i d for an ellipsoid (Eq. 7). The gradient comes out in local units; the caller
 // converts it.
+//
+// With `lebesgue`, also the Lebesgue function there: sum |phi_i| over the shape functions of the
+// fit actually used, phi_i = w_i b_i . z (f = sum phi_i f_i, and sum phi_i = 1), so that
+// |f - c| <= lebesgue * max |f_i - c| for every c: the overshoot bound of empty-space skipping.
 template <int N, class Enumerate>
-FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
+FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate,
+                   double* lebesgue = nullptr) {
     const bool interpolating = params.weight == Weight::Interpolating;
 
     // Visits every sample with a positive weight as visit(d, w, grad_x w_i, f_i), except a
@@ -100,10 +105,13 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
 
     FieldSample out;
     const double sw = a[0][0];
+    // Shepard weights and the value on a sample are convex combinations.
+    if (lebesgue) *lebesgue = 1.0;
     if (sw <= 0.0) {
         // On a sample with no other one in reach: its value, and no gradient to speak of.
         out.value = onSample ? fOnSample : 0.0;
         out.fallback = !onSample || N > 1;
+        if (lebesgue && !onSample) *lebesgue = 0.0;  // no sample reaches x: the value is 0
         return out;
     }
     if constexpr (N == 1) {
@@ -158,6 +166,17 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
     solve(rhs, c);
     solve(e0, z);
     out.value = c[0];
+    if (lebesgue && !onSample) {
+        double sum = 0.0;
+        forEachNeighbour([&](const dvec3& d, double w, const dvec3&, double) {
+            double b[N];
+            basisAt<N>(d, b);
+            double zb = 0.0;
+            for (int r = 0; r < N; ++r) zb += z[r] * b[r];
+            sum += std::abs(w * zb);
+        });
+        *lebesgue = sum;
+    }
     if constexpr (N > 1)
         if (rank > 1) out.gradient = dvec3(c[1], c[2], c[3]);  // Eq. 10, grid units
     out.fallback = rank < N;
@@ -185,20 +204,22 @@ FieldSample mlsFit(const ReconstructionParams& params, Enumerate&& enumerate) {
 }
 
 template <class Enumerate>
-FieldSample mlsFitBasis(const ReconstructionParams& params, Enumerate&& enumerate) {
+FieldSample mlsFitBasis(const ReconstructionParams& params, Enumerate&& enumerate,
+                        double* lebesgue = nullptr) {
     switch (params.basis) {
-        case Basis::Constant: return mlsFit<1>(params, enumerate);
-        case Basis::Linear: return mlsFit<4>(params, enumerate);
-        case Basis::Quadratic: return mlsFit<10>(params, enumerate);
+        case Basis::Constant: return mlsFit<1>(params, enumerate, lebesgue);
+        case Basis::Linear: return mlsFit<4>(params, enumerate, lebesgue);
+        case Basis::Quadratic: return mlsFit<10>(params, enumerate, lebesgue);
     }
-    return mlsFit<4>(params, enumerate);
+    return mlsFit<4>(params, enumerate, lebesgue);
 }
 
 // One default pivot threshold for the scene key, the CPU reference and the shaders.
 static_assert(ReconstructionParams{}.pivot == VMLS_PIVOT_RELATIVE);
 static_assert(ReconstructionParams{}.pivot == VMLS_PIVOT_RELATIVE);
 
-FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x) {
+FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params, const dvec3& x,
+                    double* lebesgue) {
     // Grid coordinates: d in spacings, so the support is per axis.
     const dvec3 g = (x - grid.origin) / grid.spacing;
     const double h = params.support;
@@ -218,7 +239,7 @@ FieldSample mlsGrid(const RegularGrid& grid, const ReconstructionParams& params,
                     visit(d, q, d * invH2,
                           double(grid.samples()[grid.index(uint32_t(i), uint32_t(j), uint32_t(k))]));
                 }
-    });
+    }, lebesgue);
     out.gradient /= grid.spacing;  // to world units
     return out;
 }
@@ -229,7 +250,7 @@ namespace {
 // whose support contains x. Local units: the point set's unit (median nearest-neighbour distance).
 template <class Candidates>
 FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& params,
-                          const dvec3& x, Candidates&& candidates) {
+                          const dvec3& x, Candidates&& candidates, double* lebesgue = nullptr) {
     const double unit = points.unit;
     const bool ellipsoids = points.ellipsoidal();
     FieldSample out = mlsFitBasis(params, [&](auto&& visit) {
@@ -250,7 +271,7 @@ FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& pa
             const double hu = h / unit;
             visit(dw / unit, r2 / (h * h), (dw / unit) / (hu * hu), f);
         });
-    });
+    }, lebesgue);
     out.gradient /= unit;  // to world units
     return out;
 }
@@ -258,10 +279,10 @@ FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& pa
 }  // namespace
 
 FieldSample mlsPoints(const PointSet& points, const RedundantOctree& octree,
-                      const ReconstructionParams& params, const dvec3& x) {
+                      const ReconstructionParams& params, const dvec3& x, double* lebesgue) {
     return mlsPointsWith(points, params, x, [&](auto&& visit) {
         for (uint32_t i : octree.leafList(x)) visit(i);
-    });
+    }, lebesgue);
 }
 
 FieldSample mlsPointsBruteForce(const PointSet& points, const ReconstructionParams& params,

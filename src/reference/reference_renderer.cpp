@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <optional>
 #include <thread>
 
 #include "core/progress.h"
@@ -24,6 +25,8 @@ Rendering renderReference(const Field& field, const PreintTables& tables,
     out.image.pixels.assign(count, vec4(0.0f));
     out.evaluations.assign(count, 0);
     std::vector<uint64_t> fallbacks(count, 0);
+    std::optional<SkipMask> skip;
+    if (field.ranges && settings.integration.skipEmpty) skip = classifyRanges(*field.ranges, tables);
     std::atomic<uint32_t> nextRow{0}, rowsDone{0};
     double start = nowMs();
     Progress progress("reference render", camera.height);
@@ -31,8 +34,8 @@ Rendering renderReference(const Field& field, const PreintTables& tables,
         for (uint32_t j = nextRow++; j < camera.height; j = nextRow++) {
             for (uint32_t i = 0; i < camera.width; ++i) {
                 size_t p = size_t(j) * camera.width + i;
-                RayResult r =
-                    integrateRay(field, tables, settings, camera.eye, camera.rayDirection(i, j));
+                RayResult r = integrateRay(field, tables, settings, camera.eye,
+                                           camera.rayDirection(i, j), skip ? &*skip : nullptr);
                 out.image.pixels[p] = vec4(r.color);
                 out.evaluations[p] = uint32_t(r.evaluations);
                 fallbacks[p] = r.fallbacks;

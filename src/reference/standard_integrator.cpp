@@ -6,7 +6,8 @@
 namespace vmls {
 
 RayResult integrateStandard(const Field& field, const PreintTables& tables,
-                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir) {
+                            const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir,
+                            const SkipMask* skip) {
     const double opacityCutoff = settings.integration.opacityCutoff;
     RayResult out;
     const double unit = field.unit;
@@ -16,7 +17,22 @@ RayResult integrateStandard(const Field& field, const PreintTables& tables,
     // intervals clipped by the span's ends.
     for (const dvec2& span : field.spans(eye, dir)) {
     if (acc.w >= opacityCutoff) break;
-    const double tEnter = span.x, tExit = span.y;
+    const double tExit = span.y;
+    // The last sample k*step inside the transparent stretch at t (t itself when there is none or
+    // it holds no sample after t); tExit when the stretch reaches the exit.
+    auto leap = [&](double t) {
+        double tb = transparentRunEnd(*skip, eye, dir, t, tExit);
+        if (tb >= tExit) return tExit;
+        double kb = std::floor(tb / stepWorld);
+        if (kb * stepWorld > tb) kb -= 1.0;
+        return kb * stepWorld > t ? kb * stepWorld : t;
+    };
+    double tEnter = span.x;
+    if (skip) {
+        tEnter = leap(span.x);
+        out.skipped += tEnter - span.x;
+        if (tEnter >= tExit) continue;  // transparent throughout
+    }
     FieldSample m = field.evaluate(eye + tEnter * dir);
     out.evaluations++;
     out.fallbacks += m.fallback ? 1 : 0;
@@ -25,17 +41,34 @@ RayResult integrateStandard(const Field& field, const PreintTables& tables,
     dvec2 kPrev = shadeFactors(settings, m.gradient, dir);
     uint64_t k = uint64_t(std::floor(tEnter / stepWorld)) + 1;
     if (double(k) * stepWorld <= tEnter) ++k;
+    bool first = true;  // the interval from the entry (the GPU's first pass makes no leap in it)
     while (true) {
         double tNext = std::min(double(k) * stepWorld, tExit);
+        bool leapt = false;
+        if (skip && !first) {
+            double tl = leap(t);
+            if (tl >= tExit) {
+                out.skipped += tExit - t;
+                break;
+            }
+            if (tl >= tNext) {
+                k = uint64_t(std::llround(tl / stepWorld));
+                tNext = tl;
+                out.skipped += tNext - t;
+                leapt = true;
+            }
+        }
+        first = false;
         m = field.evaluate(eye + tNext * dir);
         out.evaluations++;
         out.fallbacks += m.fallback ? 1 : 0;
         const double r = (tNext - t) / unit;
         dvec2 shading = shadeFactors(settings, m.gradient, dir);
-        acc = compose(acc, settings.lighting.enabled
-                               ? tables.lookupLengthShaded(sPrev, m.value, r,
-                                                           intervalShading(settings, kPrev, shading))
-                               : tables.lookupLength(sPrev, m.value, r));
+        if (!leapt)
+            acc = compose(acc, settings.lighting.enabled
+                                   ? tables.lookupLengthShaded(sPrev, m.value, r,
+                                                               intervalShading(settings, kPrev, shading))
+                                   : tables.lookupLength(sPrev, m.value, r));
         t = tNext;
         sPrev = m.value;
         kPrev = shading;

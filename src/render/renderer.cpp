@@ -53,7 +53,8 @@ std::vector<KernelBinding> raycastBindings() {
     return reconstructionBindings({{VMLS_BINDING_TABLES, T::eUniformTexelBuffer},
                                    {VMLS_BINDING_RAYS, T::eStorageBuffer},
                                    {VMLS_BINDING_COUNTERS, T::eStorageBuffer},
-                                   {VMLS_BINDING_SPANS, T::eStorageBuffer}});
+                                   {VMLS_BINDING_SPANS, T::eStorageBuffer},
+                                   {VMLS_BINDING_SKIP, T::eUniformTexelBuffer}});
 }
 
 }  // namespace
@@ -246,6 +247,7 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
       m_gpuGrid(ctx, *m_grid),
       m_gpuPoints(ctx, points, octree, tets, m_origin),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
+    setValueRanges(nullptr);
     if ((mls.method == Method::TetLinear) != (tets != nullptr))
         fail("internal: method = \"tet_linear\" needs the mesh's tets, and only it uses them");
     if (points && mls.method != Method::Mls && mls.method != Method::TetLinear)
@@ -269,6 +271,25 @@ void Renderer::reloadTables() {
         m_tables.weighted != m_settings.lighting.enabled)
         fail("internal: reloaded preintegration tables differ in size or weighting from the renderer's");
     m_tableBuffer.upload(std::span<const vec4>(m_tables.texels));
+    if (m_ranges) {
+        m_skipMask = classifyRanges(*m_ranges, m_tables);
+        m_skipBuffer->upload(std::span<const uint32_t>(m_skipMask.transparent));
+        if (skipActive() != m_kernelSkip) m_kernel.reset();
+    }
+}
+
+bool Renderer::skipActive() const {
+    // Without a transparent macrocell the leaps would cost their checks and save nothing.
+    return m_ranges && m_skipMask.transparentShare > 0.0;
+}
+
+void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
+    m_ranges = ranges;
+    m_skipMask = ranges ? classifyRanges(*ranges, m_tables) : SkipMask{};
+    if (skipActive() != m_kernelSkip) m_kernel.reset();
+    m_skipView = nullptr;
+    m_skipBuffer = std::make_unique<GpuBuffer>(texelBuffer(m_ctx, m_skipMask.transparent));
+    m_skipView = m_skipBuffer->makeView(m_ctx, vk::Format::eR32Uint);
 }
 
 ComputeKernel& Renderer::prepareKernel(bool domain) {
@@ -285,9 +306,11 @@ ComputeKernel& Renderer::prepareKernel(bool domain) {
                 {{VMLS_SC_WORKGROUP_X, kWorkgroup},
                  {VMLS_SC_WORKGROUP_Y, kWorkgroup},
                  {VMLS_SC_LIGHTING, uint32_t(lit ? VMLS_LIGHTING_ON : VMLS_LIGHTING_OFF)},
-                 {VMLS_SC_DOMAIN, uint32_t(domain ? VMLS_DOMAIN_SPANS : VMLS_DOMAIN_BOX)}}),
+                 {VMLS_SC_DOMAIN, uint32_t(domain ? VMLS_DOMAIN_SPANS : VMLS_DOMAIN_BOX)},
+                 {VMLS_SC_SKIP, skipActive() ? 1u : 0u}}),
             uint32_t(sizeof(shared::BandPush)));
         m_kernelDomain = domain;
+        m_kernelSkip = skipActive();
     }
     return *m_kernel;
 }
@@ -304,6 +327,12 @@ Rendering Renderer::render(const CameraBasis& camera) {
         params.boxLo = vec4(vec3(m_domain.lo - m_origin), 0.0f);
         params.boxHi = vec4(vec3(m_domain.hi - m_origin), 0.0f);
     }
+    if (skipActive()) {
+        params.skipLo = vec4(vec3(m_skipMask.box.lo - m_origin), 0.0f);
+        params.skipInvCell =
+            vec4(vec3(dvec3(m_skipMask.dims) / (m_skipMask.box.hi - m_skipMask.box.lo)), 0.0f);
+        params.skipDims = glm::uvec4(m_skipMask.dims, 0u);
+    }
 
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
     // plus a clipped-length lookup. Adaptive: loop iterations, each one evaluation after judging
@@ -312,9 +341,14 @@ Rendering Renderer::render(const CameraBasis& camera) {
         m_octree ? loopTripsPerEvaluation(m_mls, *m_octree) : loopTripsPerEvaluation(m_mls);
     uint32_t lookups = adaptive ? VMLS_ADAPTIVE_MAX_JUDGED * (VMLS_MAX_LEVELS + 2u)
                                 : uint32_t(kClipLevels);
-    uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u;
+    // Skipping: one leap per iteration, and at most one per span when a ray enters its spans.
+    const uint32_t leap = skipActive() ? VMLS_SKIP_MAX_CELLS + 2u : 0u;
+    uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u + leap;
+    const uint32_t entering = VMLS_MAX_SPANS * leap;
     // At least 3: the first pass of the standard scheme makes two evaluations before its loop.
-    uint32_t budget = std::max(3u, m_tripBudget / perIteration - 1u);
+    const uint32_t trips = m_tripBudget > entering ? m_tripBudget - entering : 0u;
+    const uint32_t fit = trips / perIteration;
+    uint32_t budget = std::max(3u, fit > 0 ? fit - 1u : 0u);
     params.tableInfo.z = budget;
 
     // Upper bound of the passes a ray needs: its evaluations (adaptive: every l_min sub-interval
@@ -356,6 +390,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, rays.buffer());
     kernel.bindBuffer(VMLS_BINDING_COUNTERS, T::eStorageBuffer, counters.buffer());
+    kernel.bindTexelView(VMLS_BINDING_SKIP, *m_skipView);
 
     Rendering out;
     RenderStats& stats = out.stats;
@@ -363,6 +398,9 @@ Rendering Renderer::render(const CameraBasis& camera) {
     stats.height = camera.height;
     stats.stepsPerPass = budget;
     stats.device = m_ctx.deviceName();
+    stats.skipEmpty = skipActive();
+    stats.transparentCells = m_skipMask.transparentShare;
+    double skipped = 0.0, entered = 0.0;
     out.image.width = width;
     out.image.height = camera.height;
     out.image.pixels.resize(size_t(width) * camera.height);
@@ -398,11 +436,17 @@ Rendering Renderer::render(const CameraBasis& camera) {
         const auto* base = static_cast<const char*>(rays.mapped());
         const size_t infoOffset = adaptive ? offsetof(shared::AdaptiveRayState, info)
                                            : offsetof(shared::RayState, info);
+        const size_t spanOffset = adaptive ? offsetof(shared::AdaptiveRayState, span)
+                                           : offsetof(shared::RayState, span);
         for (size_t r = 0; r < rayCount; ++r) {
             const char* s = base + r * stateBytes;
             FinalRay f;
             std::memcpy(&f.color, s, sizeof(vec4));
             std::memcpy(&f.info, s + infoOffset, sizeof(glm::uvec4));
+            glm::uvec4 span;
+            std::memcpy(&span, s + spanOffset, sizeof(glm::uvec4));
+            skipped += double(std::bit_cast<float>(span.y));
+            entered += double(std::bit_cast<float>(span.z));
             size_t p = size_t(row0) * width + r;
             out.image.pixels[p] = f.color;
             out.evaluations[p] = f.info.z;
@@ -412,6 +456,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     }
     progress.finish();
     stats.renderMs = timer.elapsedMs();
+    stats.skippedShare = entered > 0.0 ? skipped / entered : 0.0;
     summarizeEvaluations(out.evaluations, width, stats);
     return out;
 }

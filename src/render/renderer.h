@@ -17,6 +17,7 @@
 #include "points/point_set.h"
 #include "preint/preint_table.h"
 #include "shared/raycast_layout.h"
+#include "skip/value_ranges.h"
 #include "volume/regular_grid.h"
 
 namespace vmls {
@@ -108,8 +109,12 @@ public:
     void setTileRays(uint32_t rays) { m_tileRays = rays; }
     /// Integrate over these spans per pixel (row-major, the image's size) instead of the box.
     void setSpans(std::vector<shared::RaySpans> spans) { m_spans = std::move(spans); }
+    /// Leap over the macrocells of `ranges` the tables make transparent (empty-space skipping),
+    /// classified now and on every reloadTables; null: no skipping. Must outlive the renderer.
+    void setValueRanges(const ValueRangeGrid* ranges);
 
 private:
+    bool skipActive() const;
     Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid, const RegularGrid* grid,
              const PointSet* points, const RedundantOctree* octree, const TetTexels* tets,
              const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,
@@ -130,10 +135,15 @@ private:
     GpuBuffer m_tableBuffer;
     vk::raii::BufferView m_tableView{nullptr};
     std::vector<shared::RaySpans> m_spans;
+    const ValueRangeGrid* m_ranges = nullptr;  // empty-space skipping, or none
+    SkipMask m_skipMask;                       // its transparent macrocells for m_tables
+    std::unique_ptr<GpuBuffer> m_skipBuffer;   // one placeholder texel without skipping
+    vk::raii::BufferView m_skipView{nullptr};
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 65536;
     std::unique_ptr<ComputeKernel> m_kernel;  // the ray caster, kept across frames
     bool m_kernelDomain = false;              // whether m_kernel was built for ray spans
+    bool m_kernelSkip = false;                // and with empty-space skipping
 };
 
 /// Evaluates MLS at given points on the GPU with the same code the ray casters use.

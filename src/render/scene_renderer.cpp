@@ -11,13 +11,16 @@ namespace vmls {
 SceneRenderer::SceneRenderer(const GpuContext& ctx, const RenderInputs& in,
                              const PreintTables& tables) {
     const RenderVolume& v = in.volume;
+    const ValueRangeGrid* ranges = in.settings.integration.skipEmpty ? v.ranges : nullptr;
     if (v.grid) {
         m_renderer = std::make_unique<Renderer>(ctx, *v.grid, in.reconstruction, tables, in.settings);
+        m_renderer->setValueRanges(ranges);
         return;
     }
     if (!v.points || !v.octree) fail("internal: a scene renderer needs a grid or points with an octree");
     m_renderer = std::make_unique<Renderer>(ctx, *v.points, *v.octree, v.box, in.reconstruction,
                                             tables, in.settings, v.tets);
+    m_renderer->setValueRanges(ranges);
     if (v.hull) m_hull = std::make_unique<HullGpu>(ctx, *v.hull, renderOrigin(v.box, in.reconstruction));
 }
 

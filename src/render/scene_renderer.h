@@ -25,6 +25,7 @@ struct RenderVolume {
     const RedundantOctree* octree = nullptr;  // over them (tet_linear: over the tets)
     const TetTexels* tets = nullptr;          // method = "tet_linear": the tets and normals
     const Hull* hull = nullptr;               // rays integrate inside it; without, over box
+    const ValueRangeGrid* ranges = nullptr;   // empty-space skipping (with skip_empty), or none
     Box box;
 };
 

@@ -45,6 +45,9 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     j.set("evaluations_per_second",
           stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
     j.set("lane_occupancy", stats.laneOccupancy);
+    j.set("skip_empty", stats.skipEmpty);
+    j.set("skipped_share", stats.skippedShare);
+    j.set("transparent_macrocells", stats.transparentCells);
     j.set("passes", uint64_t(stats.passes));
     j.set("tiles", uint64_t(stats.tiles));
     j.set("steps_per_pass", uint64_t(stats.stepsPerPass));

@@ -8,6 +8,7 @@
 #include "io/scene_file.h"
 #include "scene/camera_resolution.h"
 #include "scene/grid_loading.h"
+#include "scene/value_ranges.h"
 #include "scene/volume_data.h"
 
 namespace vmls {
@@ -18,23 +19,27 @@ IntegratorSettings Prepared::settings() const {
 
 Field Prepared::field() const {
     const ReconstructionParams& mls = scene.reconstruction;
-    if (!irregular) return gridField(grid, mls);
+    Field f;
     const IrregularVolume* v = irregular.get();
-    if (v->tetLinear) {
-        Field f;
+    if (!v) {
+        f = gridField(grid, mls);
+    } else if (v->tetLinear) {
         f.evaluate = [v](const dvec3& x) { return v->tetLinear->evaluate(x); };
         f.unit = v->points.unit;
         f.spans = [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); };
-        return f;
+    } else {
+        f = pointField(v->points, v->octree, mls,
+                       [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); });
     }
-    return pointField(v->points, v->octree, mls,
-                      [v](const dvec3& e, const dvec3& d) { return v->spans(e, d); });
+    f.ranges = ranges.get();
+    return f;
 }
 
 RenderInputs Prepared::renderInputs() const {
     RenderInputs in;
     in.reconstruction = scene.reconstruction;
     in.settings = settings();
+    in.volume.ranges = ranges.get();
     if (!irregular) {
         in.volume.grid = &grid;
         in.volume.box = grid.box();
@@ -102,6 +107,7 @@ Prepared prepareScene(Scene scene, bool truth, const VolumeData* samples) {
     for (const DirectionalLight& light : p.scene.lighting.lights)
         if (glm::length(light.direction) == 0.0)
             fail(p.scene.file.string(), ": [[lighting.lights]] direction must not be zero");
+    p.ranges = buildValueRanges(p);
     return p;
 }
 

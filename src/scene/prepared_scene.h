@@ -13,6 +13,7 @@
 #include "reference/field.h"
 #include "render/scene_renderer.h"
 #include "scene/irregular_volume.h"
+#include "skip/value_ranges.h"
 #include "volume/regular_grid.h"
 
 namespace vmls {
@@ -22,6 +23,8 @@ struct Prepared {
     RegularGrid grid;  // irregular data: a placeholder holding the value range
     std::shared_ptr<IrregularVolume> irregular;
     dvec2 range;       // the transfer function's scalar range
+    // Empty-space skipping: the value range of every macrocell (scene/value_ranges.h), or none.
+    std::shared_ptr<const ValueRangeGrid> ranges;
 
     /// The length unit along rays, world units.
     double unit() const { return irregular ? irregular->points.unit : grid.unit(); }

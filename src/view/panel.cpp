@@ -334,6 +334,7 @@ void Panel::integration() {
     }
     edit |= dragDouble("opacity cutoff", d.opacityCutoff, 0.001f,
                        ends(&IntegrationParams::opacityCutoff, 0.01));
+    edit |= ImGui::Checkbox("skip empty space", &d.skipEmpty);
     int size = int(d.tableSize);
     const int sizes[] = {64, 128, 256, 512, 1024};
     if (ImGui::BeginCombo("table size", cat(size, "^2").c_str())) {

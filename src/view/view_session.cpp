@@ -10,6 +10,7 @@
 #include "core/progress.h"
 #include "scene/scene_edit.h"
 #include "scene/tables.h"
+#include "scene/value_ranges.h"
 
 namespace vmls {
 
@@ -80,6 +81,10 @@ void ViewSession::start() {
                     b.prepared->scene.integration = b.scene.integration;
                     b.prepared->scene.reconstruction = b.scene.reconstruction;
                     b.prepared->scene.lighting = b.scene.lighting;
+                    // A grid's ranges follow its reconstruction; skip_empty may have been
+                    // switched on.
+                    if (!b.prepared->irregular || !b.prepared->ranges)
+                        b.prepared->ranges = buildValueRanges(*b.prepared);
                 }
                 b.tables = std::make_unique<PreintTables>(buildTables(b.scene, range, b.tableMs, true));
             }
