@@ -21,14 +21,10 @@ size=${4:-128}
 for b in "$old" "$new"; do
   [ -x "$b" ] || { echo "same_images: '$b' is not an executable" >&2; exit 2; }
 done
-mkdir -p "$out/old" "$out/new" out/data
+mkdir -p "$out/old" "$out/new"
 
-# Derived data (as each scene's header comment says).
-[ -f out/data/bucky_1m.node ] ||
-  "$new" mesh box scenes/bucky.toml --tets 1200000 -o out/data/bucky_1m
-[ -f out/data/torus.node ] ||
-  "$new" mesh torus -o out/data/torus --segments 64 --tets 60000
-[ -f out/data/stent_128x128x256_i16le.raw ] || python3 scenes/make_stent_raw.py
+source bench/scene_data.sh
+make_scene_data "$new"
 
 failed=0
 for scene in scenes/*.toml; do
