@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Figures of the interactive window on this machine (lavapipe in CI), written to
-# bench/results/view.md: frames per second while orbiting (1/4-resolution progressive previews,
-# and full quality) and the latency of a transfer-function edit to the refined frame, at 512^2,
-# on Marschner-Lobb and the torso; and screenshots of the window with the panel open (Xvfb) in
-# docs/view/. Needs xvfb-run (bash .ci/install). Usage: bash bench/view.sh [BUILD_DIR]
+# bench/results/view.md: frames per second while orbiting (progressive previews, and full
+# quality) and the latency of a transfer-function edit to the refined frame, at 512^2, on
+# Marschner-Lobb and the torso, also with two busy processes on the cores for the first 5 s (the
+# previews must come back once they end); and screenshots of the window with the panel open
+# (Xvfb) in docs/view/. Needs xvfb-run (bash .ci/install). Usage: bash bench/view.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -15,10 +16,13 @@ mkdir -p docs/view out/view
   echo
   echo "Measured by \`bash bench/view.sh\` with \`vmls view SCENE --measure\` under Xvfb, 512x512 window,"
   echo "on $(nproc) cores, $(date -u +%Y-%m-%d). Progressive: orbiting 2 degrees a frame with the previews the"
-  echo "window shows while the view moves (1/4 resolution per axis, coarser when a preview would take"
-  echo "over 100 ms), scaled to the window. Full quality: a whole 512x512 frame per step. Edit: the"
-  echo "middle control point's extinction and colour changed through the transfer-function editor; the"
-  echo "window keeps its frame while the tables build, then shows two previews and the full frame."
+  echo "window shows while the view moves (one of five sizes from 1/4 to 1/16 of the window per axis,"
+  echo "picked from the previews' GPU time: coarser over 80 ms, finer when predicted within 64 ms),"
+  echo "scaled to the window; then frames of the last preview's size rendered at a fixed size, the same"
+  echo "views, to compare. Full quality: a whole 512x512 frame per step. Edit: the middle control"
+  echo "point's extinction and colour changed through the transfer-function editor; the window keeps"
+  echo "its frame while the tables build, then shows two previews and the full frame. \"with load\": two"
+  echo "busy processes (\`sh -c 'while :; do :; done'\`) run for the first 5 s of the command."
   echo
   echo "## Preintegration tables of every scene (512^2, all levels, CPU, $(nproc) threads)"
   echo
@@ -36,6 +40,15 @@ mkdir -p docs/view out/view
     echo
     echo '```'
     xvfb-run -a "$vmls" view "scenes/$scene.toml" --measure --frames 20 2>&1 | grep -v "^\s*$"
+    echo '```'
+    echo
+    echo "### $scene, with load"
+    echo
+    echo '```'
+    timeout 5 sh -c 'while :; do :; done' &
+    timeout 5 sh -c 'while :; do :; done' &
+    xvfb-run -a "$vmls" view "scenes/$scene.toml" --measure --frames 40 2>&1 | grep -v "^\s*$"
+    wait
     echo '```'
     echo
   done

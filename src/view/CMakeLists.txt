@@ -1,7 +1,8 @@
 # The interactive window. vmls_view_session: what the window shows and edits (the prepared scene,
-# its tables and renderer, the transfer-function editor), with no window, for tests. vmls_view:
-# the GLFW window and its input, the swapchain, the Dear ImGui panel and the frame loops.
-add_library(vmls_view_session STATIC view_session.cpp transfer_editor.cpp)
+# its tables and renderer, the transfer-function editor, the preview scale), with no window, for
+# tests. vmls_view: the GLFW window and its input, the swapchain, the Dear ImGui panel and the
+# frame loops.
+add_library(vmls_view_session STATIC view_session.cpp transfer_editor.cpp preview_scale.cpp)
 target_link_libraries(vmls_view_session PUBLIC vmls_scene PRIVATE vmls_warnings)
 
 # Dear ImGui from Debian's libimgui-dev: the library, and its GLFW and Vulkan backends compiled

@@ -105,7 +105,9 @@ PanelActions InteractiveLoop::preview(uint32_t width, uint32_t height) {
     Rendering r = m_session.render(m_window.camera().basis(w, h));
     m_info.stats = r.stats;
     m_info.frameMs = nowMs() - t0;
-    m_previewScale.update(m_info.frameMs);
+    // The device's time: the host's would count whatever else the cores do, and a passing load
+    // would keep the previews coarse.
+    m_previewScale.update(r.stats.renderMs);
     m_info.width = w;
     m_info.height = h;
     m_info.state = cat("preview ", w, "x", h);

@@ -2,6 +2,7 @@
 // loop does: frame rates while orbiting, and the latency of transfer-function edits.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -31,36 +32,83 @@ FrameInfo frameInfo(uint32_t width, uint32_t height) {
     return info;
 }
 
-// Frames per second orbiting by 2 degrees a frame from `start`; previews (scale given) adapt
-// their resolution as the window's do. Prints the frames' sizes and times.
-double orbitFps(WindowParts& parts, const OrbitCamera& start, uint32_t width, uint32_t height,
-                PreviewScale* preview, int n) {
+// One orbit frame: its size, host time of the render and the device's time (renderMs).
+struct OrbitFrame {
+    uint32_t width = 0;
+    double ms = 0.0;
+    double gpuMs = 0.0;
+};
+
+// `n` frames orbiting by 2 degrees a frame from `start`, presented: previews at the size `scale`
+// picks from their GPU time (as the window's do), or, without it, at width x height.
+std::vector<OrbitFrame> orbit(WindowParts& parts, const OrbitCamera& start, uint32_t width,
+                              uint32_t height, PreviewScale* scale, int n) {
     const FrameInfo info = frameInfo(width, height);
     OrbitCamera c = start;
-    auto size = [&] {
-        return preview ? std::pair(preview->of(width), preview->of(height))
-                       : std::pair(width, height);
-    };
-    parts.drawer.present(parts.session.render(c.basis(size().first, size().second)).image, info,
-                         false);
-    double t0 = nowMs(), renderMs = 0.0;
-    uint32_t minW = width, maxW = 0;
+    std::vector<OrbitFrame> frames;
     for (int i = 0; i < n; ++i) {
         Window::pollEvents();
         c.orbit(glm::radians(2.0), 0.0);
-        auto [w, h] = size();
-        minW = std::min(minW, w);
-        maxW = std::max(maxW, w);
-        double r0 = nowMs();
+        const uint32_t w = scale ? scale->of(width) : width, h = scale ? scale->of(height) : height;
+        double t0 = nowMs();
         Rendering r = parts.session.render(c.basis(w, h));
-        renderMs += nowMs() - r0;
-        if (preview) preview->update(nowMs() - r0);
+        frames.push_back({w, nowMs() - t0, r.stats.renderMs});
+        if (scale) scale->update(r.stats.renderMs);
         parts.drawer.present(r.image, info, false);
     }
-    double total = nowMs() - t0;
-    std::cout << "  " << n << " frames " << minW << (minW != maxW ? cat("..", maxW) : std::string())
-              << " pixels wide in " << total << " ms, rendering " << renderMs << " ms of it\n";
-    return 1000.0 * n / total;
+    return frames;
+}
+
+// Prints the frames' sizes and times; returns the frames per second.
+double report(const std::vector<OrbitFrame>& frames, double totalMs) {
+    double ms = 0.0, gpuMs = 0.0;
+    uint32_t minW = frames.front().width, maxW = 0;
+    for (const OrbitFrame& f : frames) {
+        ms += f.ms;
+        gpuMs += f.gpuMs;
+        minW = std::min(minW, f.width);
+        maxW = std::max(maxW, f.width);
+    }
+    std::cout << "  " << frames.size() << " frames " << minW
+              << (minW != maxW ? cat("..", maxW) : std::string()) << " pixels wide in " << totalMs
+              << " ms, rendering " << ms << " ms of it (GPU " << gpuMs << " ms)\n";
+    return 1000.0 * double(frames.size()) / totalMs;
+}
+
+// The previews' widths in order, as runs: "128 x1, 64 x3, 45 x36".
+void printWidths(const std::vector<OrbitFrame>& frames) {
+    std::cout << "  preview widths in order:";
+    for (size_t i = 0; i < frames.size();) {
+        size_t j = i;
+        while (j < frames.size() && frames[j].width == frames[i].width) ++j;
+        std::cout << (i ? ", " : " ") << frames[i].width << " x" << (j - i);
+        i = j;
+    }
+    std::cout << "\n";
+}
+
+// The previews of the last size against frames of that size rendered without the scale, the same
+// views (the same orbit): what a preview costs beyond a fixed-size frame.
+void compareFixed(WindowParts& parts, const OrbitCamera& start, uint32_t width, uint32_t height,
+                  const std::vector<OrbitFrame>& previews) {
+    const uint32_t w = previews.back().width;
+    const uint32_t h = uint32_t(std::lround(double(w) * double(height) / double(width)));
+    std::vector<OrbitFrame> fixed = orbit(parts, start, w, std::max(h, 1u), nullptr,
+                                          int(previews.size()));
+    double pMs = 0.0, pGpu = 0.0, fMs = 0.0, fGpu = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < previews.size(); ++i) {
+        if (previews[i].width != w) continue;
+        pMs += previews[i].ms;
+        pGpu += previews[i].gpuMs;
+        fMs += fixed[i].ms;
+        fGpu += fixed[i].gpuMs;
+        ++n;
+    }
+    std::cout << "  previews " << w << " pixels wide (" << n << " frames): " << pMs / n
+              << " ms each (GPU " << pGpu / n << " ms); fixed-size frames of the same views: "
+              << fMs / n << " ms (GPU " << fGpu / n << " ms); preview / fixed " << pMs / fMs
+              << " (GPU " << pGpu / fGpu << ")\n";
 }
 
 // Transfer-function edits through the editor, as the panel makes them: the extinction of the
@@ -109,14 +157,23 @@ void editLatency(WindowParts& parts, const OrbitCamera& start, uint32_t width, u
 void runMeasure(WindowParts& parts, uint32_t width, uint32_t height, int frames) {
     const OrbitCamera start = parts.window.camera();
     PreviewScale scale;
-    double progressive = orbitFps(parts, start, width, height, &scale, frames);
+    // The first frame at the starting size, outside the timing (as the window's first preview).
+    parts.drawer.present(parts.session.render(start.basis(scale.of(width), scale.of(height))).image,
+                         frameInfo(width, height), false);
+    double t0 = nowMs();
+    std::vector<OrbitFrame> previews = orbit(parts, start, width, height, &scale, frames);
+    double progressive = report(previews, nowMs() - t0);
+    printWidths(previews);
     std::cout << "orbiting, progressive (previews shown at " << width << "x" << height << ", "
               << scale.of(width) << "x" << scale.of(height) << " at the end): " << progressive
               << " frames/s\n";
+    compareFixed(parts, start, width, height, previews);
     int fullFrames = std::max(1, std::min(frames, 5));
-    double full = orbitFps(parts, start, width, height, nullptr, fullFrames);
-    std::cout << "orbiting, full quality (" << width << "x" << height << "): " << full
-              << " frames/s (" << 1000.0 / full << " ms per frame)\n";
+    t0 = nowMs();
+    std::vector<OrbitFrame> full = orbit(parts, start, width, height, nullptr, fullFrames);
+    double fullFps = report(full, nowMs() - t0);
+    std::cout << "orbiting, full quality (" << width << "x" << height << "): " << fullFps
+              << " frames/s (" << 1000.0 / fullFps << " ms per frame)\n";
     editLatency(parts, start, width, height, scale);
 }
 

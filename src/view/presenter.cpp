@@ -201,8 +201,12 @@ void Presenter::recreateSwapchain() {
         m_ctx.device(), vk::FramebufferCreateInfo({}, *m_renderPass, view, size.width, size.height, 1));
 }
 
+// Grows only: a smaller image (a preview) uses the top-left corner, so that a change of the
+// preview's size neither waits for the device nor allocates.
 void Presenter::prepareSource(uint32_t width, uint32_t height) {
-    if (width == m_sourceWidth && height == m_sourceHeight) return;
+    if (width <= m_sourceWidth && height <= m_sourceHeight) return;
+    width = std::max(width, m_sourceWidth);
+    height = std::max(height, m_sourceHeight);
     m_ctx.device().waitIdle();
     m_staging = std::make_unique<GpuBuffer>(m_ctx, vk::DeviceSize(width) * height * 4,
                                             vk::BufferUsageFlagBits::eTransferSrc);

@@ -51,7 +51,8 @@ private:
     vk::raii::Fence m_frameDone{nullptr};
     vk::raii::CommandPool m_pool{nullptr};
     vk::raii::CommandBuffer m_cmd{nullptr};
-    // The uploaded image at its own size, blitted to the swapchain image.
+    // The uploaded image in the top-left corner of one as large as any so far, blitted to the
+    // swapchain image.
     std::unique_ptr<GpuBuffer> m_staging;
     vk::raii::Image m_source{nullptr};
     vk::raii::DeviceMemory m_sourceMemory{nullptr};

@@ -1,20 +1,10 @@
-// The preview scale, the band cameras and the stats of a refined frame.
+// The band cameras, the upscaled preview and the stats of a refined frame.
 #include "view/refinement.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace vmls {
-
-uint32_t PreviewScale::of(uint32_t full) const {
-    return std::max(1u, uint32_t(double(full) / m_divisor));
-}
-
-void PreviewScale::update(double ms) {
-    if (ms > 1.25 * kFrameBudgetMs || ms < 0.5 * kFrameBudgetMs)
-        m_divisor = std::clamp(m_divisor * std::sqrt(std::max(ms, 1.0) / kFrameBudgetMs),
-                               kDivisor, kMaxDivisor);
-}
 
 // The vertical extent and centre of the image plane shift; forward need not be unit length, the
 // ray direction is normalized after the sum.

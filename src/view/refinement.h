@@ -8,28 +8,14 @@
 #include "base/camera.h"
 #include "base/image.h"
 #include "base/rendering.h"
+#include "view/preview_scale.h"
 
 namespace vmls {
 
-/// The target host time of a preview or a refinement band, ms.
+/// The target host time of a refinement band, ms (previews: kPreviewBudgetMs of GPU time).
 inline constexpr double kFrameBudgetMs = 100.0;
 /// Previews shown after the view comes to rest, before refinement starts.
 inline constexpr int kIdleFramesBeforeRefine = 2;
-
-/// The preview's resolution while the view moves: 1/4 per axis, coarser (to 1/16) while a
-/// preview takes longer than the frame budget, finer again when it is fast.
-class PreviewScale {
-public:
-    /// The preview's size along an axis of `full` pixels (at least 1).
-    uint32_t of(uint32_t full) const;
-    /// Adapts the scale to a preview that took `ms` to render.
-    void update(double ms);
-
-private:
-    static constexpr double kDivisor = 4.0;      // while the view moves, per axis
-    static constexpr double kMaxDivisor = 16.0;  // ... and at most this much reduced
-    double m_divisor = kDivisor;
-};
 
 /// The rows [row0, row0 + rows) of `full`'s image as a camera of their own: the same rays.
 CameraBasis bandCamera(const CameraBasis& full, uint32_t row0, uint32_t rows);

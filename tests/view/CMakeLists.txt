@@ -10,3 +10,7 @@ target_compile_definitions(test_view_session PRIVATE VMLS_SOURCE_DIR="${PROJECT_
 target_include_directories(test_view_session PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(test_view_session PROPERTIES LABELS gpu SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
                      DISCOVERY_TIMEOUT 60)
+
+add_executable(test_preview_scale test_preview_scale.cpp)
+target_link_libraries(test_preview_scale PRIVATE vmls_view_session GTest::gtest_main)
+gtest_discover_tests(test_preview_scale PROPERTIES LABELS cpu)
