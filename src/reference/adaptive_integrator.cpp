@@ -78,7 +78,6 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
     double leapChecked = -1.0;  // where the last leap ended: none is tried there again
     if (skip) {
         tEnter = skipWholeIntervals(span.x);
-        out.skipped += tEnter - span.x;
         leapChecked = tEnter;
         if (tEnter >= tExit) continue;  // transparent throughout
     }
@@ -103,7 +102,6 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
                 // next one's start is evaluated.
                 double t0 = tTop;
                 tTop = skipWholeIntervals(t0);
-                out.skipped += tTop - t0;
                 leapChecked = tTop;
                 if (tTop >= tExit) break;  // the span is finished
                 if (tTop > t0) {

@@ -30,7 +30,6 @@ RayResult integrateStandard(const Field& field, const PreintTables& tables,
     double tEnter = span.x;
     if (skip) {
         tEnter = leap(span.x);
-        out.skipped += tEnter - span.x;
         if (tEnter >= tExit) continue;  // transparent throughout
     }
     FieldSample m = field.evaluate(eye + tEnter * dir);
@@ -47,14 +46,10 @@ RayResult integrateStandard(const Field& field, const PreintTables& tables,
         bool leapt = false;
         if (skip && !first) {
             double tl = leap(t);
-            if (tl >= tExit) {
-                out.skipped += tExit - t;
-                break;
-            }
+            if (tl >= tExit) break;
             if (tl >= tNext) {
                 k = uint64_t(std::llround(tl / stepWorld));
                 tNext = tl;
-                out.skipped += tNext - t;
                 leapt = true;
             }
         }

@@ -24,7 +24,6 @@ struct RayResult {
     dvec4 color{0.0};  // premultiplied rgb, alpha
     uint64_t evaluations = 0;
     uint64_t fallbacks = 0;
-    double skipped = 0.0;  // world length leapt over (empty-space skipping)
 };
 
 /// Integrates one ray through each span of the field's domain: samples at k*step (units) from the eye, clipped first

@@ -47,7 +47,6 @@ double gridOvershootBound(const ReconstructionParams& mls, const glm::uvec3& dim
 
 std::shared_ptr<const ValueRangeGrid> gridValueRanges(const RegularGrid& grid,
                                                       const ReconstructionParams& mls) {
-    double start = nowMs();
     const Box box = grid.box();
     ValueRangeBuilder builder(box, macrocellDims(box, kCellUnits * grid.unit()));
     // A sample reaches the points within its support (MLS: h spacings per axis; the kernels: the
@@ -65,14 +64,11 @@ std::shared_ptr<const ValueRangeGrid> gridValueRanges(const RegularGrid& grid,
     // The B-spline's linear extension folds weights of -1/6 per axis into the face samples.
     if (mls.method == Method::Bspline) overshoot = std::pow(5.0 / 3.0, 3.0);
     const double margin = kFloatMargin * (grid.maxValue - grid.minValue);
-    auto out = std::make_shared<ValueRangeGrid>(builder.finish(overshoot, margin));
-    out->buildMs = nowMs() - start;
-    return out;
+    return std::make_shared<ValueRangeGrid>(builder.finish(overshoot, margin));
 }
 
 std::shared_ptr<const ValueRangeGrid> pointValueRanges(const IrregularVolume& v,
                                                        const ReconstructionParams& mls) {
-    double start = nowMs();
     const PointSet& points = v.points;
     ValueRangeBuilder builder(v.box, macrocellDims(v.box, kCellUnits * points.unit));
     double overshoot = 1.0;
@@ -139,9 +135,7 @@ std::shared_ptr<const ValueRangeGrid> pointValueRanges(const IrregularVolume& v,
     }
     double lo = *std::min_element(points.values.begin(), points.values.end());
     double hi = *std::max_element(points.values.begin(), points.values.end());
-    auto out = std::make_shared<ValueRangeGrid>(builder.finish(overshoot, kFloatMargin * (hi - lo)));
-    out->buildMs = nowMs() - start;
-    return out;
+    return std::make_shared<ValueRangeGrid>(builder.finish(overshoot, kFloatMargin * (hi - lo)));
 }
 
 std::shared_ptr<const ValueRangeGrid> buildValueRanges(const Prepared& p) {

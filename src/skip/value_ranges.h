@@ -24,7 +24,6 @@ struct ValueRangeGrid {
                                // no sample reaches it (the reconstruction gives 0 there)
     double overshoot = 1.0;    // the bound Lambda applied: values lie in c +- Lambda h, where the
                                // samples reaching the cell span c +- h (1: a convex combination)
-    double buildMs = 0.0;
 
     size_t index(const glm::uvec3& c) const { return c.x + size_t(dims.x) * (c.y + size_t(dims.y) * c.z); }
     dvec3 cellSize() const { return (box.hi - box.lo) / dvec3(dims); }
