@@ -23,6 +23,7 @@
 #include "io/image_io.h"
 #include "io/scene_file.h"
 #include "reference/reference_renderer.h"
+#include "scene/auto_scheme.h"
 #include "scene/outputs.h"
 #include "scene/prepared_scene.h"
 #include "scene/render_scene.h"
@@ -279,14 +280,17 @@ RenderResult render(const PyScene& s, bool reference, bool truth, int device, bo
                     callbackError = std::move(e);
                 }
             });
-        const Prepared p = prepareScene(scene, truth, samples.get());
+        Prepared p = prepareScene(scene, truth, samples.get());
         result.warnings = stabilityWarnings(p);
-        double tableMs = 0.0;
-        const PreintTables tables = buildTables(p, tableMs);
-        const CameraBasis camera = makeCameraBasis(p.scene.camera);
         GpuOptions gpu;
         gpu.device = device;
         gpu.validation = validate;
+        // scheme = "auto": a pilot on the GPU picks the scheme (for reference renders too).
+        resolveAutoScheme(p, gpu);
+        if (p.autoChoice && p.autoChoice->warning) result.warnings.push_back(*p.autoChoice->warning);
+        double tableMs = 0.0;
+        const PreintTables tables = buildTables(p, tableMs);
+        const CameraBasis camera = makeCameraBasis(p.scene.camera);
         Rendering rendering = reference
                                   ? renderReference(p.field(), tables, p.settings(), camera)
                                   : renderOnGpu(p, tables, camera, gpu);

@@ -14,15 +14,13 @@ void main() {
     uint index = gl_GlobalInvocationID.x;
     if (index >= params.image.z) return;
     vec3 x = points[index].xyz;
-    uint offset, count;
-    octreeLeaf(x, offset, count);
+    OctreeCursor cursor = octreeCursor(x);
     uint base = index * uint(VMLS_OCTREE_PROBE_STRIDE);
     uint found = 0u;
-    for (uint k = 0u; k < count; ++k) {
-        uint i = texelFetch(octreeRefs, int(offset + k)).r;
-        vec4 s = texelFetch(pointSamples, int(i));
-        vec3 md;
-        if (supportQ(int(i), s.xyz - x, md) >= 1.0) continue;
+    uint i;
+    while (octreeNext(cursor, i)) {
+        vec3 dw, md;
+        if (supportQ(int(i), x, dw, md) >= 1.0) continue;
         if (found + 1u < uint(VMLS_OCTREE_PROBE_STRIDE)) words[base + 1u + found] = i;
         found += 1u;
     }

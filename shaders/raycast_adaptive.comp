@@ -21,9 +21,9 @@
 #include "lib/preint.glsl"
 #include "lib/shading.glsl"
 #include "lib/skip.glsl"
+#include "lib/counters.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
-layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
 layout(push_constant) uniform Band { BandPush band; };
 
 // The start of the first l_max interval from t0 (intervals at t0 + q period) that does not lie
@@ -275,5 +275,5 @@ void main() {
     rays[index].depth = uvec4(n, uint(piece), toExit ? 1u : 0u, virtualEnd ? 1u : 0u);
     rays[index].span = uvec4(spanIndex, floatBitsToUint(skipped), floatBitsToUint(entered),
                              floatBitsToUint(leapChecked));
-    if (!done) atomicAdd(counters.rays.x, 1u);
+    countPass(done);
 }

@@ -12,9 +12,9 @@
 #include "lib/preint.glsl"
 #include "lib/shading.glsl"
 #include "lib/skip.glsl"
+#include "lib/counters.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { RayState rays[]; };
-layout(std430, set = 0, binding = VMLS_BINDING_COUNTERS) buffer Counters { PassCounters counters; };
 layout(push_constant) uniform Band { BandPush band; };
 
 void main() {
@@ -160,5 +160,5 @@ void main() {
     ray.info = uvec4(done ? VMLS_RAY_DONE : entering ? VMLS_RAY_START : VMLS_RAY_LIVE, k, evaluations, fallbacks);
     ray.span = uvec4(spanIndex, floatBitsToUint(skipped), floatBitsToUint(entered), 0u);
     rays[index] = ray;
-    if (!done) atomicAdd(counters.rays.x, 1u);
+    countPass(done);
 }

@@ -65,7 +65,7 @@ ShapeResult measure(const StretchedGrid& grid, const Shape& shape, double c, uin
         sum2 += e * e;
         maxError.add(std::abs(e));
         fallbacks += s.fallback;
-        for (uint32_t i : tree.leafList(x)) neighbours += points.supportQ(i, x) < 1.0;
+        tree.forEachCandidate(x, [&](uint32_t i) { neighbours += points.supportQ(i, x) < 1.0; });
     }
     const double n = double(queries.size());
     r.maxError = maxError.value();

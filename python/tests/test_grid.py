@@ -133,3 +133,16 @@ def test_reference_renderer_agrees_with_the_gpu():
 def test_devices_lists_the_usable_device():
     devices = vmls.devices()
     assert devices and any(d["usable"] for d in devices)
+
+
+def test_scheme_auto_records_its_choice():
+    scene = small(vmls.Scene.from_toml(ROOT / "scenes" / "marschner_lobb.toml"))
+    scene.set("integration.scheme", "auto")
+    scene.set("integration.target_rmse", 0.02)
+    image, stats = scene.render(validate=True)
+    assert np.all(np.isfinite(image))
+    choice = stats["auto_choice"]
+    assert stats["scheme"] == choice["scheme"] and choice["scheme"] in ("standard", "adaptive")
+    assert choice["target_rmse"] == 0.02 and choice["met"]
+    assert choice["pilot_rmse"] <= 0.75 * 0.02
+    assert scene.get("integration.scheme") == "auto"  # the scene keeps asking for auto

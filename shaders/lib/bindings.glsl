@@ -20,7 +20,7 @@ layout(constant_id = VMLS_SC_SKIP) const int kSkip = 0;
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
 layout(set = 0, binding = VMLS_BINDING_POINTS) uniform samplerBuffer pointSamples;
-layout(set = 0, binding = VMLS_BINDING_POINT_RADII) uniform samplerBuffer pointRadii;
+layout(set = 0, binding = VMLS_BINDING_POINT_BALLS) uniform samplerBuffer pointBalls;
 layout(set = 0, binding = VMLS_BINDING_POINT_METRICS) uniform samplerBuffer pointMetrics;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_NODES) uniform usamplerBuffer octreeNodes;
 layout(set = 0, binding = VMLS_BINDING_OCTREE_REFS) uniform usamplerBuffer octreeRefs;

@@ -15,6 +15,11 @@
 // sample are off by ~1e-7 |g| in float, r^2 ~ 1e-12 for a few dozen samples per axis.
 const float kOnSample = 1e-10;
 
+// This invocation's visits in the walks of pass 0 (lib/counters.glsl reports them): samples
+// tested against their support, and those inside it.
+uint gCandidates = 0u;
+uint gNeighbours = 0u;
+
 struct MlsResult {
     float value;
     vec3 gradient;  // world units
@@ -155,10 +160,13 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
             int i0 = max(int(ceil(g.x - rx)), 0);
             int i1 = min(int(floor(g.x + rx)), dims.x - 1);
             int row = (k * dims.y + j) * dims.x;
+            // (The visits counted per row: the row is the ball's chord, so nearly all are in.)
+            if (pass == 0) gCandidates += uint(max(i1 - i0 + 1, 0));
             for (int i = i0; i <= i1; ++i) {
                 vec3 d = vec3(float(i) - g.x, dy, dz);
                 float q = dot(d, d) * invH2;
                 if (q >= 1.0) continue;
+                if (pass == 0) gNeighbours += 1u;
                 float f = texelFetch(volumeSamples, row + i).r;
                 mlsVisit(pass, d, q, d * invH2, f, s, qs, c, z, correction);
             }
@@ -166,39 +174,43 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
     }
 }
 
-// Sample i's support at dw = x_i - x (world): its q_i(x) and M_i dw (world^-1), for an
-// ellipsoid (VMLS_SUPPORT_ELLIPSOID: M_i from its texels, shared/raycast_layout.h) or a ball of
-// radius h_i (M_i = I / h_i^2).
-float supportQ(int i, vec3 dw, out vec3 md) {
+// Sample i's support at world position x: dw = x_i - x (world), its q_i(x) and M_i dw
+// (world^-1), for an ellipsoid (VMLS_SUPPORT_ELLIPSOID: M_i from its texels,
+// shared/raycast_layout.h) or a ball of radius h_i (M_i = I / h_i^2). A ball takes one texel
+// (position and 1 / h_i^2), so that a sample outside is rejected with one gather; its value is
+// fetched only for the samples inside.
+float supportQ(int i, vec3 x, out vec3 dw, out vec3 md) {
     if (kSupport == VMLS_SUPPORT_ELLIPSOID) {
+        dw = texelFetch(pointSamples, i).xyz - x;
         vec4 a = texelFetch(pointMetrics, VMLS_METRIC_TEXELS * i);
         vec4 b = texelFetch(pointMetrics, VMLS_METRIC_TEXELS * i + 1);
         md = metricTimes(a, b, dw);
         return dot(dw, md);
     }
-    float h = texelFetch(pointRadii, i).r;
-    float invH2 = 1.0 / (h * h);
-    md = dw * invH2;
-    return dot(dw, dw) * invH2;
+    vec4 ball = texelFetch(pointBalls, i);
+    dw = ball.xyz - x;
+    md = dw * ball.w;
+    return dot(dw, dw) * ball.w;
 }
 
 // The walk over scattered samples: the list of the octree leaf that holds x (world), each
 // sample with its own support (ball or ellipsoid); local units are the length unit params.eye.w.
 void mlsOctree(const int pass, vec3 x, inout MlsSums s, inout MlsQuadSums qs, MlsPoly c, MlsPoly z,
                inout vec3 correction) {
-    uint offset, count;
-    octreeLeaf(x, offset, count);
+    OctreeCursor cursor = octreeCursor(x);
     float unit = params.eye.w;
     float invUnit = 1.0 / unit;
-    for (uint k = 0u; k < count; ++k) {
-        int i = int(texelFetch(octreeRefs, int(offset + k)).r);
-        vec4 sample_ = texelFetch(pointSamples, i);
-        vec3 dw = sample_.xyz - x;
-        vec3 md;
-        float q = supportQ(i, dw, md);
+    uint entry;
+    while (octreeNext(cursor, entry)) {
+        int i = int(entry);
+        vec3 dw, md;
+        float q = supportQ(i, x, dw, md);
+        if (pass == 0) gCandidates += 1u;
         if (q >= 1.0) continue;
+        if (pass == 0) gNeighbours += 1u;
+        float f = texelFetch(pointSamples, i).w;
         // Local units: d_u = d / unit, and -grad q / 2 = unit * M d.
-        mlsVisit(pass, dw * invUnit, q, unit * md, sample_.w, s, qs, c, z, correction);
+        mlsVisit(pass, dw * invUnit, q, unit * md, f, s, qs, c, z, correction);
     }
 }
 

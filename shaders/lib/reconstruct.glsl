@@ -28,13 +28,15 @@ MlsResult marschnerLobb(vec3 p) {
 // the barycentric blend of the vertex gradients. Mirrors src/mesh/tet_linear.cpp: of the leaf's
 // tets, the one whose smallest barycentric coordinate is largest.
 MlsResult tetLinear(vec3 x) {
-    uint offset, count;
-    octreeLeaf(x, offset, count);
+    OctreeCursor cursor = octreeCursor(x);
     float best = -3.0e38;
     vec4 bestL = vec4(0.0);
     uvec4 bestT = uvec4(0u);
-    for (uint k = 0u; k < count; ++k) {
-        uvec4 t = texelFetch(tetIndices, int(texelFetch(octreeRefs, int(offset + k)).r));
+    uint entry;
+    bool found = false;
+    while (octreeNext(cursor, entry)) {
+        found = true;
+        uvec4 t = texelFetch(tetIndices, int(entry));
         vec3 a = texelFetch(pointSamples, int(t.x)).xyz;
         vec3 e1 = texelFetch(pointSamples, int(t.y)).xyz - a;
         vec3 e2 = texelFetch(pointSamples, int(t.z)).xyz - a;
@@ -61,8 +63,8 @@ MlsResult tetLinear(vec3 x) {
                    bestL.y * texelFetch(vertexGradients, int(bestT.y)).xyz +
                    bestL.z * texelFetch(vertexGradients, int(bestT.z)).xyz +
                    bestL.w * texelFetch(vertexGradients, int(bestT.w)).xyz;
-    res.fallback = count == 0u || best < -1e-4;
-    if (count == 0u) {
+    res.fallback = !found || best < -1e-4;
+    if (!found) {
         res.value = 0.0;
         res.gradient = vec3(0.0);
     }

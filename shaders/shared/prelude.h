@@ -16,6 +16,7 @@ using vec4 = glm::vec4;
 using uvec2 = glm::uvec2;
 using uvec3 = glm::uvec3;
 using uvec4 = glm::uvec4;
+using ivec3 = glm::ivec3;
 using ivec4 = glm::ivec4;
 using mat3 = glm::mat3;
 using glm::floatBitsToUint;

@@ -15,7 +15,7 @@
 #define VMLS_BINDING_PROBE_OUT 6 // storage buffer ProbeResult[]
 // Scattered samples (tet-mesh vertices, points) and their redundant octree; 7..11 are the hull's.
 #define VMLS_BINDING_POINTS 12        // uniform texel buffer RGBA32F: xyz world position, w value
-#define VMLS_BINDING_POINT_RADII 13   // uniform texel buffer R32F: support radius h_i (world)
+#define VMLS_BINDING_POINT_BALLS 13   // uniform texel buffer RGBA32F: xyz world position, w = 1 / h_i^2 (ball radius h_i)
 #define VMLS_BINDING_OCTREE_NODES 14  // uniform texel buffer RG32UI: see src/points/octree.h
 #define VMLS_BINDING_OCTREE_REFS 15   // uniform texel buffer R32UI: leaf lists of sample indices
 #define VMLS_BINDING_OCTREE_OUT 16    // storage buffer uint[]: octree probe output
@@ -117,7 +117,7 @@ struct RenderParams {
     vec4 lights[VMLS_MAX_LIGHTS];  // xyz unit vector towards the light, w = intensity
     vec4 shadingMisc;     // x = |grad f| (per world unit) below which the normal is undefined
     vec4 octreeRoot;      // xyz lowest corner of the octree's root cube (world), w = its edge
-    uvec4 octreeInfo;     // x = number of samples, y = deepest leaf, zw unused
+    uvec4 octreeInfo;     // x = number of samples, y = deepest leaf, z = sub-cells per axis of a leaf, w unused
     vec4 skipLo;          // xyz lowest corner of the macrocell grid of empty-space skipping, w unused
     vec4 skipInvCell;     // xyz 1 / macrocell edge (1/world), w unused
     uvec4 skipDims;       // xyz macrocells per axis, w unused
@@ -183,9 +183,10 @@ VMLS_INLINE vec4 raySpanIntoPair(vec4 pair, uint k, vec2 span) {
 
 /// Counters written by a pass, storage buffer at VMLS_BINDING_COUNTERS.
 struct PassCounters {
-    uvec4 rays;  // x = rays still live after this pass, yzw unused
+    uvec4 rays;    // x = rays still live after this pass, yzw unused
+    uvec4 visits;  // the pass's MLS walks: xy = samples tested (low, high word), zw = used
 };
-VMLS_ASSERT_SIZE(PassCounters, 16);
+VMLS_ASSERT_SIZE(PassCounters, 32);
 
 /// Push constants of one ray-casting dispatch: the image is rendered in tiles (bands of rows),
 /// each with its own ray states, so memory is bounded and long renders report progress.

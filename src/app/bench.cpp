@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <optional>
 #include <iostream>
 #include <random>
@@ -20,6 +21,7 @@
 #include "io/image_compare.h"
 #include "io/image_io.h"
 #include "render/scene_renderer.h"
+#include "scene/auto_scheme.h"
 #include "scene/prepared_scene.h"
 #include "scene/grid_loading.h"
 #include "scene/tables.h"
@@ -38,6 +40,13 @@ struct Row {
     double rmse = NAN, maxAbs = NAN;                  // against the reconstruction's ground truth
     double rmseAnalytic = NAN, maxAbsAnalytic = NAN;  // against the analytic truth
     std::string device;
+    double autoTarget = NAN;                          // scheme = "auto": its target_rmse
+    std::shared_ptr<const AutoChoice> autoChoice;     // and what it chose
+
+    bool adaptive() const {
+        return autoChoice ? autoChoice->chosen.scheme == Scheme::Adaptive
+                          : scheme == toString(Scheme::Adaptive);
+    }
 };
 
 std::string num(double v) {
@@ -135,7 +144,8 @@ public:
         fs::create_directories(m_options.out);
         size_t total = 0;
         for (const auto& s : m_bench.scenes)
-            total += s.reconstructions.size() * (1 + s.standardSteps.size() + s.adaptive.size()) +
+            total += s.reconstructions.size() * (1 + s.standardSteps.size() + s.adaptive.size() +
+                                                 s.autoTargets.size()) +
                      (s.analytic ? 1 : 0);
         m_total = total;
         double start = nowMs();
@@ -143,6 +153,7 @@ public:
         if (!m_bench.scenes.empty()) {
             writeCsv();
             writeTable1();
+            writeAuto();
         }
         if (m_bench.quality.enabled) runQuality();
         std::cout << "bench: " << m_done << " renders in " << fixed((nowMs() - start) / 1000.0, 1)
@@ -172,6 +183,7 @@ private:
     Measured measure(const BenchScene& scene, const std::vector<std::string>& sets, bool truth,
                      Prepared* preparedOut = nullptr) {
         Prepared p = prepare(scene.file, sets, truth);
+        resolveAutoScheme(p, m_ctx, true);  // scheme = "auto": its pilot, not timed
         Measured m;
         PreintTables tables = buildTables(p, m.tableMs);
         CameraBasis camera = makeCameraBasis(p.scene.camera);
@@ -229,6 +241,11 @@ private:
         r.gpuMsMax = ms.back();
         r.tableMs = m.tableMs;
         r.device = m.stats.device;
+        if (p.autoChoice) {
+            r.scheme = std::string(toString(Scheme::Auto));
+            r.autoTarget = p.autoChoice->targetRmse;
+            r.autoChoice = p.autoChoice;
+        }
         return r;
     }
 
@@ -313,6 +330,11 @@ private:
                            cat("integration.l_max=", a.lMax),
                            cat("integration.epsilon=", a.epsilon)},
                           cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
+        // The pilot's truth is the bench's: the same truth step.
+        for (double target : scene.autoTargets)
+            configuration({"integration.scheme=auto", cat("integration.target_rmse=", target),
+                           cat("integration.truth_step=", scene.truthStep)},
+                          cat("auto, target ", target));
     }
 
     static void compareTo(const std::optional<Image>& analytic, const Image& image, Row& r) {
@@ -329,7 +351,7 @@ private:
              "evaluations,evaluations_per_ray,fallbacks,gpu_ms,gpu_ms_min,gpu_ms_max,fps,table_ms,"
              "rmse,max_abs,rmse_analytic,max_abs_analytic,device\n";
         for (const Row& r : m_rows) {
-            const bool adaptive = r.scheme == toString(Scheme::Adaptive);
+            const bool adaptive = r.adaptive();
             f << r.scene << "," << r.grid << "," << r.dims << "," << r.reconstruction << ","
               << r.scheme << "," << (adaptive ? "" : num(r.step)) << ","
               << (adaptive ? num(r.lMin) : "") << "," << (adaptive ? num(r.lMax) : "") << ","
@@ -360,6 +382,13 @@ private:
         return NAN;
     }
 
+    /// "Device: ..., images ..., GPU time the median of ...": the start of a table's preamble.
+    std::string devicePreamble() const {
+        return cat("Device: ", m_device, ". Images ", m_bench.size, "x", m_bench.size,
+                   ", GPU time the median of ", m_bench.repeats, " after ", m_bench.warmup,
+                   " warm-up render(s)");
+    }
+
     /// The paper's Table 1 per scene and reconstruction: the first adaptive configuration (the
     /// paper's parameters) against the standard scheme at the same RMSE, interpolated between
     /// the steps of the sweep, and against the largest step of at most that RMSE.
@@ -367,9 +396,7 @@ private:
         const fs::path path = m_options.out / "table1.md";
         std::ofstream f(path);
         f << "# Adaptive vs standard preintegration at equal accuracy (Table 1)\n\n"
-          << "Device: " << m_device << ". Images " << m_bench.size << "x" << m_bench.size
-          << ", GPU time the median of " << m_bench.repeats << " after " << m_bench.warmup
-          << " warm-up render(s). RMSE over premultiplied RGB against the ground truth of the "
+          << devicePreamble() << ". RMSE over premultiplied RGB against the ground truth of the "
              "same reconstruction (step in the `truth` rows of bench.csv). Lengths in units of "
              "the smallest grid spacing. *At equal RMSE*: the standard scheme's evaluations and "
              "time interpolated log-log between the two steps of the sweep whose RMSE brackets "
@@ -414,6 +441,79 @@ private:
                   << fixed(double(adaptive->evaluations) / double(match->evaluations), 2) << ", "
                   << fixed(adaptive->gpuMs / match->gpuMs, 2) << " |\n";
             }
+        }
+        std::cout << "wrote " << path.string() << "\n";
+    }
+
+    /// scheme = "auto" per scene, reconstruction and target: its choice, RMSE and time against
+    /// the cheapest configuration of the sweep that meets the target; and the pilot's RMSE of
+    /// every candidate the sweep also rendered against the RMSE at full size.
+    void writeAuto() const {
+        if (std::none_of(m_rows.begin(), m_rows.end(), [](const Row& r) { return r.autoChoice; }))
+            return;
+        const fs::path path = m_options.out / "auto.md";
+        std::ofstream f(path);
+        auto describe = [](const Row& r) {
+            return r.adaptive() ? cat("adaptive ", num(r.lMin), "/", num(r.lMax), "/", num(r.epsilon))
+                                : cat("standard ", num(r.step));
+        };
+        auto same = [](const Row& r, const IntegrationParams& c) {
+            if (r.autoChoice) return false;
+            if (c.scheme == Scheme::Adaptive)
+                return r.scheme == toString(Scheme::Adaptive) &&
+                       std::abs(r.lMin - c.lMin) <= 1e-9 * c.lMin &&
+                       std::abs(r.lMax - c.lMax) <= 1e-9 * c.lMax &&
+                       std::abs(r.epsilon - c.epsilon) <= 1e-9 * c.epsilon;
+            return r.scheme == toString(Scheme::Standard) && std::abs(r.step - c.step) <= 1e-9 * c.step;
+        };
+        f << "# scheme = \"auto\" against the bench sweep\n\n"
+          << devicePreamble() << "; the pilot is not timed in it (its host time is the pilot "
+             "column). RMSE over premultiplied RGB against the ground truth of the same "
+             "reconstruction. Configurations as scheme l_min/l_max/epsilon or standard step, in "
+             "units. *Cheapest of the sweep*: the configuration of the standard and adaptive "
+             "sweep with the least GPU time whose RMSE is at most the target.\n\n"
+          << "| Scene | Reconstruction | Target | Auto choice | Pilot | Pilot RMSE | RMSE | GPU ms | "
+             "Cheapest of the sweep | its RMSE | its GPU ms | Time auto/cheapest | RMSE <= "
+             "target | Time <= 1.5x |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const Row& a : m_rows) {
+            if (!a.autoChoice) continue;
+            const AutoChoice& c = *a.autoChoice;
+            const Row* cheapest = nullptr;
+            for (const Row& r : m_rows)
+                if (!r.autoChoice && r.scene == a.scene && r.reconstruction == a.reconstruction &&
+                    r.scheme != toString(Scheme::Truth) && r.rmse <= a.autoTarget &&
+                    (!cheapest || r.gpuMs < cheapest->gpuMs))
+                    cheapest = &r;
+            const double ratio = cheapest ? a.gpuMs / cheapest->gpuMs : NAN;
+            f << "| " << a.scene << " | " << a.reconstruction << " | " << num(a.autoTarget) << " | "
+              << describe(a) << (c.met ? "" : " (none met)") << " | " << c.pilotWidth << "x"
+              << c.pilotHeight << ", " << c.candidates.size() << " candidates, "
+              << fixed(c.pilotMs, 0) << " ms | " << sci(c.pilotRmse) << " | " << sci(a.rmse)
+              << " | " << fixed(a.gpuMs, 1) << " | "
+              << (cheapest ? describe(*cheapest) : "none meets the target") << " | "
+              << (cheapest ? sci(cheapest->rmse) : "-") << " | "
+              << (cheapest ? fixed(cheapest->gpuMs, 1) : "-") << " | " << fixed(ratio, 2) << " | "
+              << (a.rmse <= a.autoTarget ? "yes" : "**no**") << " | "
+              << (std::isnan(ratio) ? "-" : ratio <= 1.5 ? "yes" : "**no**") << " |\n";
+        }
+        f << "\n## The pilot's RMSE against the full-size RMSE\n\n"
+          << "Every candidate of the pilots that the sweep rendered too. A full/pilot ratio above "
+             "1 means the pilot underestimated the error; candidates qualify at pilot RMSE <= "
+          << kAutoMargin << " x the target.\n\n"
+          << "| Scene | Reconstruction | Candidate | Pilot RMSE | Full-size RMSE | Full/pilot |\n"
+          << "|---|---|---|---|---|---|\n";
+        for (const Row& a : m_rows) {
+            if (!a.autoChoice) continue;
+            for (const AutoCandidate& c : a.autoChoice->candidates)
+                for (const Row& r : m_rows)
+                    if (r.scene == a.scene && r.reconstruction == a.reconstruction &&
+                        same(r, c.integration)) {
+                        f << "| " << a.scene << " | " << a.reconstruction << " | " << c.label()
+                          << " | " << sci(c.rmse) << " | " << sci(r.rmse) << " | "
+                          << fixed(r.rmse / c.rmse, 2) << " |\n";
+                        break;
+                    }
         }
         std::cout << "wrote " << path.string() << "\n";
     }

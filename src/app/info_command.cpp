@@ -13,6 +13,7 @@
 #include "io/scene_file.h"
 #include "mesh/cells.h"
 #include "reference/reconstruction.h"
+#include "scene/auto_scheme.h"
 #include "scene/prepared_scene.h"
 #include "scene/stability_warnings.h"
 #include "scene/tables.h"
@@ -28,6 +29,9 @@ struct InfoArgs {
 
 std::string describeIntegration(const Prepared& p) {
     const IntegrationParams& s = p.scene.integration;
+    if (s.scheme == Scheme::Auto)
+        return cat("auto, target RMSE ", s.targetRmse, " (a ", kAutoPilotSize,
+                   "-pixel pilot chooses the scheme and its lengths when rendering)");
     std::vector<double> lengths = tableLengths(s);
     std::string tables = cat("tables ", s.tableSize, "^2 x ", lengths.size(), " lengths ",
                              lengths.front(), " .. ", lengths.back(), ", quadrature step ",

@@ -12,6 +12,7 @@
 #include "gpu/vulkan_context.h"
 #include "preint/preint_table.h"
 #include "reference/reference_renderer.h"
+#include "scene/auto_scheme.h"
 #include "scene/outputs.h"
 #include "scene/prepared_scene.h"
 #include "scene/render_scene.h"
@@ -44,6 +45,12 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
     rejectUnknown(app);
     Prepared p = prepare(oneInput(app, args.inputs, "scene file"), args.overrides, args.truth);
     for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
+    // scheme = "auto": a pilot on the GPU picks the scheme (for --reference too).
+    resolveAutoScheme(p, args.gpu);
+    if (p.autoChoice) {
+        std::cout << "vmls: " << p.autoChoice->summary() << std::endl;
+        if (p.autoChoice->warning) std::cerr << "vmls: warning: " << *p.autoChoice->warning << "\n";
+    }
     const fs::path out =
         args.output ? *args.output : fs::path("out") / (p.scene.file.stem().string() + ".exr");
 

@@ -15,6 +15,7 @@ constexpr double kMaxAdaptiveRatio = 4096.0;
 /// [integration]: lengths in units.
 struct IntegrationParams {
     Scheme scheme = Scheme::Standard;
+    double targetRmse = 0.01;     // auto: the RMSE against the truth to meet, in (0, 1]
     double step = 0.5;            // standard-scheme step, > 0
     double opacityCutoff = 0.99;  // early ray termination threshold, in (0, 1]
     uint32_t tableSize = 512;     // N of the N x N preintegration tables, >= 2

@@ -63,8 +63,10 @@ enum class SupportShape : uint32_t {
     Ellipsoid = VMLS_SUPPORT_ELLIPSOID,
 };
 
-/// Standard: constant step; Adaptive: Sec. 4 subdivision; Truth: constant step truth_step.
-enum class Scheme : uint32_t { Standard = 0, Adaptive = 1, Truth = 2 };
+/// Standard: constant step; Adaptive: Sec. 4 subdivision; Truth: constant step truth_step; Auto:
+/// the cheapest standard or adaptive setting that meets target_rmse, chosen by a pilot
+/// (scene/auto_scheme.h) before tables are built (no integrator sees Auto).
+enum class Scheme : uint32_t { Standard = 0, Adaptive = 1, Truth = 2, Auto = 3 };
 
 /// Where the samples of [volume] come from; Memory: from the Python module (scene.volume = ...).
 enum class VolumeSource : uint32_t { MarschnerLobb = 0, Raw = 1, Mesh = 2, Plot3d = 3, Memory = 4 };
@@ -110,7 +112,8 @@ struct OptionNames<SupportShape> {
 };
 template <>
 struct OptionNames<Scheme> {
-    static constexpr std::array<std::string_view, 3> names{"standard", "adaptive", "truth"};
+    static constexpr std::array<std::string_view, 4> names{"standard", "adaptive", "truth",
+                                                           "auto"};
 };
 template <>
 struct OptionNames<VolumeSource> {

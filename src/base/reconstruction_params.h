@@ -31,6 +31,8 @@ struct ReconstructionParams {
     NeighbourSearch neighbourSearch = NeighbourSearch::Grid;  // grids: index window or octree
     SupportShape supportShape = SupportShape::Ball;  // meshes and curvilinear grids
     double anisotropyLimit = 100.0;  // ellipsoids: longest / shortest semi-axis at most
+    uint32_t octreeSubcells = 4;  // sub-cells per axis of an octree leaf, each with a mask of
+                                  // the leaf's list (1: a query visits the whole list)
 
     /// The support factor c of irregular samples: the scene's, else kMeshSupport.
     double meshSupport() const { return supportGiven ? support : kMeshSupport; }

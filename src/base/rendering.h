@@ -17,6 +17,8 @@ struct RenderStats {
     uint32_t evaluationsMaxPerRay = 0;
     uint64_t fallbacks = 0;          // evaluations that fell back to a smaller basis (or, for
                                      // tet_linear, found no tet holding the point)
+    uint64_t candidatesVisited = 0;  // MLS walks (GPU): samples tested against their support
+    uint64_t neighboursUsed = 0;     // and those inside it, over every evaluation's first walk
     uint64_t unfinishedRays = 0;     // rays still live when the pass limit ran out (must be 0)
     uint32_t passes = 0;             // dispatches of the ray-casting kernel (all tiles)
     uint32_t tiles = 0;              // row bands rendered one after the other

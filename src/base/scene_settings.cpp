@@ -79,6 +79,10 @@ constexpr Setting<ReconstructionParams> kReconstruction[] = {
      .range = R::of("[1, 1e4]"),
      .note = ": the longest over the shortest semi-axis of an ellipsoid (1 gives balls in the "
              "one-ring's scale)"},
+    {.key = "octree_subcells", .type = T::Integer, .member = &ReconstructionParams::octreeSubcells,
+     .range = R::of("[1, 8]"),
+     .note = ": sub-cells per axis of an octree leaf, each listing the samples that reach it (1: "
+             "the whole leaf)"},
     {.key = "pivot", .type = T::Number, .member = &ReconstructionParams::pivot,
      .range = R::of("[1e-8, 0.5]"),
      .note = ": the relative LDL^T pivot below which MLS falls back to a smaller basis"},
@@ -105,6 +109,9 @@ constexpr Setting<IsoPeak> kIso[] = {
 
 constexpr Setting<IntegrationParams> kIntegration[] = {
     {.key = "scheme", .type = T::Choice, .member = choiceMember<&IntegrationParams::scheme>()},
+    {.key = "target_rmse", .type = T::Number, .member = &IntegrationParams::targetRmse,
+     .range = R::of("(0, 1]"),
+     .note = " (scheme = \"auto\": the RMSE over premultiplied RGB against the truth to meet)"},
     {.key = "step", .type = T::Number, .member = &IntegrationParams::step, .range = R::of("> 0"),
      .note = kUnits},
     {.key = "opacity_cutoff", .type = T::Number, .member = &IntegrationParams::opacityCutoff,

@@ -38,7 +38,8 @@ public:
                     else if (k.str() == "repeats") b.repeats = count(v, what, 1, 100);
                     else if (k.str() == "warmup") b.warmup = count(v, what, 0, 100);
                     else if (!sweepKey(k.str(), v, what, defaults))
-                        unknown(k, "bench", "size, repeats, warmup, truth_step, standard_steps, adaptive");
+                        unknown(k, "bench", "size, repeats, warmup, truth_step, standard_steps, adaptive, "
+                                "auto_targets");
                 }
             } else if (name == "reconstruction") {
                 for (auto& t : tables(node, "[[reconstruction]]")) {
@@ -74,7 +75,7 @@ public:
                     else if (k.str() == "reconstructions") s.reconstructions = strings(v, what);
                     else if (!sweepKey(k.str(), v, what, s))
                         unknown(k, "scene", "name, file, set, analytic, reconstructions, truth_step, "
-                                "standard_steps, adaptive");
+                                "standard_steps, adaptive, auto_targets");
                 }
                 if (s.name.empty() || s.file.empty())
                     failAt(*t, "[[scene]] needs a name and a file");
@@ -167,6 +168,15 @@ private:
         for (auto& e : array(node, what)) out.push_back(positive(e, what));
         return out;
     }
+    std::vector<double> targets(const toml::node& node, const std::string& what) const {
+        std::vector<double> out;
+        for (auto& e : array(node, what)) {
+            const double t = positive(e, what);
+            if (t > 1.0) failAt(e, what, " = ", t, " must be in (0, 1] (an RMSE target)");
+            out.push_back(t);
+        }
+        return out;
+    }
     std::vector<BenchAdaptive> adaptives(const toml::node& node, const std::string& what) const {
         std::vector<BenchAdaptive> out;
         for (auto& e : array(node, what)) {
@@ -185,6 +195,7 @@ private:
         if (key == "truth_step") s.truthStep = positive(v, what);
         else if (key == "standard_steps") s.standardSteps = positives(v, what);
         else if (key == "adaptive") s.adaptive = adaptives(v, what);
+        else if (key == "auto_targets") s.autoTargets = targets(v, what);
         else return false;
         return true;
     }
@@ -238,11 +249,12 @@ private:
                     std::erase_if(s.reconstructions, [&](const std::string& r) {
                         return std::find(keep.begin(), keep.end(), r) == keep.end();
                     });
-            } else if (key == "truth_step" || key == "standard_steps" || key == "adaptive") {
+            } else if (key == "truth_step" || key == "standard_steps" || key == "adaptive" ||
+                       key == "auto_targets") {
                 for (auto& s : b.scenes) sweepKey(key, v, what, s);
             } else {
                 unknown(k, "quick", "size, repeats, warmup, quality_points, scenes, "
-                        "reconstructions, truth_step, standard_steps, adaptive");
+                        "reconstructions, truth_step, standard_steps, adaptive, auto_targets");
             }
         }
     }

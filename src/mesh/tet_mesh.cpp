@@ -145,6 +145,71 @@ size_t maxFacesPerEdge(const std::vector<Tri>& faces) {
     return best;
 }
 
+namespace {
+
+/// The order of `keys` along the Morton curve over their box (21 bits per axis), stable.
+std::vector<uint32_t> mortonOrder(const std::vector<dvec3>& keys) {
+    const Box box = boundingBox(keys);
+    const dvec3 extent = box.hi - box.lo;
+    const double scale = std::max(std::max(extent.x, extent.y), extent.z);
+    auto spread = [](uint64_t v) {  // 21 bits to every third of 63
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffull;
+        v = (v | v << 16) & 0x1f0000ff0000ffull;
+        v = (v | v << 8) & 0x100f00f00f00f00full;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+        v = (v | v << 2) & 0x1249249249249249ull;
+        return v;
+    };
+    std::vector<uint64_t> codes(keys.size());
+    for (size_t i = 0; i < keys.size(); ++i) {
+        const dvec3 u = scale > 0.0 ? (keys[i] - box.lo) / scale : dvec3(0.0);
+        const glm::u64vec3 q(glm::clamp(u * 2097151.0, 0.0, 2097151.0));
+        codes[i] = spread(q.x) | spread(q.y) << 1 | spread(q.z) << 2;
+    }
+    std::vector<uint32_t> order(keys.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return codes[a] < codes[b]; });
+    return order;
+}
+
+}  // namespace
+
+void sortSpatially(TetMesh& mesh, std::vector<std::vector<uint32_t>>* rings) {
+    const std::vector<uint32_t> order = mortonOrder(mesh.points);
+    std::vector<uint32_t> index(order.size());
+    for (uint32_t k = 0; k < order.size(); ++k) index[order[k]] = k;
+    std::vector<dvec3> points(order.size());
+    std::vector<double> values(order.size());
+    for (uint32_t k = 0; k < order.size(); ++k) {
+        points[k] = mesh.points[order[k]];
+        values[k] = mesh.values[order[k]];
+    }
+    mesh.points = std::move(points);
+    mesh.values = std::move(values);
+    if (rings) {
+        std::vector<std::vector<uint32_t>> sorted(order.size());
+        for (uint32_t k = 0; k < order.size(); ++k) {
+            sorted[k] = std::move((*rings)[order[k]]);
+            for (uint32_t& v : sorted[k]) v = index[v];
+            std::sort(sorted[k].begin(), sorted[k].end());
+        }
+        *rings = std::move(sorted);
+    }
+    if (mesh.tets.empty()) return;
+    std::vector<dvec3> centroids(mesh.tets.size());
+    for (size_t t = 0; t < mesh.tets.size(); ++t) {
+        Tet& tet = mesh.tets[t];
+        for (uint32_t& v : tet) v = index[v];
+        centroids[t] = 0.25 * (mesh.points[tet[0]] + mesh.points[tet[1]] + mesh.points[tet[2]] +
+                               mesh.points[tet[3]]);
+    }
+    const std::vector<uint32_t> tetOrder = mortonOrder(centroids);
+    std::vector<Tet> tets(tetOrder.size());
+    for (size_t k = 0; k < tetOrder.size(); ++k) tets[k] = mesh.tets[tetOrder[k]];
+    mesh.tets = std::move(tets);
+}
+
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points) {
     if (points.size() < 2) return 0.0;
     KdTree tree(points);

@@ -68,6 +68,12 @@ std::vector<dvec3> pointsInTets(const TetMesh& mesh, size_t n, uint32_t seed);
 /// Per vertex, the vertices it shares a tet edge with (its one-ring), sorted and unique.
 std::vector<std::vector<uint32_t>> vertexRings(const TetMesh& mesh);
 
+/// Renumbers the points in Morton (Z-) order of their positions and the tets in that of their
+/// centroids, so that what is near in space is near in memory: the GPU's gathers of one octree
+/// leaf's samples then touch few cache lines (lavapipe's caches are the CPU's). The tets' indices
+/// and, when given, per-point rings (lists of point indices) follow.
+void sortSpatially(TetMesh& mesh, std::vector<std::vector<uint32_t>>* rings = nullptr);
+
 /// Median over all points of the distance to the nearest other point (0 for fewer than 2 points).
 double medianNearestNeighbourDistance(const std::vector<dvec3>& points);
 

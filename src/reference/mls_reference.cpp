@@ -281,7 +281,7 @@ FieldSample mlsPointsWith(const PointSet& points, const ReconstructionParams& pa
 FieldSample mlsPoints(const PointSet& points, const RedundantOctree& octree,
                       const ReconstructionParams& params, const dvec3& x, double* lebesgue) {
     return mlsPointsWith(points, params, x, [&](auto&& visit) {
-        for (uint32_t i : octree.leafList(x)) visit(i);
+        octree.forEachCandidate(x, visit);
     }, lebesgue);
 }
 

@@ -96,7 +96,7 @@ FieldSample TetLinear::evaluate(const dvec3& x) const {
     double best = -std::numeric_limits<double>::max();
     uint32_t bestTet = UINT32_MAX;
     dvec4 bestL(0.0);
-    for (uint32_t i : octree.leafList(x)) {
+    octree.forEachCandidate(x, [&](uint32_t i) {
         const Tet& t = mesh->tets[i];
         const dvec4 l = barycentric(mesh->points[t[0]], mesh->points[t[1]], mesh->points[t[2]],
                                     mesh->points[t[3]], x);
@@ -106,7 +106,7 @@ FieldSample TetLinear::evaluate(const dvec3& x) const {
             bestTet = i;
             bestL = l;
         }
-    }
+    });
     if (bestTet == UINT32_MAX) {
         out.fallback = true;
         return out;

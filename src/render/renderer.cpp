@@ -21,7 +21,7 @@ vk::BufferUsageFlags texelUsage() { return vk::BufferUsageFlagBits::eUniformTexe
 /// scattered samples with their octree and the tets, plus the kernel's own.
 std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own) {
     using T = vk::DescriptorType;
-    for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_RADII,
+    for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_BALLS,
                        VMLS_BINDING_OCTREE_NODES, VMLS_BINDING_OCTREE_REFS, VMLS_BINDING_TETS,
                        VMLS_BINDING_VERTEX_GRADIENTS, VMLS_BINDING_POINT_METRICS})
         own.push_back({b, T::eUniformTexelBuffer});
@@ -93,10 +93,12 @@ std::vector<vec4> pointTexels(const PointSet* p, const dvec3& origin) {
     return out;
 }
 
-std::vector<float> radiusTexels(const PointSet* p) {
-    std::vector<float> out;
-    if (p)
-        for (double r : p->radii) out.push_back(float(r));
+/// Ball supports (VMLS_BINDING_POINT_BALLS): position and 1 / h_i^2; none for ellipsoids.
+std::vector<vec4> ballTexels(const PointSet* p, const dvec3& origin) {
+    std::vector<vec4> out;
+    if (p && !p->ellipsoidal())
+        for (size_t i = 0; i < p->size(); ++i)
+            out.emplace_back(vec3(p->positions[i] - origin), float(1.0 / (p->radii[i] * p->radii[i])));
     return out;
 }
 
@@ -133,7 +135,7 @@ GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
 GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
                      const TetTexels* tets, const dvec3& origin)
     : m_samples(texelBuffer(ctx, pointTexels(points, origin))),
-      m_radii(texelBuffer(ctx, radiusTexels(points))),
+      m_balls(texelBuffer(ctx, ballTexels(points, origin))),
       m_metrics(texelBuffer(ctx, metricTexels(points))),
       m_nodes(texelBuffer(ctx, octree ? octree->nodes : std::vector<glm::uvec2>{})),
       m_refs(texelBuffer(ctx, octree ? octree->refs : std::vector<uint32_t>{})),
@@ -142,7 +144,7 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
     m_tetsView = m_tets.makeView(ctx, vk::Format::eR32G32B32A32Uint);
     m_gradientsView = m_gradients.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_samplesView = m_samples.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
-    m_radiiView = m_radii.makeView(ctx, vk::Format::eR32Sfloat);
+    m_ballsView = m_balls.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_metricsView = m_metrics.makeView(ctx, vk::Format::eR32G32B32A32Sfloat);
     m_nodesView = m_nodes.makeView(ctx, vk::Format::eR32G32Uint);
     m_refsView = m_refs.makeView(ctx, vk::Format::eR32Uint);
@@ -150,7 +152,7 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
 
 void GpuPoints::bind(ComputeKernel& kernel) const {
     kernel.bindTexelView(VMLS_BINDING_POINTS, *m_samplesView);
-    kernel.bindTexelView(VMLS_BINDING_POINT_RADII, *m_radiiView);
+    kernel.bindTexelView(VMLS_BINDING_POINT_BALLS, *m_ballsView);
     kernel.bindTexelView(VMLS_BINDING_POINT_METRICS, *m_metricsView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_NODES, *m_nodesView);
     kernel.bindTexelView(VMLS_BINDING_OCTREE_REFS, *m_refsView);
@@ -162,11 +164,13 @@ void describePoints(shared::RenderParams& params, const PointSet& points,
                     const RedundantOctree& octree, const dvec3& origin) {
     params.eye.w = float(points.unit);
     params.octreeRoot = vec4(vec3(octree.lo - origin), float(octree.size));
-    params.octreeInfo = glm::uvec4(uint32_t(points.size()), octree.stats.depth, 0u, 0u);
+    params.octreeInfo = glm::uvec4(uint32_t(points.size()), octree.stats.depth, octree.subcells, 0u);
 }
 
 uint32_t loopTripsPerEvaluation(const ReconstructionParams& mls, const RedundantOctree& octree) {
-    uint32_t walk = octree.stats.depth + 1 + octree.stats.maxLeafList;
+    // The descent, then at most every entry of the largest list and each of its mask words.
+    uint32_t walk = octree.stats.depth + 1 + octree.stats.maxLeafList +
+                    shared::octreeMaskWords(octree.stats.maxLeafList);
     return (mls.gradient == Gradient::Analytic ? 2 : 1) * walk + 4;
 }
 
@@ -418,7 +422,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
         shared::BandPush push{glm::uvec4(row0, rows, 0u, 0u)};
         uint32_t liveRays = uint32_t(rayCount);
         for (uint32_t pass = 0; pass < maxPasses && liveRays > 0; ++pass) {
-            live->rays = glm::uvec4(0u);
+            *live = shared::PassCounters{glm::uvec4(0u), glm::uvec4(0u)};
             m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
                 timer.begin(cmd);
                 kernel.pushConstants(cmd, &push);
@@ -428,6 +432,8 @@ Rendering Renderer::render(const CameraBasis& camera) {
             });
             timer.collect();
             liveRays = live->rays.x;
+            stats.candidatesVisited += uint64_t(live->visits.x) | uint64_t(live->visits.y) << 32;
+            stats.neighboursUsed += uint64_t(live->visits.z) | uint64_t(live->visits.w) << 32;
             stats.passes++;
             progress.update(double(size_t(row0) * width + rayCount - liveRays));
         }

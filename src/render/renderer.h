@@ -51,8 +51,8 @@ public:
     void bind(ComputeKernel& kernel) const;
 
 private:
-    GpuBuffer m_samples, m_radii, m_metrics, m_nodes, m_refs, m_tets, m_gradients;
-    vk::raii::BufferView m_samplesView{nullptr}, m_radiiView{nullptr}, m_metricsView{nullptr},
+    GpuBuffer m_samples, m_balls, m_metrics, m_nodes, m_refs, m_tets, m_gradients;
+    vk::raii::BufferView m_samplesView{nullptr}, m_ballsView{nullptr}, m_metricsView{nullptr},
         m_nodesView{nullptr}, m_refsView{nullptr}, m_tetsView{nullptr}, m_gradientsView{nullptr};
 };
 

@@ -52,7 +52,9 @@ void assignMeshSupports(IrregularVolume& v, const Scene& scene,
         } else {
             v.supports = assignSupports(v.points, c, rec.neighbours);
         }
-        v.octree = RedundantOctree::build(v.points);
+        OctreeParams params;
+        params.subcells = rec.octreeSubcells;
+        v.octree = RedundantOctree::build(v.points, params);
     } catch (const Error& e) {
         fail(v.mesh.file.string(), ": ", e.what());
     }
@@ -77,6 +79,7 @@ std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData d
         v->mesh = std::move(*data.mesh);
     }
     for (dvec3& x : v->mesh.points) x += scene.volume.translate;
+    sortSpatially(v->mesh, v->curvilinear ? &gridRings : nullptr);
     assignMeshSupports(*v, scene, v->curvilinear ? &gridRings : nullptr);
     const ReconstructionParams& rec = scene.reconstruction;
     if (rec.method == Method::TetLinear) {
@@ -113,7 +116,9 @@ std::shared_ptr<IrregularVolume> gridSamples(const Scene& scene, const RegularGr
     v->points.radii.assign(v->points.positions.size(), radius);
     v->points.unit = unit;
     v->supports = {unit, radius, radius, radius};
-    v->octree = RedundantOctree::build(v->points);
+    OctreeParams params;
+    params.subcells = scene.reconstruction.octreeSubcells;
+    v->octree = RedundantOctree::build(v->points, params);
     v->box = grid.box();
     return v;
 }

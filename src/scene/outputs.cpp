@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "io/heatmap.h"
 #include "io/image_io.h"
+#include "scene/auto_scheme.h"
 #include "scene/prepared_scene.h"
 
 namespace vmls {
@@ -44,6 +45,11 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     j.set("render_ms", stats.renderMs);
     j.set("evaluations_per_second",
           stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
+    if (stats.candidatesVisited > 0 && stats.mlsEvaluations > 0) {
+        const double n = double(stats.mlsEvaluations);
+        j.set("candidates_per_evaluation", double(stats.candidatesVisited) / n);
+        j.set("neighbours_per_evaluation", double(stats.neighboursUsed) / n);
+    }
     j.set("lane_occupancy", stats.laneOccupancy);
     j.set("skip_empty", stats.skipEmpty);
     j.set("skipped_share", stats.skippedShare);
@@ -53,6 +59,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     j.set("steps_per_pass", uint64_t(stats.stepsPerPass));
     j.set("unfinished_rays", stats.unfinishedRays);
     j.set("device", stats.device);
+    if (p.autoChoice) j.set("auto_choice", p.autoChoice->json());
     return j;
 }
 

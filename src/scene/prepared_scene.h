@@ -18,6 +18,8 @@
 
 namespace vmls {
 
+struct AutoChoice;
+
 struct Prepared {
     Scene scene;       // with the camera resolved (eye and target set)
     RegularGrid grid;  // irregular data: a placeholder holding the value range
@@ -25,6 +27,8 @@ struct Prepared {
     dvec2 range;       // the transfer function's scalar range
     // Empty-space skipping: the value range of every macrocell (scene/value_ranges.h), or none.
     std::shared_ptr<const ValueRangeGrid> ranges;
+    // scheme = "auto": what the pilot chose (scene.integration holds the choice), or none.
+    std::shared_ptr<const AutoChoice> autoChoice;
 
     /// The length unit along rays, world units.
     double unit() const { return irregular ? irregular->points.unit : grid.unit(); }

@@ -3,6 +3,7 @@
 
 #include <optional>
 
+#include "core/error.h"
 #include "core/progress.h"
 #include "preint/transfer_function.h"
 #include "scene/prepared_scene.h"
@@ -18,9 +19,17 @@ PreintTables buildTables(const Prepared& p, double& ms) {
 }
 
 PreintTables buildTables(const Scene& scene, dvec2 range, double& ms, bool quiet) {
-    TransferFunction tf(mergeIsoPeaks(scene.transfer.points, scene.transfer.isos, range), range);
+    if (scene.integration.scheme == Scheme::Auto)
+        fail("internal: [integration] scheme = \"auto\" reached the table build unresolved "
+             "(scene/auto_scheme.h resolves it); this is a bug, please report it");
     std::vector<double> lengths = tableLengths(scene.integration);
-    const double maxStep = tableQuadratureStep(scene.integration, lengths);
+    return buildTables(scene, range, lengths, tableQuadratureStep(scene.integration, lengths), ms,
+                       quiet);
+}
+
+PreintTables buildTables(const Scene& scene, dvec2 range, const std::vector<double>& lengths,
+                         double maxStep, double& ms, bool quiet) {
+    TransferFunction tf(mergeIsoPeaks(scene.transfer.points, scene.transfer.isos, range), range);
     double start = nowMs();
     std::optional<Progress> progress;
     if (!quiet) progress.emplace("preintegration tables", 1.0);

@@ -23,7 +23,13 @@ double tableQuadratureStep(const IntegrationParams& integration, const std::vect
 PreintTables buildTables(const Prepared& p, double& ms);
 
 /// The same for a scene whose transfer function, integration or lighting was edited, over the
-/// scalar range `range`; with `quiet`, no progress (a background build).
+/// scalar range `range`; with `quiet`, no progress (a background build). Throws Error for
+/// scheme = "auto", which must be resolved first (scene/auto_scheme.h).
 PreintTables buildTables(const Scene& scene, dvec2 range, double& ms, bool quiet);
+
+/// The scene's tables for the given halving `lengths` and quadrature step (the auto pilot's
+/// chain of lengths).
+PreintTables buildTables(const Scene& scene, dvec2 range, const std::vector<double>& lengths,
+                         double maxStep, double& ms, bool quiet);
 
 }  // namespace vmls

@@ -17,6 +17,7 @@
 #include "base/scene_settings.h"
 #include "core/error.h"
 #include "preint/transfer_function.h"
+#include "scene/auto_scheme.h"
 
 namespace vmls {
 namespace {
@@ -321,8 +322,16 @@ void Panel::transferEditor() {
 
 void Panel::integration() {
     IntegrationParams& d = m_integration;
-    bool edit = combo("scheme", d.scheme, {Scheme::Standard, Scheme::Adaptive});
-    if (d.scheme == Scheme::Standard) {
+    bool edit = combo("scheme", d.scheme, {Scheme::Standard, Scheme::Adaptive, Scheme::Auto});
+    if (d.scheme == Scheme::Auto) {
+        // Chosen by a pilot when this is applied (and on other settings edits), not per frame.
+        edit |= dragDouble("target RMSE", d.targetRmse, 0.0005f,
+                           ends(&IntegrationParams::targetRmse, 1e-4, 0.2));
+        if (const auto& choice = m_session.prepared().autoChoice)
+            ImGui::TextWrapped("%s", choice->summary().c_str());
+        else if (m_session.busy())
+            ImGui::TextDisabled("piloting...");
+    } else if (d.scheme == Scheme::Standard) {
         edit |= dragDouble("step", d.step, 0.01f, ends(&IntegrationParams::step, 0.01, 8.0));
     } else {
         edit |= dragDouble("epsilon", d.epsilon, 0.001f,

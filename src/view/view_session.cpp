@@ -8,15 +8,28 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "scene/auto_scheme.h"
 #include "scene/scene_edit.h"
 #include "scene/tables.h"
 #include "scene/value_ranges.h"
 
 namespace vmls {
+namespace {
+
+/// The index (GpuOptions::device) of the device `ctx` runs on, found by its name; -1: any.
+int deviceIndexOf(const GpuContext& ctx) {
+    for (const DeviceInfo& d : GpuContext::enumerateDevices())
+        if (d.name == ctx.deviceName()) return int(d.index);
+    return -1;
+}
+
+}  // namespace
 
 ViewSession::ViewSession(const GpuContext& ctx, Prepared prepared)
     : m_ctx(ctx), m_prepared(std::make_unique<Prepared>(std::move(prepared))) {
+    resolveAutoScheme(*m_prepared, ctx);  // unless the caller did
     m_edited = m_prepared->scene;
+    if (m_prepared->autoChoice) m_edited.integration = m_prepared->autoChoice->requested;
     m_tables = std::make_unique<PreintTables>(buildTables(*m_prepared, m_tableMs));
     m_renderer = std::make_unique<SceneRenderer>(ctx, m_prepared->renderInputs(), *m_tables);
 }
@@ -64,7 +77,16 @@ void ViewSession::start() {
     if ((changes & unsigned(Change::Settings)) && !(changes & unsigned(Change::Volume)))
         base = std::make_shared<Prepared>(*m_prepared);
     const GpuContext* ctx = &m_ctx;
-    m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range, base, ctx]() {
+    // scheme = "auto" keeps the shown choice across transfer-function edits; other edits pilot
+    // again, on a device context of the worker's own (only the frame loop submits on m_ctx).
+    const IntegrationParams shown = m_prepared->scene.integration;
+    GpuOptions pilotGpu;
+    pilotGpu.validation = m_ctx.validationEnabled();
+    if ((changes & (unsigned(Change::Settings) | unsigned(Change::Volume))) &&
+        m_edited.integration.scheme == Scheme::Auto)
+        pilotGpu.device = deviceIndexOf(m_ctx);
+    m_job = std::async(std::launch::async, [changes, scene = std::move(scene), range, base, ctx,
+                                            shown, pilotGpu]() {
         Built b;
         try {
             // The reader's checks of every value, through the text the panel would save.
@@ -72,21 +94,27 @@ void ViewSession::start() {
             b.scene = checkedEdit(scene);
             if (changes & unsigned(Change::Volume)) {
                 b.prepared = std::make_unique<Prepared>(prepareScene(b.scene));
+                resolveAutoScheme(*b.prepared, pilotGpu, true);
                 b.tables = std::make_unique<PreintTables>(
                     buildTables(b.prepared->scene, b.prepared->range, b.tableMs, true));
+            } else if (base) {
+                b.prepared = std::make_unique<Prepared>(std::move(*base));
+                b.prepared->scene.transfer = b.scene.transfer;
+                b.prepared->scene.integration = b.scene.integration;
+                b.prepared->scene.reconstruction = b.scene.reconstruction;
+                b.prepared->scene.lighting = b.scene.lighting;
+                b.prepared->autoChoice = nullptr;
+                // A grid's ranges follow its reconstruction; skip_empty may have been
+                // switched on.
+                if (!b.prepared->irregular || !b.prepared->ranges)
+                    b.prepared->ranges = buildValueRanges(*b.prepared);
+                resolveAutoScheme(*b.prepared, pilotGpu, true);
+                b.tables = std::make_unique<PreintTables>(
+                    buildTables(b.prepared->scene, range, b.tableMs, true));
             } else {
-                if (base) {
-                    b.prepared = std::make_unique<Prepared>(std::move(*base));
-                    b.prepared->scene.transfer = b.scene.transfer;
-                    b.prepared->scene.integration = b.scene.integration;
-                    b.prepared->scene.reconstruction = b.scene.reconstruction;
-                    b.prepared->scene.lighting = b.scene.lighting;
-                    // A grid's ranges follow its reconstruction; skip_empty may have been
-                    // switched on.
-                    if (!b.prepared->irregular || !b.prepared->ranges)
-                        b.prepared->ranges = buildValueRanges(*b.prepared);
-                }
-                b.tables = std::make_unique<PreintTables>(buildTables(b.scene, range, b.tableMs, true));
+                Scene tables = b.scene;
+                if (tables.integration.scheme == Scheme::Auto) tables.integration = shown;
+                b.tables = std::make_unique<PreintTables>(buildTables(tables, range, b.tableMs, true));
             }
             if (b.prepared) {
                 // Buffers are created and filled through their mappings, pipelines compiled:
@@ -139,7 +167,11 @@ bool ViewSession::update(bool wait) {
             start();
         } else {
             m_editMs = nowMs() - m_requestedAt;
-            if (!m_error.empty()) m_edited = m_prepared->scene;  // back to what is shown
+            if (!m_error.empty()) {  // back to what is shown
+                m_edited = m_prepared->scene;
+                if (m_prepared->autoChoice)
+                    m_edited.integration = m_prepared->autoChoice->requested;
+            }
         }
         if (!wait) break;
     }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "scene/auto_scheme.h"
 #include "scene/prepared_scene.h"
 #include "scene/stability_warnings.h"
 #include "view/frame_drawer.h"
@@ -59,6 +60,13 @@ int runView(ViewOptions options) {
         ctx.emplace(options.gpu);
     } catch (const Error& e) {
         fail("no Vulkan device can show a window on this display (", e.what(), "); ", kUseRender);
+    }
+    // scheme = "auto": chosen once for the scene's view (and again on an integration, lighting
+    // or reconstruction edit, not on transfer-function edits or camera moves).
+    resolveAutoScheme(p, *ctx);
+    if (p.autoChoice) {
+        std::cout << "vmls: " << p.autoChoice->summary() << std::endl;
+        if (p.autoChoice->warning) std::cerr << "vmls: warning: " << *p.autoChoice->warning << "\n";
     }
     runWindow(*ctx, std::move(p), options);
     if (ctx->validation().errors + ctx->validation().warnings > 0)

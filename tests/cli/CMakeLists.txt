@@ -103,6 +103,18 @@ vmls_cli_test(compare ok "rmse [0-9.e-]+.*max_abs.*pixels_over_1/255" gpu
               FILES ${CLI_OUT}/adaptive_vs_truth.png)
 set_tests_properties(cli.render_adaptive cli.render_truth PROPERTIES FIXTURES_SETUP cli_adaptive_images)
 set_tests_properties(cli.compare PROPERTIES FIXTURES_REQUIRED cli_adaptive_images)
+# scheme = "auto": the pilot's choice printed and recorded; an impossible target named.
+vmls_cli_test(render_auto ok "vmls: auto: (standard step|adaptive l_min) .*pilot RMSE.*ml_small_auto.exr: 48x40" gpu
+              ARGS render ${DATA}/ml_small.toml --set integration.scheme=auto --validate
+                   -o ${CLI_OUT}/ml_small_auto.exr
+              FILES ${CLI_OUT}/ml_small_auto.exr ${CLI_OUT}/ml_small_auto.json
+              IMAGE ${CLI_OUT}/ml_small_auto.exr SIZE 48x40)
+vmls_cli_test(target_rmse_not_positive fail "--set integration.target_rmse=0: \\[integration\\] target_rmse = 0 must be in \\(0, 1\\]" cpu
+              ARGS render ${DATA}/ml_small.toml --set integration.scheme=auto
+                   --set integration.target_rmse=0 -o ${CLI_OUT}/x.exr)
+vmls_cli_test(info_auto ok "integration: +auto, target RMSE 0.02" cpu
+              ARGS info ${DATA}/ml_small.toml --set integration.scheme=auto
+                   --set integration.target_rmse=0.02)
 vmls_cli_test(render_tiny_reference ok "ml_tiny.exr: 16x16" cpu
               ARGS render ${DATA}/ml_tiny.toml --reference -o ${CLI_OUT}/ml_tiny.exr FILES ${CLI_OUT}/ml_tiny.exr
               IMAGE ${CLI_OUT}/ml_tiny.exr SIZE 16x16)

@@ -98,7 +98,7 @@ TEST_F(GpuIrregular, OctreeQueriesEqualBruteForceOnThreeMeshes) {
         RedundantOctree tree = RedundantOctree::build(p);
         std::vector<dvec3> queries = randomPoints(p.box(), 10000, 31);
         std::vector<std::vector<uint32_t>> gpu = probeOctree(ctx(), p, tree, queries);
-        size_t cpuWrong = 0, gpuWrong = 0, ties = 0, neighbours = 0;
+        size_t cpuWrong = 0, gpuWrong = 0, ties = 0, neighbours = 0, candidates = 0;
         for (size_t q = 0; q < queries.size(); ++q) {
             std::vector<uint32_t> expected, ambiguous, cpu;
             for (uint32_t i = 0; i < p.size(); ++i) {
@@ -107,10 +107,11 @@ TEST_F(GpuIrregular, OctreeQueriesEqualBruteForceOnThreeMeshes) {
                 if (r2 < h2) expected.push_back(i);
                 if (std::abs(r2 - h2) < 1e-5 * h2) ambiguous.push_back(i);
             }
-            for (uint32_t i : tree.leafList(queries[q])) {
+            tree.forEachCandidate(queries[q], [&](uint32_t i) {
                 const dvec3 d = p.positions[i] - queries[q];
                 if (glm::dot(d, d) < p.radii[i] * p.radii[i]) cpu.push_back(i);
-            }
+                ++candidates;
+            });
             std::sort(cpu.begin(), cpu.end());
             cpuWrong += cpu != expected;
             // GPU (float): exact except for samples within float rounding of their radius.
@@ -125,15 +126,20 @@ TEST_F(GpuIrregular, OctreeQueriesEqualBruteForceOnThreeMeshes) {
             neighbours += expected.size();
         }
         const OctreeStats& s = tree.stats;
+        const double meanNeighbours = double(neighbours) / double(queries.size());
+        const double meanCandidates = double(candidates) / double(queries.size());
         std::printf("%s: %zu samples, 10000 queries: CPU %zu and GPU %zu differ from brute force "
-                    "(%zu with a radius tie); mean %.1f neighbours; octree depth %u, %u leaves, "
-                    "leaf list mean %.1f max %u, %.1f refs/sample, %.2f MB, %.0f ms\n",
-                    c.name, p.size(), cpuWrong, gpuWrong, ties,
-                    double(neighbours) / double(queries.size()), s.depth, s.leaves,
-                    s.meanLeafList, s.maxLeafList, s.referencesPerSample, double(s.bytes) / 1e6,
-                    s.buildMs);
+                    "(%zu with a radius tie); mean %.1f neighbours of %.1f candidates visited; "
+                    "octree depth %u, %u leaves, leaf list mean %.1f max %u, %u^3 sub-cells, "
+                    "%.1f refs/sample, %.2f MB, %.0f ms\n",
+                    c.name, p.size(), cpuWrong, gpuWrong, ties, meanNeighbours, meanCandidates,
+                    s.depth, s.leaves, s.meanLeafList, s.maxLeafList, tree.subcells,
+                    s.referencesPerSample, double(s.bytes) / 1e6, s.buildMs);
         EXPECT_EQ(cpuWrong, 0u) << c.name;
         EXPECT_EQ(gpuWrong, 0u) << c.name;
+        // The sub-cell masks keep the candidates close to the neighbours (whole leaf lists are
+        // 2.1-2.8x of them on these meshes).
+        EXPECT_TRUE(meanCandidates <= 1.8 * meanNeighbours) << c.name << ": " << meanCandidates;
     }
 }
 

@@ -68,7 +68,7 @@ TEST(SceneSettings, RangesAreTheirText) {
             EXPECT_LT(s.range.lo, s.range.hi);
         }
     });
-    EXPECT_EQ(ranges, 27u);
+    EXPECT_EQ(ranges, 29u);
     constexpr SettingRange open = SettingRange::of("(0, 180)");
     static_assert(!open.contains(0.0) && open.contains(1e-300) && !open.contains(180.0));
     constexpr SettingRange closed = SettingRange::of("[1e-8, 0.5]");
@@ -146,7 +146,7 @@ TEST(SceneSettings, RowsAreConsistent) {
         }
         EXPECT_EQ(section.find("no such key"), nullptr);
     });
-    EXPECT_EQ(keys, 56u);
+    EXPECT_EQ(keys, 58u);
     EXPECT_EQ(settingsOf<CameraParams>().keyList(), "eye, target, up, fov, width, height");
     EXPECT_EQ(&settingsOf<LightingParams>().of(&LightingParams::shininess),
               settingsOf<LightingParams>().find("shininess"));
@@ -279,7 +279,7 @@ TEST(SceneSettings, ReadmeDocumentsEveryKey) {
     for (const auto& [name, rows] : readme)
         EXPECT_TRUE(sections.count(name))
             << "scenes/README.md documents a section [" << name << "]";
-    EXPECT_EQ(checked, 56u);
+    EXPECT_EQ(checked, 58u);
 }
 
 struct MessageCase {
@@ -306,11 +306,11 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"[volume]\ndim = 3\n", {},
          "scenes/x.toml:2: unknown key 'dim' in [volume] (known keys: source, dims, origin, spacing, range, file, solution, array, block, translate, dtype, byte_order, header_bytes)"},
         {"[reconstruction]\nsuport = 2\n", {},
-         "scenes/x.toml:2: unknown key 'suport' in [reconstruction] (known keys: method, basis, weight, support, neighbours, neighbour_search, gradient, support_shape, anisotropy_limit, pivot, gpu_frame)"},
+         "scenes/x.toml:2: unknown key 'suport' in [reconstruction] (known keys: method, basis, weight, support, neighbours, neighbour_search, gradient, support_shape, anisotropy_limit, octree_subcells, pivot, gpu_frame)"},
         {"[transfer]\npoint = 1\n", {},
          "scenes/x.toml:2: unknown key 'point' in [transfer] (known keys: points, iso)"},
         {"[integration]\nstpe = 1\n", {},
-         "scenes/x.toml:2: unknown key 'stpe' in [integration] (known keys: scheme, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
+         "scenes/x.toml:2: unknown key 'stpe' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
         {"[lighting]\nshine = 3\n", {},
          "scenes/x.toml:2: unknown key 'shine' in [lighting] (known keys: enabled, ambient, diffuse, specular, shininess, headlight, lights)"},
         {"[[transfer.iso]]\nvalue = 1\nwidht = 0.1\n", {},
@@ -550,7 +550,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"[transfer]\niso = [{ value = 1 }, 2]\n", {},
          "scenes/x.toml:2: [transfer] iso[1] must be a table (write each as [[transfer.iso]]), got integer"},
         {"[integration]\nscheme = \"preintegrated\"\n", {},
-         "scenes/x.toml:2: [integration] scheme = \"preintegrated\" must be one of \"standard\", \"adaptive\", \"truth\""},
+         "scenes/x.toml:2: [integration] scheme = \"preintegrated\" must be one of \"standard\", \"adaptive\", \"truth\", \"auto\""},
         {"[integration]\nscheme = 2\n", {},
          "scenes/x.toml:2: [integration] scheme must be a string, got integer"},
         {"[integration]\nstep = 0\n", {},
@@ -559,6 +559,12 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
          "scenes/x.toml:2: [integration] step must be a number, got boolean"},
         {"[integration]\nstep = inf\n", {},
          "scenes/x.toml:2: [integration] step = inf must be finite"},
+        {"[integration]\ntarget_rmse = 0\n", {},
+         "scenes/x.toml:2: [integration] target_rmse = 0 must be in (0, 1] (scheme = \"auto\": the RMSE over premultiplied RGB against the truth to meet)"},
+        {"[integration]\ntarget_rmse = -0.01\n", {},
+         "scenes/x.toml:2: [integration] target_rmse = -0.01 must be in (0, 1] (scheme = \"auto\": the RMSE over premultiplied RGB against the truth to meet)"},
+        {"[integration]\ntarget_rmse = nan\n", {},
+         "scenes/x.toml:2: [integration] target_rmse = nan must be finite"},
         {"[integration]\nopacity_cutoff = 0\n", {},
          "scenes/x.toml:2: [integration] opacity_cutoff = 0 must be in (0, 1]"},
         {"[integration]\nopacity_cutoff = 1.5\n", {},
@@ -624,7 +630,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"", {"integration.step=-1"},
          "--set integration.step=-1: [integration] step = -1 must be > 0 (units of the smallest grid spacing)"},
         {"", {"integration.stp=1"},
-         "--set integration.stp=1: unknown key 'stp' in [integration] (known keys: scheme, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
+         "--set integration.stp=1: unknown key 'stp' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
         {"", {"foo.bar=1"},
          "--set foo.bar=1: unknown table [foo] (known tables: camera, volume, reconstruction, transfer, integration, lighting)"},
         {"", {"nodot"},
@@ -670,7 +676,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"[volume]\nsource = \"raw\"\ndims = [1, 1, 1]\nfile = \"\"\n", {},
          "scenes/x.toml:3: [volume] dims[0] = 1 must be >= 2: a grid needs at least two samples per axis"},
         {"[integration]\nscheme = \"x\"\nstep = 0\n", {},
-         "scenes/x.toml:2: [integration] scheme = \"x\" must be one of \"standard\", \"adaptive\", \"truth\""},
+         "scenes/x.toml:2: [integration] scheme = \"x\" must be one of \"standard\", \"adaptive\", \"truth\", \"auto\""},
         {"[camera]\nfov = 0\n[volume]\ndims = [0, 0, 0]\n", {},
          "scenes/x.toml:2: [camera] fov = 0 must be in (0, 180) degrees"},
     };
@@ -683,7 +689,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         }
         EXPECT_EQ(message, c.message) << "for\n" << c.text;
     }
-    EXPECT_EQ(cases.size(), 191u);
+    EXPECT_EQ(cases.size(), 194u);
 }
 
 TEST(SceneSettingsText, ListsEveryKey) {
@@ -697,11 +703,13 @@ TEST(SceneSettingsText, ListsEveryKey) {
               "scalar array; plot3d: \"density\"), translate = [0.0, 0.0, 0.0]\n"
               "[reconstruction] method = \"mls\", basis = \"linear\", weight = \"wendland\", "
               "support = 2.4, neighbours = 12, neighbour_search = \"grid\", gradient = "
-              "\"approximate\", support_shape = \"ball\", anisotropy_limit = 100.0, pivot = 0.01, "
+              "\"approximate\", support_shape = \"ball\", anisotropy_limit = 100.0, octree_subcells = 4, "
+              "pivot = 0.01, "
               "gpu_frame = \"centred\"\n"
               "[transfer] points = (a ramp over the range; transparent when isos are given), "
               "iso = []\n"
-              "[integration] scheme = \"standard\", step = 0.5, opacity_cutoff = 0.99, "
+              "[integration] scheme = \"standard\", target_rmse = 0.01, step = 0.5, "
+              "opacity_cutoff = 0.99, "
               "table_size = 512, table_step = (the longest table length), l_min = 0.16, "
               "l_max = 2.0, epsilon = 0.03, extrema = true, truth_step = 0.01, skip_empty = true\n"
               "[lighting] enabled = false, ambient = 0.2, diffuse = 0.7, specular = 0.3, "

@@ -3,6 +3,8 @@
 // meshing with TetGen (the box of a regular volume, a torus).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -265,6 +267,55 @@ TEST(MeshRead, UtahTorso) {
     double nn = medianNearestNeighbourDistance(m.points);
     EXPECT_GT(nn, 1.0);
     EXPECT_LT(nn, 100.0);
+}
+
+// Renumbering in Morton order keeps every tet (its corners' positions and values, its
+// orientation) and every one-ring, and puts neighbours in space near in memory.
+TEST(MeshSort, SpatialOrderKeepsTheMesh) {
+    TetMesh m = readMesh(kTorso);
+    std::vector<std::vector<uint32_t>> rings = vertexRings(m);
+    auto corners = [](const TetMesh& mesh, const Tet& t) {
+        std::array<double, 16> c{};
+        for (int k = 0; k < 4; ++k) {
+            const dvec3& p = mesh.points[t[size_t(k)]];
+            c[size_t(4 * k)] = p.x;
+            c[size_t(4 * k + 1)] = p.y;
+            c[size_t(4 * k + 2)] = p.z;
+            c[size_t(4 * k + 3)] = mesh.values[t[size_t(k)]];
+        }
+        return c;
+    };
+    std::vector<std::array<double, 16>> before;
+    double volume = 0.0;
+    for (const Tet& t : m.tets) {
+        before.push_back(corners(m, t));
+        volume += tetVolume(m, t);
+    }
+    auto spread = [](const TetMesh& mesh) {  // mean distance between consecutive points
+        double sum = 0.0;
+        for (size_t i = 1; i < mesh.points.size(); ++i) sum += glm::length(mesh.points[i] - mesh.points[i - 1]);
+        return sum / double(mesh.points.size() - 1);
+    };
+    const double spreadBefore = spread(m);
+    TetMesh sorted = m;
+    sortSpatially(sorted, &rings);
+    ASSERT_EQ(sorted.points.size(), m.points.size());
+    ASSERT_EQ(sorted.tets.size(), m.tets.size());
+    std::vector<std::array<double, 16>> after;
+    double volumeAfter = 0.0;
+    for (const Tet& t : sorted.tets) {
+        after.push_back(corners(sorted, t));
+        volumeAfter += tetVolume(sorted, t);
+    }
+    std::sort(before.begin(), before.end());
+    std::sort(after.begin(), after.end());
+    EXPECT_EQ(before, after);  // the same tets, each with its corners in the same order
+    EXPECT_NEAR(volumeAfter, volume, 1e-9 * std::abs(volume));
+    EXPECT_EQ(rings, vertexRings(sorted));
+    const double spreadAfter = spread(sorted);
+    std::printf("torso: mean distance between consecutive vertices %.1f in the file, %.1f in Morton "
+                "order\n", spreadBefore, spreadAfter);
+    EXPECT_LT(spreadAfter, 0.5 * spreadBefore);
 }
 
 // ---- writer and TetGen loaders, scattered points

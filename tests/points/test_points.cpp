@@ -75,27 +75,57 @@ TEST(RedundantOctree, LeafListsHoldExactlyTheBruteForceNeighbours) {
     cases.push_back({"lattice 24^3", jitteredLattice(24, 0.3, 7)});
     for (Case& c : cases) {
         assignSupports(c.points, 1.2, 12);
-        RedundantOctree tree = RedundantOctree::build(c.points);
-        size_t checked = 0, neighbours = 0;
-        for (const dvec3& x : randomPoints(c.points.box(), 10000, 8)) {
-            std::vector<uint32_t> expected = bruteForceNeighbours(c.points, x);
-            std::vector<uint32_t> got;
-            for (uint32_t i : tree.leafList(x)) {
-                dvec3 d = c.points.positions[i] - x;
-                if (glm::dot(d, d) < c.points.radii[i] * c.points.radii[i]) got.push_back(i);
+        const std::vector<dvec3> queries = randomPoints(c.points.box(), 10000, 8);
+        std::vector<std::vector<uint32_t>> expected;
+        for (const dvec3& x : queries) expected.push_back(bruteForceNeighbours(c.points, x));
+        // Whole leaf lists (1 sub-cell) and the sub-cell masks.
+        for (uint32_t subcells : {1u, 2u, 4u}) {
+            OctreeParams params;
+            params.subcells = subcells;
+            RedundantOctree tree = RedundantOctree::build(c.points, params);
+            size_t neighbours = 0, candidates = 0;
+            for (size_t q = 0; q < queries.size(); ++q) {
+                const dvec3& x = queries[q];
+                std::vector<uint32_t> got;
+                tree.forEachCandidate(x, [&](uint32_t i) {
+                    dvec3 d = c.points.positions[i] - x;
+                    if (glm::dot(d, d) < c.points.radii[i] * c.points.radii[i]) got.push_back(i);
+                    ++candidates;
+                });
+                std::sort(got.begin(), got.end());
+                ASSERT_EQ(got, expected[q]) << c.name << ", " << subcells << "^3 sub-cells, at ("
+                                            << x.x << ", " << x.y << ", " << x.z << ")";
+                neighbours += expected[q].size();
             }
-            std::sort(got.begin(), got.end());
-            ASSERT_EQ(got, expected) << c.name << " at (" << x.x << ", " << x.y << ", " << x.z << ")";
-            ++checked;
-            neighbours += expected.size();
+            const OctreeStats& s = tree.stats;
+            const double n = double(queries.size());
+            std::printf("%s, %u^3 sub-cells: %zu queries equal brute force (mean %.1f neighbours "
+                        "of %.1f candidates; built mean %.1f); depth %u, %u leaves, leaf list "
+                        "mean %.1f max %u, %.1f references per sample, %zu bytes, %.1f ms\n",
+                        c.name, subcells, queries.size(), double(neighbours) / n,
+                        double(candidates) / n, s.meanSubcellList, s.depth, s.leaves,
+                        s.meanLeafList, s.maxLeafList, s.referencesPerSample, s.bytes, s.buildMs);
+            EXPECT_GT(s.depth, 2u);
+            if (subcells > 1) EXPECT_LT(double(candidates), 0.8 * s.meanLeafList * n) << c.name;
         }
-        const OctreeStats& s = tree.stats;
-        std::printf("%s: %zu queries equal brute force (mean %.1f neighbours); depth %u, %u leaves, "
-                    "leaf list mean %.1f max %u, %.1f references per sample, %zu bytes, %.1f ms\n",
-                    c.name, checked, double(neighbours) / double(checked), s.depth, s.leaves,
-                    s.meanLeafList, s.maxLeafList, s.referencesPerSample, s.bytes, s.buildMs);
-        EXPECT_GT(s.depth, 2u);
     }
+    OctreeParams bad;
+    bad.subcells = 0;
+    EXPECT_THROW(RedundantOctree::build(cases[0].points, bad), Error);
+    // Past the references' budget the masks shrink: 4^3 sub-cells need more than the lists
+    // plus 2^3 masks, so a budget between gives 2 per axis.
+    OctreeParams one, two;
+    one.subcells = 1;
+    two.subcells = 2;
+    const RedundantOctree whole = RedundantOctree::build(cases[0].points, one);
+    const RedundantOctree halves = RedundantOctree::build(cases[0].points, two);
+    OctreeParams tight;
+    tight.maxReferences = halves.refs.size();
+    EXPECT_EQ(RedundantOctree::build(cases[0].points, tight).subcells, 2u);
+    tight.maxReferences = whole.refs.size();
+    const RedundantOctree fallback = RedundantOctree::build(cases[0].points, tight);
+    EXPECT_EQ(fallback.subcells, 1u);
+    EXPECT_EQ(fallback.refs, whole.refs);
 }
 
 TEST(MlsPoints, OctreeEqualsBruteForceAndLinearFieldsAreReproduced) {
@@ -192,8 +222,9 @@ TEST(Ellipsoids, OctreeLeafListsHoldExactlyTheBruteForceNeighbours) {
         std::vector<uint32_t> expected, got;
         for (uint32_t i = 0; i < g.points.size(); ++i)
             if (g.points.supportQ(i, x) < 1.0) expected.push_back(i);
-        for (uint32_t i : tree.leafList(x))
+        tree.forEachCandidate(x, [&](uint32_t i) {
             if (g.points.supportQ(i, x) < 1.0) got.push_back(i);
+        });
         std::sort(got.begin(), got.end());
         ASSERT_EQ(got, expected) << "at (" << x.x << ", " << x.y << ", " << x.z << ")";
         neighbours += expected.size();

@@ -8,6 +8,7 @@
 
 #include "gpu/gpu_fixture.h"
 #include "io/image_compare.h"
+#include "scene/auto_scheme.h"
 #include "view/transfer_editor.h"
 #include "scene/tables.h"
 #include "view/view_session.h"
@@ -135,6 +136,44 @@ TEST_F(ViewSessionTest, IntegrationReconstructionAndLightingEditsReachTheNextFra
     std::printf("refused edit: %s\n", session.error().c_str());
     EXPECT_NE(session.error().find("opacity_cutoff"), std::string::npos) << session.error();
     EXPECT_EQ(compareImages(last, session.render(camera).image).maxAbs, 0.0);
+}
+
+// scheme = "auto" in the window: chosen when the session starts, kept across transfer-function
+// edits (the scene still asks for auto), chosen again on an integration edit, on the worker.
+TEST_F(ViewSessionTest, AutoSchemeIsChosenOnceAndAgainOnSettingsEdits) {
+    Prepared p = prepare(kSource / "scenes/marschner_lobb.toml",
+                         {"camera.width=40", "camera.height=40", "integration.scheme=auto"}, false);
+    const CameraBasis camera = makeCameraBasis(p.scene.camera);
+    ViewSession session(ctx(), std::move(p));
+    ASSERT_TRUE(session.prepared().autoChoice);
+    const auto first = session.prepared().autoChoice;
+    EXPECT_EQ(session.scene().integration.scheme, Scheme::Auto);
+    EXPECT_EQ(session.prepared().scene.integration.scheme, first->chosen.scheme);
+    session.render(camera);
+
+    TransferEditor editor(session.scene().transfer, session.range());
+    editor.addIso(0.3, dvec3(1.0, 0.0, 1.0), 6.0);
+    session.setTransfer(editor.desc());
+    ASSERT_TRUE(session.update(true));
+    ASSERT_TRUE(session.error().empty()) << session.error();
+    EXPECT_EQ(session.prepared().autoChoice, first);  // no new pilot
+    EXPECT_EQ(session.scene().integration.scheme, Scheme::Auto);
+    session.render(camera);
+
+    IntegrationParams integration = session.scene().integration;
+    integration.targetRmse = 0.002;
+    session.setIntegration(integration);
+    ASSERT_TRUE(session.update(true));
+    ASSERT_TRUE(session.error().empty()) << session.error();
+    ASSERT_TRUE(session.prepared().autoChoice);
+    const AutoChoice& again = *session.prepared().autoChoice;
+    std::printf("window: %s; after target 0.002: %s\n", first->summary().c_str(),
+                again.summary().c_str());
+    EXPECT_NE(session.prepared().autoChoice, first);
+    EXPECT_EQ(again.targetRmse, 0.002);
+    EXPECT_LE(again.pilotRmse, first->pilotRmse);
+    EXPECT_EQ(session.scene().integration.scheme, Scheme::Auto);
+    session.render(camera);
 }
 
 TEST_F(ViewSessionTest, SupportEditOfAMeshPreparesItsSupportsAgain) {
