@@ -1,12 +1,11 @@
 // The redundant octree of Guennebaud et al. 2008 (MLS paper Sec. 5.2) for neighbour search: a
 // sample is referenced by every leaf its support (ball or ellipsoid) overlaps, so the samples
-// whose support holds a point x are all in the one leaf that holds x. A query descends from the root to that
-// leaf and reads its contiguous list: no stack, no backtracking. Each leaf also holds a bit mask of
-// its list per sub-cell (S x S x S of them), so that a query visits only the entries that may reach
-// its sub-cell: close to the true neighbour count at a fraction of the memory of deeper leaves.
-// Flat index-only encoding, the
-// same on the host and in the shaders: declared in shaders/shared/octree_layout.h, descended by
-// leafList here and by shaders/lib/octree.glsl.
+// whose support holds a point x are all in the one leaf that holds x. A query descends from the
+// root to that leaf and reads its contiguous list: no stack, no backtracking. Each leaf also holds
+// a bit mask of its list per sub-cell (S x S x S of them), so that a query visits only the entries
+// that may reach its sub-cell: close to the true neighbour count at a fraction of the memory of
+// deeper leaves. Flat index-only encoding, the same on the host and in the shaders: declared in
+// shaders/shared/octree_layout.h, walked by forEachCandidate here and by shaders/lib/octree.glsl.
 #pragma once
 
 #include <bit>
