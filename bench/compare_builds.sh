@@ -2,25 +2,29 @@
 # Before/after in one run: renders every scene in scenes/ with two vmls builds, alternating, and
 # tabulates per scene the GPU times, evaluations, their ratios and the RMSE between the two images.
 #
-# usage: bench/compare_builds.sh [--scenes A,B,..] [--repeats N] [--best] OLD_BUILD NEW_BUILD
-#                                [OUT_DIR] [SIZE] [-- RENDER_ARGS ...]
+# usage: bench/compare_builds.sh [--scenes A,B,..] [--repeats N] [--best] [--old-scenes DIR]
+#                                OLD_BUILD NEW_BUILD [OUT_DIR] [SIZE] [-- RENDER_ARGS ...]
 #   OLD_BUILD, NEW_BUILD  build directories (their src/app/vmls) or vmls executables
 #   OUT_DIR               default out/compare_builds; the table is also written to OUT_DIR/compare.md
 #   SIZE                  image width and height, default 512
 #   --scenes (env SCENES) scene names (file names without .toml, comma or space separated)
 #   --repeats (env REPEATS) renders per scene and build, default 1; the median GPU time is
 #                         reported, or the best with --best (env BEST=1)
+#   --old-scenes DIR      the old build renders DIR/NAME.toml (the scene files of its own
+#                         checkout, e.g. a worktree's scenes/, when the new ones use keys it
+#                         does not know); default: both render scenes/NAME.toml
 #   -- RENDER_ARGS        passed to both builds' `vmls render`, e.g. -- --set integration.skip_empty=false
 # Scenes render old then new, then new then old, and so on (per scene and repeat), so that load
 # drifts hit both builds alike. Exits 1 if any render fails (the other scenes still run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
 scenes=${SCENES:-}
 repeats=${REPEATS:-1}
 best=${BEST:-0}
+old_scenes=scenes
 positional=()
 extra=()
 while [ $# -gt 0 ]; do
@@ -28,6 +32,7 @@ while [ $# -gt 0 ]; do
     --scenes) [ $# -ge 2 ] || usage; scenes=$2; shift 2 ;;
     --repeats) [ $# -ge 2 ] || usage; repeats=$2; shift 2 ;;
     --best) best=1; shift ;;
+    --old-scenes) [ $# -ge 2 ] || usage; old_scenes=${2%/}; shift 2 ;;
     -h|--help) usage ;;
     --) shift; extra=("$@"); break ;;
     *) positional+=("$1"); shift ;;
@@ -74,8 +79,9 @@ for scene in "${files[@]}"; do
     (( (index + k) % 2 == 1 )) && order="new old"
     for side in $order; do
       bin=$old
-      [ "$side" = new ] && bin=$new
-      if ! "$bin" render "$scene" --set camera.width="$size" --set camera.height="$size" \
+      file=$old_scenes/$name.toml
+      [ "$side" = new ] && bin=$new && file=$scene
+      if ! "$bin" render "$file" --set camera.width="$size" --set camera.height="$size" \
            ${extra[@]+"${extra[@]}"} -o "$out/$side/$name.exr" > "$out/$side/$name.log" 2>&1; then
         echo "compare_builds: $name: the $side build failed to render it (see $out/$side/$name.log)" >&2
         failed=1
@@ -127,9 +133,13 @@ for name in scenes:
     oms = pick([r["render_ms"] for r in o])
     nms = pick([r["render_ms"] for r in n])
     oev, nev = o[-1]["mls_evaluations"], n[-1]["mls_evaluations"]
-    scheme = o[-1].get("scheme", "?")
-    if n[-1].get("scheme", "?") != scheme:
-        scheme += " → " + n[-1].get("scheme", "?")
+    def integration(stats):
+        # The scheme, and the adaptive scheme's subdivision where the stats name one.
+        s = stats.get("scheme", "?")
+        return s + (f" ({stats['subdivision']})" if "subdivision" in stats else "")
+    scheme = integration(o[-1])
+    if integration(n[-1]) != scheme:
+        scheme += " → " + integration(n[-1])
     rmse = "-"
     report = f"{out}/{name}.compare"
     if os.path.exists(report):

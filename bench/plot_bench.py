@@ -68,17 +68,22 @@ def speed_accuracy(rows, cost, xlabel, path):
             x, y = value(r, cost), value(r, err)
             if not (x > 0 and y > 0):
                 continue
-            curves.setdefault((r["reconstruction"], r["scheme"]), []).append((x, y, r))
+            # The adaptive scheme per subdivision (rows before the column: the paper's).
+            scheme = r["scheme"]
+            if scheme == "adaptive":
+                scheme = f"adaptive {r.get('subdivision') or 'bisection'}"
+            curves.setdefault((r["reconstruction"], scheme), []).append((x, y, r))
             all_points.append((x, y))
         recs = sorted({rec for rec, _ in curves})
         colors = {rec: f"C{i}" for i, rec in enumerate(recs)}
         for (rec, scheme), pts in sorted(curves.items()):
-            # The standard scheme as a curve over its steps (in step order), adaptive dashed.
+            # The standard scheme as a curve over its steps (in step order), adaptive dashed
+            # (bisection) or dotted (predicted).
             if scheme == "standard":
                 pts.sort(key=lambda p: -float(p[2]["step"]))
             else:
                 pts.sort(key=lambda p: float(p[2]["epsilon"]))
-            style = "-o" if scheme == "standard" else "--s"
+            style = {"standard": "-o", "adaptive predicted": ":^"}.get(scheme, "--s")
             ax.plot([p[0] for p in pts], [p[1] for p in pts], style, ms=4, color=colors[rec],
                     label=f"{rec} {scheme}")
         front = pareto(all_points)

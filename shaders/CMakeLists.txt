@@ -3,7 +3,7 @@
 set(VMLS_SHADER_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${VMLS_SHADER_GEN}/shaders)
 
-set(VMLS_SHADERS raycast_standard raycast_adaptive mls_probe octree_probe hull_intervals)
+set(VMLS_SHADERS raycast_standard raycast_adaptive raycast_predicted mls_probe octree_probe hull_intervals)
 set(VMLS_SHADER_HEADERS)
 foreach(name IN LISTS VMLS_SHADERS)
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/${name}.comp)

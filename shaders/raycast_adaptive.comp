@@ -26,14 +26,6 @@
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
 layout(push_constant) uniform Band { BandPush band; };
 
-// The start of the first l_max interval from t0 (intervals at t0 + q period) that does not lie
-// wholly inside the transparent stretch at t0; tEnd when the stretch reaches tEnd.
-float skipWholeIntervals(vec3 eye, vec3 dir, float t0, float tEnd, float period) {
-    float tb = transparentRunEnd(eye, dir, t0, tEnd);
-    if (tb >= tEnd) return tEnd;
-    return t0 + floor((tb - t0) / period) * period;
-}
-
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
     if (pixel.x >= params.image.x || gl_GlobalInvocationID.y >= band.rows.y) return;

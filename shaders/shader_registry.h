@@ -6,7 +6,14 @@
 
 namespace vmls {
 
-enum class ShaderId { RaycastStandard, RaycastAdaptive, MlsProbe, OctreeProbe, HullIntervals };
+enum class ShaderId {
+    RaycastStandard,
+    RaycastAdaptive,
+    RaycastPredicted,
+    MlsProbe,
+    OctreeProbe,
+    HullIntervals
+};
 
 /// SPIR-V words of a shader.
 std::span<const uint32_t> shaderSpirv(ShaderId id);

@@ -52,4 +52,13 @@ float transparentRunEnd(vec3 eye, vec3 dir, float t, float tLimit) {
     return tEnd;
 }
 
+// The adaptive schemes' leap: the start of the first l_max interval from t0 (intervals at
+// t0 + q period) that does not lie wholly inside the transparent stretch at t0; tEnd when the
+// stretch reaches tEnd.
+float skipWholeIntervals(vec3 eye, vec3 dir, float t0, float tEnd, float period) {
+    float tb = transparentRunEnd(eye, dir, t0, tEnd);
+    if (tb >= tEnd) return tEnd;
+    return t0 + floor((tb - t0) / period) * period;
+}
+
 #endif

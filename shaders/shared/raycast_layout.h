@@ -81,6 +81,17 @@
 // VMLS_METRIC_TEXELS * i + 0, 1.
 #define VMLS_METRIC_TEXELS 2
 
+// Largest factor by which a split piece of the predicted subdivision missed Eq. 17 that its
+// sub-interval level counts (log4 of it: 12 levels).
+#define VMLS_PREDICT_MAX_RHO 16777216.0
+
+// Phases of a ray of the predicted subdivision (PredictedRayState.steps.w): what the next pass's
+// first evaluation is for, or that the next span is to be entered first.
+#define VMLS_PHASE_SPAN 0u   // enter span span.x (the host clears states to it)
+#define VMLS_PHASE_ENTRY 1u  // the scalar at segment.x, where a span or a leap begins
+#define VMLS_PHASE_END 2u    // the end of the current piece, at segment.z
+#define VMLS_PHASE_SUB 3u    // the end of sub-interval steps.x of the current piece
+
 VMLS_SHARED_BEGIN
 
 /// The first texel of a symmetric support metric M (world^-2): (m00, m11, m22, m01).
@@ -161,6 +172,25 @@ struct AdaptiveRayState {
                    // float t where the last leap ended (no leap is tried there again)
 };
 VMLS_ASSERT_SIZE(AdaptiveRayState, 544);
+
+/// State of one ray of the adaptive scheme with predicted subdivision between passes
+/// (shaders/raycast_predicted.comp): the current piece, and where in its sub-intervals the ray
+/// is. No stack: a piece is accepted whole or cut into equal sub-intervals.
+struct PredictedRayState {
+    vec4 color;    // premultiplied rgb and alpha accumulated front to back
+    vec4 segment;  // x = start t of the current piece (world), y = exit t of the span, z = t of
+                   // the piece's end, w = its length r (units)
+    vec4 ends;     // x, y = scalar and derivative (per unit) at the current sub-interval's
+                   // start, z, w = the same at the piece's end
+    vec4 shade;    // xy = shading factors (k_d, k_s) at the start, zw = at the piece's end
+    uvec4 info;    // x = VMLS_RAY_* state, y = unused, z = MLS evaluations, w = fallbacks
+    uvec4 steps;   // x = index of the next sub-interval end, y = sub-intervals of the piece, z =
+                   // table level of the piece (low 16 bits) and of its sub-intervals (high 16),
+                   // w = VMLS_PHASE_*
+    uvec4 span;    // x = index of the current span (phase SPAN: of the span to enter next), y, z
+                   // = as RayState.span, w = bits of the float t where the last leap ended
+};
+VMLS_ASSERT_SIZE(PredictedRayState, 112);
 
 /// The spans of one ray inside the domain, ascending and disjoint (t from the eye, world).
 struct RaySpans {

@@ -34,6 +34,7 @@ namespace {
 /// One measured configuration: a row of bench.csv.
 struct Row {
     std::string scene, grid, dims, reconstruction, scheme;
+    std::string subdivision;  // adaptive: bisection or predicted
     double step = 0.0, lMin = 0.0, lMax = 0.0, epsilon = 0.0;
     uint64_t evaluations = 0, fallbacks = 0, rays = 0;
     double gpuMs = 0.0, gpuMsMin = 0.0, gpuMsMax = 0.0, tableMs = 0.0;
@@ -144,7 +145,8 @@ public:
         fs::create_directories(m_options.out);
         size_t total = 0;
         for (const auto& s : m_bench.scenes)
-            total += s.reconstructions.size() * (1 + s.standardSteps.size() + s.adaptive.size() +
+            total += s.reconstructions.size() * (1 + s.standardSteps.size() +
+                                                 s.adaptive.size() * s.subdivisions.size() +
                                                  s.autoTargets.size()) +
                      (s.analytic ? 1 : 0);
         m_total = total;
@@ -228,6 +230,7 @@ private:
             r.lMin = integration.lMin;
             r.lMax = integration.lMax;
             r.epsilon = integration.epsilon;
+            r.subdivision = std::string(toString(integration.subdivision));
         } else {
             r.step = integration.standardStep();
         }
@@ -326,10 +329,13 @@ private:
             configuration({"integration.scheme=standard", cat("integration.step=", step)},
                           cat("standard, step ", step));
         for (const BenchAdaptive& a : scene.adaptive)
-            configuration({"integration.scheme=adaptive", cat("integration.l_min=", a.lMin),
-                           cat("integration.l_max=", a.lMax),
-                           cat("integration.epsilon=", a.epsilon)},
-                          cat("adaptive, l_min ", a.lMin, ", l_max ", a.lMax, ", eps ", a.epsilon));
+            for (Subdivision sub : scene.subdivisions)
+                configuration({"integration.scheme=adaptive", cat("integration.l_min=", a.lMin),
+                               cat("integration.l_max=", a.lMax),
+                               cat("integration.epsilon=", a.epsilon),
+                               cat("integration.subdivision=", toString(sub))},
+                              cat("adaptive (", toString(sub), "), l_min ", a.lMin, ", l_max ",
+                                  a.lMax, ", eps ", a.epsilon));
         // The pilot's truth is the bench's: the same truth step.
         for (double target : scene.autoTargets)
             configuration({"integration.scheme=auto", cat("integration.target_rmse=", target),
@@ -347,13 +353,13 @@ private:
     void writeCsv() const {
         const fs::path path = m_options.out / "bench.csv";
         std::ofstream f(path);
-        f << "scene,grid,dims,reconstruction,scheme,step,l_min,l_max,epsilon,width,height,"
+        f << "scene,grid,dims,reconstruction,scheme,subdivision,step,l_min,l_max,epsilon,width,height,"
              "evaluations,evaluations_per_ray,fallbacks,gpu_ms,gpu_ms_min,gpu_ms_max,fps,table_ms,"
              "rmse,max_abs,rmse_analytic,max_abs_analytic,device\n";
         for (const Row& r : m_rows) {
             const bool adaptive = r.adaptive();
             f << r.scene << "," << r.grid << "," << r.dims << "," << r.reconstruction << ","
-              << r.scheme << "," << (adaptive ? "" : num(r.step)) << ","
+              << r.scheme << "," << r.subdivision << "," << (adaptive ? "" : num(r.step)) << ","
               << (adaptive ? num(r.lMin) : "") << "," << (adaptive ? num(r.lMax) : "") << ","
               << (adaptive ? num(r.epsilon) : "") << "," << m_bench.size << "," << m_bench.size
               << "," << r.evaluations << "," << num(double(r.evaluations) / double(r.rays)) << ","
@@ -389,9 +395,10 @@ private:
                    " warm-up render(s)");
     }
 
-    /// The paper's Table 1 per scene and reconstruction: the first adaptive configuration (the
-    /// paper's parameters) against the standard scheme at the same RMSE, interpolated between
-    /// the steps of the sweep, and against the largest step of at most that RMSE.
+    /// The paper's Table 1 per scene, reconstruction and subdivision: the first adaptive
+    /// configuration (the paper's parameters) against the standard scheme at the same RMSE,
+    /// interpolated between the steps of the sweep, and against the largest step of at most
+    /// that RMSE.
     void writeTable1() const {
         const fs::path path = m_options.out / "table1.md";
         std::ofstream f(path);
@@ -402,18 +409,21 @@ private:
              "time interpolated log-log between the two steps of the sweep whose RMSE brackets "
              "the adaptive one (ratios below 1: adaptive is cheaper). *Matched step*: the "
              "largest step of the sweep whose RMSE is at most the adaptive scheme's.\n\n"
-          << "| Data set | Grid | Size | Reconstruction | FPS std | FPS adapt | Evaluations std | "
-             "Evaluations adapt | l_min/l_max | eps | RMSE adapt | Evaluations adapt/std at "
-             "equal RMSE | Time adapt/std at equal RMSE | Matched step (RMSE) | Evaluations, "
-             "time adapt/std at it |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          << "| Data set | Grid | Size | Reconstruction | Subdivision | FPS std | FPS adapt | "
+             "Evaluations std | Evaluations adapt | l_min/l_max | eps | RMSE adapt | Evaluations "
+             "adapt/std at equal RMSE | Time adapt/std at equal RMSE | Matched step (RMSE) | "
+             "Evaluations, time adapt/std at it |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const BenchScene& scene : m_bench.scenes) {
-            for (const std::string& rec : scene.reconstructions) {
+            for (const std::string& rec : scene.reconstructions)
+            for (Subdivision sub : scene.subdivisions) {
                 const Row* adaptive = nullptr;
                 std::vector<const Row*> standard;
                 for (const Row& r : m_rows) {
                     if (r.scene != scene.name || r.reconstruction != rec) continue;
-                    if (r.scheme == toString(Scheme::Adaptive) && !adaptive) adaptive = &r;
+                    if (r.scheme == toString(Scheme::Adaptive) && r.subdivision == toString(sub) &&
+                        !adaptive)
+                        adaptive = &r;
                     if (r.scheme == toString(Scheme::Standard)) standard.push_back(&r);
                 }
                 if (!adaptive || standard.empty()) continue;
@@ -427,7 +437,7 @@ private:
                 const double evalsEqual = costAtRmse(standard, adaptive->rmse, false);
                 const double msEqual = costAtRmse(standard, adaptive->rmse, true);
                 f << "| " << scene.name << " | " << adaptive->grid << " | " << adaptive->dims
-                  << " | " << rec << " | "
+                  << " | " << rec << " | " << toString(sub) << " | "
                   << (std::isnan(msEqual) ? "-" : fixed(1000.0 / msEqual, 2)) << " | "
                   << fixed(1000.0 / adaptive->gpuMs, 2) << " | "
                   << (std::isnan(evalsEqual) ? "-" : fixed(evalsEqual, 0)) << " | "
@@ -454,13 +464,15 @@ private:
         const fs::path path = m_options.out / "auto.md";
         std::ofstream f(path);
         auto describe = [](const Row& r) {
-            return r.adaptive() ? cat("adaptive ", num(r.lMin), "/", num(r.lMax), "/", num(r.epsilon))
+            return r.adaptive() ? cat("adaptive ", num(r.lMin), "/", num(r.lMax), "/", num(r.epsilon),
+                                      r.subdivision == "predicted" ? " predicted" : "")
                                 : cat("standard ", num(r.step));
         };
         auto same = [](const Row& r, const IntegrationParams& c) {
             if (r.autoChoice) return false;
             if (c.scheme == Scheme::Adaptive)
                 return r.scheme == toString(Scheme::Adaptive) &&
+                       r.subdivision == toString(c.subdivision) &&
                        std::abs(r.lMin - c.lMin) <= 1e-9 * c.lMin &&
                        std::abs(r.lMax - c.lMax) <= 1e-9 * c.lMax &&
                        std::abs(r.epsilon - c.epsilon) <= 1e-9 * c.epsilon;

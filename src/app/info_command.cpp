@@ -38,7 +38,8 @@ std::string describeIntegration(const Prepared& p) {
                              tableQuadratureStep(s, lengths));
     if (s.scheme == Scheme::Adaptive)
         return cat("adaptive, l_min ", s.lMin, ", l_max ", s.lMax, ", epsilon ", s.epsilon,
-                   ", extrema test ", s.extrema ? "on" : "off", ", ", tables);
+                   ", extrema test ", s.extrema ? "on" : "off", ", ", toString(s.subdivision),
+                   " subdivision, ", tables);
     return cat(toString(s.scheme), ", step ", s.standardStep(), " units, ", tables);
 }
 

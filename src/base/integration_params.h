@@ -26,6 +26,7 @@ struct IntegrationParams {
                                   // (2, not the paper's 2.6: docs/stability.md, study 4)
     double epsilon = 0.03;        // adaptive: error threshold of Eq. 17, > 0
     bool extrema = true;          // adaptive: subdivide on a derivative sign change (Eq. 18)
+    Subdivision subdivision = Subdivision::Predicted;  // adaptive: how a rejected interval is cut
     bool skipEmpty = true;        // leap over macrocells the transfer function makes transparent
     double truthStep = 0.01;      // truth: the very small constant step, > 0
 

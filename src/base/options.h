@@ -68,6 +68,11 @@ enum class SupportShape : uint32_t {
 /// (scene/auto_scheme.h) before tables are built (no integrator sees Auto).
 enum class Scheme : uint32_t { Standard = 0, Adaptive = 1, Truth = 2, Auto = 3 };
 
+/// How the adaptive scheme subdivides an interval Eq. 17 or 18 rejects. Bisection: the paper's
+/// recursive halving, each half judged again (raycast_adaptive.comp); Predicted: the piece is cut
+/// at once into 2^L equal parts, L from how far the test missed (raycast_predicted.comp).
+enum class Subdivision : uint32_t { Bisection = 0, Predicted = 1 };
+
 /// Where the samples of [volume] come from; Memory: from the Python module (scene.volume = ...).
 enum class VolumeSource : uint32_t { MarschnerLobb = 0, Raw = 1, Mesh = 2, Plot3d = 3, Memory = 4 };
 
@@ -114,6 +119,10 @@ template <>
 struct OptionNames<Scheme> {
     static constexpr std::array<std::string_view, 4> names{"standard", "adaptive", "truth",
                                                            "auto"};
+};
+template <>
+struct OptionNames<Subdivision> {
+    static constexpr std::array<std::string_view, 2> names{"bisection", "predicted"};
 };
 template <>
 struct OptionNames<VolumeSource> {

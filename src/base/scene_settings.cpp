@@ -131,6 +131,8 @@ constexpr Setting<IntegrationParams> kIntegration[] = {
     {.key = "epsilon", .type = T::Number, .member = &IntegrationParams::epsilon,
      .range = R::of("> 0"), .note = " (the relative error threshold of Eq. 17)"},
     {.key = "extrema", .type = T::Boolean, .member = &IntegrationParams::extrema},
+    {.key = "subdivision", .type = T::Choice,
+     .member = choiceMember<&IntegrationParams::subdivision>()},
     {.key = "truth_step", .type = T::Number, .member = &IntegrationParams::truthStep,
      .range = R::of("> 0"), .note = kUnits},
     {.key = "skip_empty", .type = T::Boolean, .member = &IntegrationParams::skipEmpty},

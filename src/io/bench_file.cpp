@@ -39,7 +39,7 @@ public:
                     else if (k.str() == "warmup") b.warmup = count(v, what, 0, 100);
                     else if (!sweepKey(k.str(), v, what, defaults))
                         unknown(k, "bench", "size, repeats, warmup, truth_step, standard_steps, adaptive, "
-                                "auto_targets");
+                                "subdivisions, auto_targets");
                 }
             } else if (name == "reconstruction") {
                 for (auto& t : tables(node, "[[reconstruction]]")) {
@@ -75,7 +75,7 @@ public:
                     else if (k.str() == "reconstructions") s.reconstructions = strings(v, what);
                     else if (!sweepKey(k.str(), v, what, s))
                         unknown(k, "scene", "name, file, set, analytic, reconstructions, truth_step, "
-                                "standard_steps, adaptive, auto_targets");
+                                "standard_steps, adaptive, subdivisions, auto_targets");
                 }
                 if (s.name.empty() || s.file.empty())
                     failAt(*t, "[[scene]] needs a name and a file");
@@ -195,7 +195,10 @@ private:
         if (key == "truth_step") s.truthStep = positive(v, what);
         else if (key == "standard_steps") s.standardSteps = positives(v, what);
         else if (key == "adaptive") s.adaptive = adaptives(v, what);
-        else if (key == "auto_targets") s.autoTargets = targets(v, what);
+        else if (key == "subdivisions") {
+            s.subdivisions = options<Subdivision>(v, what, "subdivision");
+            if (s.subdivisions.empty()) failAt(v, what, " must name at least one subdivision");
+        } else if (key == "auto_targets") s.autoTargets = targets(v, what);
         else return false;
         return true;
     }
@@ -250,11 +253,12 @@ private:
                         return std::find(keep.begin(), keep.end(), r) == keep.end();
                     });
             } else if (key == "truth_step" || key == "standard_steps" || key == "adaptive" ||
-                       key == "auto_targets") {
+                       key == "subdivisions" || key == "auto_targets") {
                 for (auto& s : b.scenes) sweepKey(key, v, what, s);
             } else {
                 unknown(k, "quick", "size, repeats, warmup, quality_points, scenes, "
-                        "reconstructions, truth_step, standard_steps, adaptive, auto_targets");
+                        "reconstructions, truth_step, standard_steps, adaptive, subdivisions, "
+                        "auto_targets");
             }
         }
     }

@@ -33,6 +33,7 @@ struct BenchScene {
     std::vector<std::string> reconstructions;  // names of [[reconstruction]] entries
     std::vector<double> standardSteps;   // standard-scheme steps (units)
     std::vector<BenchAdaptive> adaptive; // adaptive configurations; the first is the paper's
+    std::vector<Subdivision> subdivisions{Subdivision::Bisection};  // each adaptive one with each
     std::vector<double> autoTargets;     // scheme = "auto" at each of these target_rmse
 };
 

@@ -67,12 +67,9 @@ RayResult integrateAdaptive(const Field& field, const PreintTables& tables,
     for (const dvec2& span : field.spans(eye, dir)) {
     if (acc.w >= adaptive.opacityCutoff) break;
     const double tExit = span.y;
-    // The start of the first l_max interval from t0 that is not wholly inside the transparent
-    // stretch at t0; tExit when the stretch reaches the exit.
+    // The start of the first l_max interval from t0 not wholly inside a transparent stretch.
     auto skipWholeIntervals = [&](double t0) {
-        double tb = transparentRunEnd(*skip, eye, dir, t0, tExit);
-        if (tb >= tExit) return tExit;
-        return t0 + std::floor((tb - t0) / (lMax * unit)) * (lMax * unit);
+        return vmls::skipWholeIntervals(*skip, eye, dir, t0, tExit, lMax * unit);
     };
     double tEnter = span.x;
     double leapChecked = -1.0;  // where the last leap ended: none is tried there again

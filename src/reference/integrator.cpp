@@ -7,7 +7,9 @@ RayResult integrateRay(const Field& field, const PreintTables& tables,
                        const IntegratorSettings& settings, const dvec3& eye, const dvec3& dir,
                        const SkipMask* skip) {
     if (settings.integration.scheme == Scheme::Adaptive)
-        return integrateAdaptive(field, tables, settings, eye, dir, skip);
+        return settings.integration.subdivision == Subdivision::Predicted
+                   ? integratePredicted(field, tables, settings, eye, dir, skip)
+                   : integrateAdaptive(field, tables, settings, eye, dir, skip);
     return integrateStandard(field, tables, settings, eye, dir, skip);
 }
 

@@ -3,6 +3,7 @@
 
 #include "base/integrator_settings.h"
 #include "reference/adaptive_integrator.h"
+#include "reference/predicted_integrator.h"
 #include "reference/standard_integrator.h"
 
 namespace vmls {

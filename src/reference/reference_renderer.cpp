@@ -26,7 +26,10 @@ Rendering renderReference(const Field& field, const PreintTables& tables,
     out.evaluations.assign(count, 0);
     std::vector<uint64_t> fallbacks(count, 0);
     std::optional<SkipMask> skip;
-    if (field.ranges && settings.integration.skipEmpty) skip = classifyRanges(*field.ranges, tables);
+    if (field.ranges && settings.integration.skipEmpty) {
+        skip = classifyRanges(*field.ranges, tables);
+        if (skip->transparentShare < kSkipMinTransparentShare) skip.reset();  // as the GPU's
+    }
     std::atomic<uint32_t> nextRow{0}, rowsDone{0};
     double start = nowMs();
     Progress progress("reference render", camera.height);

@@ -283,8 +283,8 @@ void Renderer::reloadTables() {
 }
 
 bool Renderer::skipActive() const {
-    // Without a transparent macrocell the leaps would cost their checks and save nothing.
-    return m_ranges && m_skipMask.transparentShare > 0.0;
+    // With (almost) no transparent macrocell the leaps would cost their checks and save nothing.
+    return m_ranges && m_skipMask.transparentShare >= kSkipMinTransparentShare;
 }
 
 void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
@@ -299,11 +299,13 @@ void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
 ComputeKernel& Renderer::prepareKernel(bool domain) {
     // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
     // small frame's rays): only whether the rays have spans changes between frames.
-    const bool adaptive = m_settings.integration.scheme == Scheme::Adaptive;
     if (!m_kernel || m_kernelDomain != domain) {
         const bool lit = m_settings.lighting.enabled;
+        const ShaderId shader = predicted()  ? ShaderId::RaycastPredicted
+                                : adaptive() ? ShaderId::RaycastAdaptive
+                                             : ShaderId::RaycastStandard;
         m_kernel = std::make_unique<ComputeKernel>(
-            m_ctx, shaderSpirv(adaptive ? ShaderId::RaycastAdaptive : ShaderId::RaycastStandard),
+            m_ctx, shaderSpirv(shader),
             raycastBindings(),
             reconstructionConstants(
                 m_mls, m_points,
@@ -321,8 +323,11 @@ ComputeKernel& Renderer::prepareKernel(bool domain) {
 
 Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
-    const bool adaptive = m_settings.integration.scheme == Scheme::Adaptive;
-    const size_t stateBytes = adaptive ? sizeof(shared::AdaptiveRayState) : sizeof(shared::RayState);
+    const bool adaptive = this->adaptive();
+    const bool predicted = this->predicted();
+    const size_t stateBytes = predicted ? sizeof(shared::PredictedRayState)
+                              : adaptive ? sizeof(shared::AdaptiveRayState)
+                                         : sizeof(shared::RayState);
     shared::RenderParams params =
         makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera, m_origin);
     const double unit = m_points ? m_points->unit : m_grid->unit();
@@ -341,13 +346,16 @@ Rendering Renderer::render(const CameraBasis& camera) {
     // Budget of one invocation in one pass. Standard: evaluations, each one window of MLS trips
     // plus a clipped-length lookup. Adaptive: loop iterations, each one evaluation after judging
     // at most 2 VMLS_MAX_LEVELS + 2 intervals (each with a piece search of up to J trips).
+    // Predicted: loop iterations, each one evaluation, a piece search and two leaps at most.
     uint32_t perEval =
         m_octree ? loopTripsPerEvaluation(m_mls, *m_octree) : loopTripsPerEvaluation(m_mls);
-    uint32_t lookups = adaptive ? VMLS_ADAPTIVE_MAX_JUDGED * (VMLS_MAX_LEVELS + 2u)
-                                : uint32_t(kClipLevels);
-    // Skipping: one leap per iteration, and at most one per span when a ray enters its spans.
+    uint32_t lookups = predicted  ? uint32_t(VMLS_MAX_LEVELS)
+                       : adaptive ? VMLS_ADAPTIVE_MAX_JUDGED * (VMLS_MAX_LEVELS + 2u)
+                                  : uint32_t(kClipLevels);
+    // Skipping: one leap per iteration (predicted: two, entering a span and at a piece's start),
+    // and at most one per span when a ray enters its spans.
     const uint32_t leap = skipActive() ? VMLS_SKIP_MAX_CELLS + 2u : 0u;
-    uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u + leap;
+    uint32_t perIteration = perEval + lookups + VMLS_MAX_LIGHTS + 4u + (predicted ? 2u : 1u) * leap;
     const uint32_t entering = VMLS_MAX_SPANS * leap;
     // At least 3: the first pass of the standard scheme makes two evaluations before its loop.
     const uint32_t trips = m_tripBudget > entering ? m_tripBudget - entering : 0u;
@@ -440,10 +448,12 @@ Rendering Renderer::render(const CameraBasis& camera) {
         stats.tiles++;
         // The colour comes first and the counters in `info` sit at the same place in both states.
         const auto* base = static_cast<const char*>(rays.mapped());
-        const size_t infoOffset = adaptive ? offsetof(shared::AdaptiveRayState, info)
-                                           : offsetof(shared::RayState, info);
-        const size_t spanOffset = adaptive ? offsetof(shared::AdaptiveRayState, span)
-                                           : offsetof(shared::RayState, span);
+        const size_t infoOffset = predicted ? offsetof(shared::PredictedRayState, info)
+                                  : adaptive ? offsetof(shared::AdaptiveRayState, info)
+                                             : offsetof(shared::RayState, info);
+        const size_t spanOffset = predicted ? offsetof(shared::PredictedRayState, span)
+                                  : adaptive ? offsetof(shared::AdaptiveRayState, span)
+                                             : offsetof(shared::RayState, span);
         for (size_t r = 0; r < rayCount; ++r) {
             const char* s = base + r * stateBytes;
             FinalRay f;

@@ -115,6 +115,11 @@ public:
 
 private:
     bool skipActive() const;
+    /// The adaptive scheme, with either subdivision; with the predicted one.
+    bool adaptive() const { return m_settings.integration.scheme == Scheme::Adaptive; }
+    bool predicted() const {
+        return adaptive() && m_settings.integration.subdivision == Subdivision::Predicted;
+    }
     Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid, const RegularGrid* grid,
              const PointSet* points, const RedundantOctree* octree, const TetTexels* tets,
              const Box& domain, const ReconstructionParams& mls, const PreintTables& tables,

@@ -177,7 +177,8 @@ std::pair<double, double> rmseWithBound(const Image& a, const Image& b) {
 std::string AutoCandidate::label() const {
     if (integration.scheme == Scheme::Adaptive)
         return cat("adaptive l_min ", num(integration.lMin), " l_max ", num(integration.lMax),
-                   " epsilon ", num(integration.epsilon));
+                   " epsilon ", num(integration.epsilon),
+                   integration.subdivision == Subdivision::Predicted ? " predicted" : "");
     return cat("standard step ", num(integration.step));
 }
 
@@ -197,6 +198,7 @@ JsonObject AutoChoice::json() const {
         j.set("l_min", chosen.lMin);
         j.set("l_max", chosen.lMax);
         j.set("epsilon", chosen.epsilon);
+        j.set("subdivision", toString(chosen.subdivision));
     } else {
         j.set("step", chosen.step);
     }

@@ -31,6 +31,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
         j.set("l_max", integration.lMax);
         j.set("epsilon", integration.epsilon);
         j.set("extrema", integration.extrema);
+        j.set("subdivision", toString(integration.subdivision));
     } else {
         j.set("step", integration.standardStep());
     }

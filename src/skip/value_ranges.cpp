@@ -156,4 +156,11 @@ double transparentRunEnd(const SkipMask& mask, const dvec3& eye, const dvec3& di
     return tEnd;
 }
 
+double skipWholeIntervals(const SkipMask& mask, const dvec3& eye, const dvec3& dir, double t0,
+                          double tLimit, double period) {
+    const double tb = transparentRunEnd(mask, eye, dir, t0, tLimit);
+    if (tb >= tLimit) return tLimit;
+    return t0 + std::floor((tb - t0) / period) * period;
+}
+
 }  // namespace vmls

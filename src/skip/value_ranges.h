@@ -70,11 +70,22 @@ struct SkipMask {
 /// thousand macrocells: rerun on every transfer-function edit.
 SkipMask classifyRanges(const ValueRangeGrid& ranges, const PreintTables& tables);
 
+/// The share of transparent macrocells below which a renderer does not skip: every step pays
+/// the check of its macrocell (about 3% of a step on the bucky ball, where 1.4% are
+/// transparent), and so few cells cannot give that back.
+constexpr double kSkipMinTransparentShare = 0.05;
+
 /// Where the stretch of transparent macrocells holding eye + t dir ends along the ray: t itself when
 /// that macrocell is not transparent, tLimit when the stretch reaches it, else the exit of the last
 /// transparent macrocell, crossing at most VMLS_SKIP_MAX_CELLS of them. Mirrors
 /// shaders/lib/skip.glsl (in double precision).
 double transparentRunEnd(const SkipMask& mask, const dvec3& eye, const dvec3& dir, double t,
                          double tLimit);
+
+/// The adaptive schemes' leap: the start of the first interval from t0 (intervals at
+/// t0 + q period) that does not lie wholly inside the transparent stretch at t0; tLimit when the
+/// stretch reaches it. Mirrors skipWholeIntervals in shaders/lib/skip.glsl.
+double skipWholeIntervals(const SkipMask& mask, const dvec3& eye, const dvec3& dir, double t0,
+                          double tLimit, double period);
 
 }  // namespace vmls

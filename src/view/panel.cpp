@@ -340,6 +340,7 @@ void Panel::integration() {
         edit |= dragDouble("l_max", d.lMax, 0.01f,
                            ends(&IntegrationParams::lMax, d.lMin, d.lMin * kMaxAdaptiveRatio));
         edit |= ImGui::Checkbox("extrema test (Eq. 18)", &d.extrema);
+        edit |= combo("subdivision", d.subdivision, {Subdivision::Bisection, Subdivision::Predicted});
     }
     edit |= dragDouble("opacity cutoff", d.opacityCutoff, 0.001f,
                        ends(&IntegrationParams::opacityCutoff, 0.01));

@@ -1,5 +1,5 @@
 // The adaptive scheme on the GPU against its CPU reference, the paper's claims, ground truth, and
-// lavapipe's loop cap.
+// lavapipe's loop cap, with either subdivision (raycast_adaptive.comp, raycast_predicted.comp).
 #include <cmath>
 
 #include "gpu_fixture.h"
@@ -37,10 +37,11 @@ struct DefaultScene {
         tf = TransferFunction(scene.transfer.points,
                               transferRange(scene.volume, grid.minValue, grid.maxValue));
     }
-    IntegratorSettings settings(Scheme scheme) const {
+    IntegratorSettings settings(Scheme scheme, Subdivision subdivision = Subdivision::Bisection) const {
         IntegratorSettings s;
         s.integration = scene.integration;
         s.integration.scheme = scheme;
+        s.integration.subdivision = subdivision;
         return s;
     }
     PreintTables tables(const IntegratorSettings& s) const {
@@ -51,11 +52,22 @@ struct DefaultScene {
 
 }  // namespace
 
-class GpuAdaptive : public GpuTest {};
+class GpuAdaptive : public GpuTest, public ::testing::WithParamInterface<Subdivision> {
+protected:
+    IntegratorSettings adaptive(double lMin, double lMax, double eps, double cutoff, bool extrema) const {
+        IntegratorSettings s = adaptiveSettings(lMin, lMax, eps, cutoff, extrema);
+        s.integration.subdivision = GetParam();
+        return s;
+    }
+};
 
-TEST_F(GpuAdaptive, MatchesCpuReferenceImageAndEvaluationCounts) {
+INSTANTIATE_TEST_SUITE_P(Subdivisions, GpuAdaptive,
+                         ::testing::Values(Subdivision::Bisection, Subdivision::Predicted),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+TEST_P(GpuAdaptive, MatchesCpuReferenceImageAndEvaluationCounts) {
     DefaultScene d(64);
-    IntegratorSettings s = d.settings(Scheme::Adaptive);
+    IntegratorSettings s = d.settings(Scheme::Adaptive, GetParam());
     PreintTables tables = d.tables(s);
     Renderer renderer(ctx(), d.grid, d.mls, tables, s);
     Rendering gpu = renderer.render(d.camera);
@@ -63,15 +75,15 @@ TEST_F(GpuAdaptive, MatchesCpuReferenceImageAndEvaluationCounts) {
     size_t equal = 0;
     for (size_t i = 0; i < gpu.evaluations.size(); ++i) equal += gpu.evaluations[i] == cpu.evaluations[i];
     double share = double(equal) / double(gpu.evaluations.size());
-    std::printf("adaptive 64x64 GPU vs CPU: RMSE %.3g, evaluation counts equal on %.2f%% of pixels "
-                "(%llu vs %llu in total)\n", rmseRgb(gpu.image, cpu.image), 100.0 * share,
+    std::printf("adaptive (%s) 64x64 GPU vs CPU: RMSE %.3g, evaluation counts equal on %.2f%% of pixels "
+                "(%llu vs %llu in total)\n", toString(GetParam()).data(), rmseRgb(gpu.image, cpu.image), 100.0 * share,
                 (unsigned long long)gpu.stats.mlsEvaluations, (unsigned long long)cpu.stats.mlsEvaluations);
     EXPECT_LE(rmseRgb(gpu.image, cpu.image), 1e-3);
     EXPECT_GE(share, 0.99);
     EXPECT_EQ(gpu.stats.unfinishedRays, 0u);
 }
 
-TEST_F(GpuAdaptive, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
+TEST_P(GpuAdaptive, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
     RegularGrid g;
     g.dims = {21, 9, 9};
     g.spacing = dvec3(1.0);
@@ -79,7 +91,7 @@ TEST_F(GpuAdaptive, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
         for (uint32_t j = 0; j < 9; ++j)
             for (uint32_t i = 0; i < 21; ++i) g.values.push_back(float(0.2 + 0.03 * i + 0.01 * j));
     TransferFunction tf({{0.0, dvec3(0.8, 0.6, 0.4), 0.05}, {1.0, dvec3(0.8, 0.6, 0.4), 0.05}}, {0.0, 1.0});
-    IntegratorSettings s = adaptiveSettings(0.16, 2.6, 0.03, 1.0, true);
+    IntegratorSettings s = adaptive(0.16, 2.6, 0.03, 1.0, true);
     PreintTables tables = buildPreintTables(tf, 64, tableLengths(s.integration), 0.01);
     CameraParams cam;
     cam.eye = dvec3(-6.0, 4.0, 4.0);
@@ -101,7 +113,7 @@ TEST_F(GpuAdaptive, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
     EXPECT_GT(checked, 300u);
 }
 
-TEST_F(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
+TEST_P(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     RegularGrid g;
     g.dims = {33, 13, 13};
     g.spacing = dvec3(1.0);
@@ -120,7 +132,7 @@ TEST_F(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     CameraBasis camera = makeCameraBasis(cam);
     float alpha[2];
     for (int extrema = 0; extrema < 2; ++extrema) {
-        IntegratorSettings s = adaptiveSettings(0.25, 16.0, 0.03, 0.99, extrema == 1);
+        IntegratorSettings s = adaptive(0.25, 16.0, 0.03, 0.99, extrema == 1);
         PreintTables tables = buildPreintTables(tf, 256, tableLengths(s.integration), 0.01);
         Renderer renderer(ctx(), g, {Basis::Linear, 2.4}, tables, s);
         alpha[extrema] = renderer.render(camera).image.pixels[0].w;
@@ -130,11 +142,11 @@ TEST_F(GpuAdaptive, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     EXPECT_LT(alpha[0], 1e-3f);
 }
 
-TEST_F(GpuAdaptive, MarschnerLobbAtThePapersParametersIsWithinThePapersRmse) {
+TEST_P(GpuAdaptive, MarschnerLobbAtThePapersParametersIsWithinThePapersRmse) {
     // Paper, Table 1: Marschner-Lobb, l_min 0.16, l_max 2.6, epsilon 0.03, RMSE 0.044 against a
     // ground truth integrated with a very small step.
     DefaultScene d(64);
-    IntegratorSettings adaptive = d.settings(Scheme::Adaptive);
+    IntegratorSettings adaptive = d.settings(Scheme::Adaptive, GetParam());
     IntegratorSettings truth = d.settings(Scheme::Truth);
     ASSERT_DOUBLE_EQ(adaptive.integration.lMin, 0.16);
     ASSERT_DOUBLE_EQ(adaptive.integration.lMax, 2.6);
@@ -150,12 +162,12 @@ TEST_F(GpuAdaptive, MarschnerLobbAtThePapersParametersIsWithinThePapersRmse) {
     EXPECT_EQ(t.stats.unfinishedRays, 0u);
 }
 
-TEST_F(GpuAdaptive, DeepSubdivisionAcrossPassesAndTilesMatchesReference) {
+TEST_P(GpuAdaptive, DeepSubdivisionAcrossPassesAndTilesMatchesReference) {
     // l_max / l_min = 256 and a vanishing epsilon split every l_max interval into 256 pieces:
     // ~9,000 evaluations (~1.5 M loop trips) per ray, so passes stop inside l_max intervals and
     // resume from the stack in the ray state; tiny tiles exercise the tile loop too.
     DefaultScene d(16);
-    IntegratorSettings s = d.settings(Scheme::Adaptive);
+    IntegratorSettings s = d.settings(Scheme::Adaptive, GetParam());
     s.integration.lMax = 2.0;
     s.integration.lMin = 2.0 / 256.0;
     s.integration.epsilon = 1e-9;

@@ -177,17 +177,24 @@ TEST_F(GpuIrregular, LinearMlsOnTheTorsoMeshReproducesLinearFields) {
 }
 
 TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
-    const std::pair<const char*, const char*> cases[] = {
-        {"adaptive", "mls"}, {"standard", "mls"}, {"adaptive", "tet_linear"}};
-    for (auto [scheme, method] : cases) {
+    const struct {
+        const char* scheme;
+        const char* method;
+        const char* subdivision;
+    } cases[] = {{"adaptive", "mls", "bisection"},
+                 {"adaptive", "mls", "predicted"},
+                 {"standard", "mls", "bisection"},
+                 {"adaptive", "tet_linear", "bisection"}};
+    for (auto [scheme, method, subdivision] : cases) {
         Prepared p = prepare(kSource / "scenes/torso.toml",
                              {"camera.width=64", "camera.height=64",
                               std::string("integration.scheme=") + scheme, "integration.step=1.0",
-                              std::string("reconstruction.method=") + method},
+                              std::string("reconstruction.method=") + method,
+                              std::string("integration.subdivision=") + subdivision},
                              false);
         const auto [gpu, cpu, d] = renderBoth(ctx(), p);
-        std::printf("torso 64x64, %s, %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu vs "
-                    "%llu\n", scheme, method, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
+        std::printf("torso 64x64, %s (%s), %s: GPU vs CPU RMSE %.3g (max %.3g), evaluations %llu "
+                    "vs %llu\n", scheme, subdivision, method, d.rmse, d.maxAbs, (unsigned long long)gpu.stats.mlsEvaluations,
                     (unsigned long long)cpu.stats.mlsEvaluations);
         EXPECT_LE(d.rmse, 1e-3);
         EXPECT_GT(cpu.stats.mlsEvaluations, 4096u);

@@ -68,9 +68,11 @@ class GpuShading : public GpuTest {};
 
 TEST_F(GpuShading, MatchesCpuReferenceForBothSchemesAndGradients) {
     ShadedCase c(48);
-    for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive})
+    for (int variant = 0; variant < 3; ++variant)
         for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
+            const Scheme scheme = variant == 0 ? Scheme::Standard : Scheme::Adaptive;
             IntegratorSettings s = c.settings(scheme, 0.5);
+            s.integration.subdivision = variant == 2 ? Subdivision::Predicted : Subdivision::Bisection;
             PreintTables tables = c.tables(s);
             ReconstructionParams mls{Basis::Linear, 2.4, gradient};
             Rendering gpu = Renderer(ctx(), c.grid, mls, tables, s).render(c.camera);
@@ -79,7 +81,7 @@ TEST_F(GpuShading, MatchesCpuReferenceForBothSchemesAndGradients) {
             for (size_t i = 0; i < gpu.evaluations.size(); ++i) equal += gpu.evaluations[i] == cpu.evaluations[i];
             double e = compareImages(gpu.image, cpu.image).rmse;
             std::printf("shaded %s, %s gradient: GPU vs CPU RMSE %.3g, evaluation counts equal on %.2f%%\n",
-                        scheme == Scheme::Adaptive ? "adaptive" : "standard",
+                        variant == 2 ? "predicted" : scheme == Scheme::Adaptive ? "adaptive" : "standard",
                         gradient == Gradient::Analytic ? "analytic" : "approximate", e,
                         100.0 * double(equal) / double(gpu.evaluations.size()));
             EXPECT_LE(e, 1e-3);
@@ -158,10 +160,12 @@ TEST_F(GpuShading, NoNaNWhereGradientsVanish) {
     ld.enabled = true;
     ld.lights.push_back({dvec3(0.0, 0.0, -1.0), 0.5});
     for (const RegularGrid* g : {&flat, &dist})
-        for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive})
+        for (int variant = 0; variant < 3; ++variant)
             for (Gradient gradient : {Gradient::Approximate, Gradient::Analytic}) {
                 IntegratorSettings s;
-                s.integration.scheme = scheme;
+                s.integration.scheme = variant == 0 ? Scheme::Standard : Scheme::Adaptive;
+                s.integration.subdivision =
+                    variant == 2 ? Subdivision::Predicted : Subdivision::Bisection;
                 s.integration.step = 0.5;
                 s.integration.opacityCutoff = 0.99;
                 s.integration.lMin = 0.25;

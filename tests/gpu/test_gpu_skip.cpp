@@ -203,6 +203,10 @@ TEST_F(GpuSkip, SameImagesWithFewerEvaluations) {
          vmls::testing::lit(vmls::testing::standardSettings(0.5), light, {0.0, 1.8}, grid.unit())},
         {"adaptive shaded", vmls::testing::lit(vmls::testing::adaptiveSettings(0.16, 2.0, 0.03),
                                               light, {0.0, 1.8}, grid.unit())},
+        {"predicted", vmls::testing::predicted(vmls::testing::adaptiveSettings(0.16, 2.0, 0.03))},
+        {"predicted shaded",
+         vmls::testing::lit(vmls::testing::predicted(vmls::testing::adaptiveSettings(0.16, 2.0, 0.03)),
+                            light, {0.0, 1.8}, grid.unit())},
     };
     const CameraBasis camera = obliqueCamera(48);
     for (const auto& c : cases) {
@@ -257,7 +261,8 @@ TEST_F(GpuSkip, ThinFeatureInEmptySpaceIsKept) {
     cam.width = cam.height = 48;
     const CameraBasis camera = makeCameraBasis(cam);
     for (const IntegratorSettings& settings :
-         {vmls::testing::standardSettings(0.5), vmls::testing::adaptiveSettings(0.16, 2.0, 0.03)}) {
+         {vmls::testing::standardSettings(0.5), vmls::testing::adaptiveSettings(0.16, 2.0, 0.03),
+          vmls::testing::predicted(vmls::testing::adaptiveSettings(0.16, 2.0, 0.03))}) {
         PreintTables tables = tablesFor(tf, settings);
         Renderer plain(ctx(), grid, mls, tables, settings);
         Renderer skipping(ctx(), grid, mls, tables, settings);
@@ -275,7 +280,10 @@ TEST_F(GpuSkip, ThinFeatureInEmptySpaceIsKept) {
         const double unsafeRmse = compareImages(a.image, d.image).rmse;
         std::printf("%s: slab mean alpha %.3f; skipped %.0f%%; RMSE with/without skipping %.3g "
                     "(%u passes: %.3g); without the supports' reach %.3g\n",
-                    toString(settings.integration.scheme).data(), meanAlpha(a.image),
+                    settings.integration.subdivision == Subdivision::Predicted
+                        ? "predicted"
+                        : toString(settings.integration.scheme).data(),
+                    meanAlpha(a.image),
                     100.0 * b.stats.skippedShare, safeRmse, c.stats.passes, cutRmse, unsafeRmse);
         EXPECT_GT(meanAlpha(a.image), 0.2);
         EXPECT_GT(b.stats.skippedShare, 0.3);
@@ -295,8 +303,10 @@ TEST_F(GpuSkip, SceneKeyAndRealData) {
         std::vector<std::string> overrides;
     } cases[] = {
         {"scenes/torso.toml", {"integration.scheme=standard", "integration.step=1.0"}},
-        {"scenes/torso.toml", {"integration.scheme=adaptive"}},
-        {"scenes/bucky.toml", {"integration.scheme=adaptive"}},
+        {"scenes/torso.toml", {"integration.scheme=adaptive", "integration.subdivision=bisection"}},
+        {"scenes/torso.toml", {"integration.scheme=adaptive", "integration.subdivision=predicted"}},
+        {"scenes/bucky.toml", {"integration.scheme=adaptive", "integration.subdivision=bisection"}},
+        {"scenes/bucky.toml", {"integration.scheme=adaptive", "integration.subdivision=predicted"}},
     };
     for (const auto& c : cases) {
         std::vector<std::string> on = c.overrides, off = c.overrides;
@@ -320,6 +330,8 @@ TEST_F(GpuSkip, SceneKeyAndRealData) {
                     (unsigned long long)b.stats.mlsEvaluations,
                     (unsigned long long)a.stats.mlsEvaluations, e);
         EXPECT_FALSE(b.stats.skipEmpty);
+        // Skipping is on exactly where enough macrocells are transparent to pay for its checks.
+        EXPECT_EQ(a.stats.skipEmpty, a.stats.transparentCells >= kSkipMinTransparentShare);
         EXPECT_LE(e, 1e-5);
         EXPECT_LE(a.stats.mlsEvaluations, b.stats.mlsEvaluations);
     }

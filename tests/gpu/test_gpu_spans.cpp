@@ -53,9 +53,12 @@ TEST_F(GpuSpans, SeveralSpansPerRayMatchCpu) {
         }
     ASSERT_GT(multi, 500u);
     for (bool lit : {false, true}) {
-        for (Scheme scheme : {Scheme::Standard, Scheme::Adaptive}) {
+        for (int variant = 0; variant < 3; ++variant) {
+            const Scheme scheme = variant == 0 ? Scheme::Standard : Scheme::Adaptive;
             IntegratorSettings settings;
             settings.integration.scheme = scheme;
+            settings.integration.subdivision =
+                variant == 2 ? Subdivision::Predicted : Subdivision::Bisection;
             settings.integration.step = 0.5;
             LightingParams light;
             light.enabled = lit;
@@ -71,7 +74,8 @@ TEST_F(GpuSpans, SeveralSpansPerRayMatchCpu) {
             double gaps = compareImages(cpu.image, whole.image).rmse;
             std::printf("%s, %s, 3 spans: GPU vs CPU RMSE %.3g, evaluations %llu vs %llu; the gaps "
                         "change the image by RMSE %.3g\n",
-                        std::string(toString(scheme)).c_str(), lit ? "shaded" : "unshaded", e,
+                        variant == 2 ? "predicted" : std::string(toString(scheme)).c_str(),
+                        lit ? "shaded" : "unshaded", e,
                         (unsigned long long)gpu.stats.mlsEvaluations,
                         (unsigned long long)cpu.stats.mlsEvaluations, gaps);
             EXPECT_LE(e, scheme == Scheme::Adaptive ? 3e-4 : 1e-4);

@@ -146,7 +146,7 @@ TEST(SceneSettings, RowsAreConsistent) {
         }
         EXPECT_EQ(section.find("no such key"), nullptr);
     });
-    EXPECT_EQ(keys, 58u);
+    EXPECT_EQ(keys, 59u);
     EXPECT_EQ(settingsOf<CameraParams>().keyList(), "eye, target, up, fov, width, height");
     EXPECT_EQ(&settingsOf<LightingParams>().of(&LightingParams::shininess),
               settingsOf<LightingParams>().find("shininess"));
@@ -279,7 +279,7 @@ TEST(SceneSettings, ReadmeDocumentsEveryKey) {
     for (const auto& [name, rows] : readme)
         EXPECT_TRUE(sections.count(name))
             << "scenes/README.md documents a section [" << name << "]";
-    EXPECT_EQ(checked, 58u);
+    EXPECT_EQ(checked, 59u);
 }
 
 struct MessageCase {
@@ -310,7 +310,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"[transfer]\npoint = 1\n", {},
          "scenes/x.toml:2: unknown key 'point' in [transfer] (known keys: points, iso)"},
         {"[integration]\nstpe = 1\n", {},
-         "scenes/x.toml:2: unknown key 'stpe' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
+         "scenes/x.toml:2: unknown key 'stpe' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, subdivision, truth_step, skip_empty)"},
         {"[lighting]\nshine = 3\n", {},
          "scenes/x.toml:2: unknown key 'shine' in [lighting] (known keys: enabled, ambient, diffuse, specular, shininess, headlight, lights)"},
         {"[[transfer.iso]]\nvalue = 1\nwidht = 0.1\n", {},
@@ -630,7 +630,7 @@ TEST(SceneErrors, MessagesAsBeforeTheTables) {
         {"", {"integration.step=-1"},
          "--set integration.step=-1: [integration] step = -1 must be > 0 (units of the smallest grid spacing)"},
         {"", {"integration.stp=1"},
-         "--set integration.stp=1: unknown key 'stp' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, truth_step, skip_empty)"},
+         "--set integration.stp=1: unknown key 'stp' in [integration] (known keys: scheme, target_rmse, step, opacity_cutoff, table_size, table_step, l_min, l_max, epsilon, extrema, subdivision, truth_step, skip_empty)"},
         {"", {"foo.bar=1"},
          "--set foo.bar=1: unknown table [foo] (known tables: camera, volume, reconstruction, transfer, integration, lighting)"},
         {"", {"nodot"},
@@ -711,7 +711,9 @@ TEST(SceneSettingsText, ListsEveryKey) {
               "[integration] scheme = \"standard\", target_rmse = 0.01, step = 0.5, "
               "opacity_cutoff = 0.99, "
               "table_size = 512, table_step = (the longest table length), l_min = 0.16, "
-              "l_max = 2.0, epsilon = 0.03, extrema = true, truth_step = 0.01, skip_empty = true\n"
+              "l_max = 2.0, epsilon = 0.03, extrema = true, subdivision = \"predicted\", "
+              "truth_step = 0.01, "
+              "skip_empty = true\n"
               "[lighting] enabled = false, ambient = 0.2, diffuse = 0.7, specular = 0.3, "
               "shininess = 32.0, headlight = true, lights = []\n");
 

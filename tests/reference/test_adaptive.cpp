@@ -1,4 +1,5 @@
-// The adaptive scheme's CPU reference against what the paper says it must do (Sec. 4.2, 4.3).
+// The adaptive scheme's CPU reference against what the paper says it must do (Sec. 4.2, 4.3),
+// with either subdivision (the paper's bisection, the predicted one).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,8 +27,8 @@ RegularGrid gridFrom(uvec3 dims, const std::function<double(const dvec3&)>& f) {
     return g;
 }
 
-IntegratorSettings adaptive(double lMin, double lMax, double eps, bool extrema = true) {
-    return adaptiveSettings(lMin, lMax, eps, 0.99, extrema);
+std::string subdivisionName(const ::testing::TestParamInfo<Subdivision>& info) {
+    return std::string(toString(info.param));
 }
 
 PreintTables tablesFor(const TransferFunction& tf, const IntegratorSettings& s, uint32_t n = 256) {
@@ -35,6 +36,19 @@ PreintTables tablesFor(const TransferFunction& tf, const IntegratorSettings& s, 
 }
 
 }  // namespace
+
+class AdaptiveReference : public ::testing::TestWithParam<Subdivision> {
+protected:
+    IntegratorSettings adaptive(double lMin, double lMax, double eps, bool extrema = true) const {
+        IntegratorSettings s = adaptiveSettings(lMin, lMax, eps, 0.99, extrema);
+        s.integration.subdivision = GetParam();
+        return s;
+    }
+};
+
+INSTANTIATE_TEST_SUITE_P(Subdivisions, AdaptiveReference,
+                         ::testing::Values(Subdivision::Bisection, Subdivision::Predicted),
+                         subdivisionName);
 
 TEST(AdaptiveLengths, OnlyTheLevelsTheSubdivisionCanUse) {
     auto l = adaptiveLengths(2.6, 0.16);  // the paper's Marschner-Lobb parameters
@@ -46,7 +60,7 @@ TEST(AdaptiveLengths, OnlyTheLevelsTheSubdivisionCanUse) {
     EXPECT_THROW(adaptiveLengths(1.0, 2.0), Error);
 }
 
-TEST(AdaptiveReference, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
+TEST_P(AdaptiveReference, ConstantTransferFunctionOverLinearFieldNeverSubdivides) {
     // Sec. 4.2: "automatically optimal for constant transfer functions and linear scalar fields".
     RegularGrid g = gridFrom({21, 9, 9}, [](const dvec3& p) { return 0.2 + 0.03 * p.x + 0.01 * p.y; });
     TransferFunction tf({{0.0, dvec3(0.8, 0.6, 0.4), 0.05}, {1.0, dvec3(0.8, 0.6, 0.4), 0.05}}, {0.0, 1.0});
@@ -85,7 +99,7 @@ struct BumpCase {
     }
 };
 
-TEST(AdaptiveReference, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
+TEST_P(AdaptiveReference, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     BumpCase b;
     const ReconstructionParams mls{Basis::Linear, 2.4};
     IntegratorSettings on = adaptive(0.25, 16.0, 0.03, true);
@@ -105,7 +119,7 @@ TEST(AdaptiveReference, ExtremumBetweenIntervalEndsIsFoundThroughEq18) {
     EXPECT_LT(missed.color.w, 1e-3); // and is missed entirely without Eq. 18
 }
 
-TEST(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
+TEST_P(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
     RegularGrid g = marschnerLobbGrid();
     TransferFunction tf({{0.0, dvec3(0.1, 0.2, 0.9), 0.0}, {0.45, dvec3(0.2, 0.5, 1.0), 0.05},
                          {0.5, dvec3(1.0, 0.8, 0.3), 2.0}, {0.55, dvec3(0.2, 0.5, 1.0), 0.05},
@@ -137,4 +151,49 @@ TEST(AdaptiveReference, ConvergesToStandardAtFinestStepAsEpsilonVanishes) {
         previous = rmse;
     }
     EXPECT_LE(previous, 3e-3);
+}
+
+TEST(PredictedSubdivision, LevelFromHowFarEq17Missed) {
+    // The relative error of an interval falls as its length squared: a factor rho takes
+    // ceil(log4 rho) halvings, at least one, at most down to l_min.
+    EXPECT_EQ(predictedLevel(0, 4, 1.0), 1u);
+    EXPECT_EQ(predictedLevel(0, 4, 3.9), 1u);
+    EXPECT_EQ(predictedLevel(0, 4, 4.1), 2u);
+    EXPECT_EQ(predictedLevel(0, 4, 16.1), 3u);
+    EXPECT_EQ(predictedLevel(2, 4, 1.5), 3u);
+    EXPECT_EQ(predictedLevel(0, 4, 1e30), 4u);
+    EXPECT_EQ(predictedLevel(0, 12, HUGE_VAL), 12u);
+    EXPECT_EQ(predictedLevel(0, 12, std::nan("")), 1u) << "NaN counts as a bare miss";
+}
+
+TEST(PredictedSubdivision, SplitPieceCostsOneEvaluationPerSubInterval) {
+    // One ray through a curved ramp whose transfer function is a narrow peak: every l_max piece
+    // the peak lies in is split into 2^L equal parts, so each ray's evaluations are the entry,
+    // one per piece end and 2^L - 1 per split piece; the opacity agrees with the standard
+    // scheme at l_min / 8.
+    RegularGrid g = gridFrom({41, 9, 9}, [](const dvec3& p) { return p.x * p.x / 1600.0; });
+    TransferFunction tf({{0.0, dvec3(0.0), 0.0}, {0.45, dvec3(0.0), 0.0}, {0.5, dvec3(1.0, 0.5, 0.2), 3.0},
+                         {0.55, dvec3(0.0), 0.0}, {1.0, dvec3(0.0), 0.0}},
+                        {0.0, 1.0});
+    const ReconstructionParams mls{Basis::Linear, 2.4};
+    dvec3 eye(-4.0, 4.0, 4.0), dir(1.0, 0.0, 0.0);  // enters at x = 0: pieces of 4 up to x = 40
+    IntegratorSettings s = adaptiveSettings(0.25, 4.0, 1e-3);
+    s.integration.subdivision = Subdivision::Predicted;
+    s.integration.opacityCutoff = 1.0;
+    PreintTables tables = tablesFor(tf, s);
+    RayResult r = integrateRay(g, mls, tables, s, eye, dir);
+    const uint64_t extra = r.evaluations - 11;  // entry + 10 piece ends
+    std::printf("curved ramp through a peak: %llu evaluations (%llu in split pieces), alpha %.4f\n",
+                (unsigned long long)r.evaluations, (unsigned long long)extra, r.color.w);
+    EXPECT_GT(extra, 0u);
+    // Each split piece adds 2^L - 1 with L in 1..4: a sum of such terms.
+    bool decomposes = false;
+    for (uint64_t a : {0u, 1u, 3u, 7u, 15u})
+        for (uint64_t b : {0u, 1u, 3u, 7u, 15u})
+            for (uint64_t c : {0u, 1u, 3u, 7u, 15u}) decomposes |= a + b + c == extra;
+    EXPECT_TRUE(decomposes) << extra;
+    IntegratorSettings fine = standardSettings(0.25 / 8.0, 1.0);
+    RayResult truth = integrateRay(g, mls, tablesFor(tf, fine), fine, eye, dir);
+    EXPECT_GT(truth.color.w, 0.05);
+    EXPECT_NEAR(r.color.w, truth.color.w, 0.02 * truth.color.w);
 }

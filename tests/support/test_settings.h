@@ -17,16 +17,24 @@ inline IntegratorSettings standardSettings(double step, double opacityCutoff = 0
     return s;
 }
 
-/// The adaptive scheme with l_min, l_max (units) and epsilon (Eq. 17).
+/// The adaptive scheme with l_min, l_max (units) and epsilon (Eq. 17), subdivided as the paper
+/// does (bisection; `predicted` switches).
 inline IntegratorSettings adaptiveSettings(double lMin, double lMax, double epsilon,
                                            double opacityCutoff = 0.99, bool extrema = true) {
     IntegratorSettings s;
     s.integration.scheme = Scheme::Adaptive;
+    s.integration.subdivision = Subdivision::Bisection;
     s.integration.lMin = lMin;
     s.integration.lMax = lMax;
     s.integration.epsilon = epsilon;
     s.integration.opacityCutoff = opacityCutoff;
     s.integration.extrema = extrema;
+    return s;
+}
+
+/// `s` (adaptive) with the predicted subdivision instead of the paper's bisection.
+inline IntegratorSettings predicted(IntegratorSettings s) {
+    s.integration.subdivision = Subdivision::Predicted;
     return s;
 }
 
@@ -43,3 +51,8 @@ inline RegularGrid marschnerLobbGrid() {
 }
 
 }  // namespace vmls::testing
+
+namespace vmls {
+/// The subdivision's scene-file spelling in test names and messages.
+inline void PrintTo(Subdivision s, std::ostream* os) { *os << toString(s); }
+}  // namespace vmls
