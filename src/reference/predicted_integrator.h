@@ -10,8 +10,8 @@ namespace vmls {
 /// the last one clipped by the exit) and the paper's test (Eq. 17, 18) made once per piece: a
 /// piece it accepts is composited as its two Hermite halves; a piece it splits is cut into 2^L
 /// equal sub-intervals of a table length, L predicted from how far the test missed (the relative
-/// error of an interval falls as its length squared), down to l_min, each composited with one
-/// lookup. No stack: one evaluation per sub-interval end. settings.integration's l_min, epsilon,
+/// error of an interval falls as its length squared), down to l_min, each composited as its
+/// Hermite halves too. No stack: one evaluation per sub-interval end. settings.integration's l_min, epsilon,
 /// extrema and opacity cutoff apply; tables.lengths must be adaptiveLengths(lMax, lMin). With
 /// `skip`, the l_max intervals wholly inside a transparent stretch are passed, as
 /// integrateAdaptive.
