@@ -28,7 +28,7 @@ Rendering renderReference(const Field& field, const PreintTables& tables,
     std::optional<SkipMask> skip;
     if (field.ranges && settings.integration.skipEmpty) {
         skip = classifyRanges(*field.ranges, tables);
-        if (skip->transparentShare < kSkipMinTransparentShare) skip.reset();  // as the GPU's
+        if (!skipPays(*skip)) skip.reset();  // as the GPU's
     }
     std::atomic<uint32_t> nextRow{0}, rowsDone{0};
     double start = nowMs();

@@ -284,7 +284,7 @@ void Renderer::reloadTables() {
 
 bool Renderer::skipActive() const {
     // With (almost) no transparent macrocell the leaps would cost their checks and save nothing.
-    return m_ranges && m_skipMask.transparentShare >= kSkipMinTransparentShare;
+    return m_ranges && skipPays(m_skipMask);
 }
 
 void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
@@ -325,9 +325,20 @@ Rendering Renderer::render(const CameraBasis& camera) {
     using T = vk::DescriptorType;
     const bool adaptive = this->adaptive();
     const bool predicted = this->predicted();
-    const size_t stateBytes = predicted ? sizeof(shared::PredictedRayState)
-                              : adaptive ? sizeof(shared::AdaptiveRayState)
-                                         : sizeof(shared::RayState);
+    // The ray state of the scheme's shader: its size, and where the counters and spans sit.
+    struct StateLayout {
+        size_t bytes, info, span;
+    };
+    const StateLayout layout =
+        predicted ? StateLayout{sizeof(shared::PredictedRayState),
+                                offsetof(shared::PredictedRayState, info),
+                                offsetof(shared::PredictedRayState, span)}
+        : adaptive ? StateLayout{sizeof(shared::AdaptiveRayState),
+                                 offsetof(shared::AdaptiveRayState, info),
+                                 offsetof(shared::AdaptiveRayState, span)}
+                   : StateLayout{sizeof(shared::RayState), offsetof(shared::RayState, info),
+                                 offsetof(shared::RayState, span)};
+    const size_t stateBytes = layout.bytes;
     shared::RenderParams params =
         makeRenderParams(*m_grid, m_mls, &m_tables, m_settings, camera, m_origin);
     const double unit = m_points ? m_points->unit : m_grid->unit();
@@ -446,21 +457,15 @@ Rendering Renderer::render(const CameraBasis& camera) {
             progress.update(double(size_t(row0) * width + rayCount - liveRays));
         }
         stats.tiles++;
-        // The colour comes first and the counters in `info` sit at the same place in both states.
+        // The colour comes first in every state; the counters and spans where its layout says.
         const auto* base = static_cast<const char*>(rays.mapped());
-        const size_t infoOffset = predicted ? offsetof(shared::PredictedRayState, info)
-                                  : adaptive ? offsetof(shared::AdaptiveRayState, info)
-                                             : offsetof(shared::RayState, info);
-        const size_t spanOffset = predicted ? offsetof(shared::PredictedRayState, span)
-                                  : adaptive ? offsetof(shared::AdaptiveRayState, span)
-                                             : offsetof(shared::RayState, span);
         for (size_t r = 0; r < rayCount; ++r) {
             const char* s = base + r * stateBytes;
             FinalRay f;
             std::memcpy(&f.color, s, sizeof(vec4));
-            std::memcpy(&f.info, s + infoOffset, sizeof(glm::uvec4));
+            std::memcpy(&f.info, s + layout.info, sizeof(glm::uvec4));
             glm::uvec4 span;
-            std::memcpy(&span, s + spanOffset, sizeof(glm::uvec4));
+            std::memcpy(&span, s + layout.span, sizeof(glm::uvec4));
             skipped += double(std::bit_cast<float>(span.y));
             entered += double(std::bit_cast<float>(span.z));
             size_t p = size_t(row0) * width + r;

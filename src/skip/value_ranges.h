@@ -75,6 +75,11 @@ SkipMask classifyRanges(const ValueRangeGrid& ranges, const PreintTables& tables
 /// transparent), and so few cells cannot give that back.
 constexpr double kSkipMinTransparentShare = 0.05;
 
+/// Whether leaping over the mask's transparent macrocells pays for the checks (both renderers).
+inline bool skipPays(const SkipMask& mask) {
+    return mask.transparentShare >= kSkipMinTransparentShare;
+}
+
 /// Where the stretch of transparent macrocells holding eye + t dir ends along the ray: t itself when
 /// that macrocell is not transparent, tLimit when the stretch reaches it, else the exit of the last
 /// transparent macrocell, crossing at most VMLS_SKIP_MAX_CELLS of them. Mirrors
