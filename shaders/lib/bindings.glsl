@@ -16,9 +16,13 @@ layout(constant_id = VMLS_SC_DOMAIN) const int kDomain = VMLS_DOMAIN_BOX;
 layout(constant_id = VMLS_SC_SUPPORT) const int kSupport = VMLS_SUPPORT_BALL;
 layout(constant_id = VMLS_SC_PIVOT) const float kPivot = float(VMLS_PIVOT_RELATIVE);
 layout(constant_id = VMLS_SC_SKIP) const int kSkip = 0;
+layout(constant_id = VMLS_SC_VOLUME_SHIFT) const int kVolumeShift = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
+layout(set = 0, binding = VMLS_BINDING_VOLUME_PART) uniform samplerBuffer volumePart1;
+layout(set = 0, binding = VMLS_BINDING_VOLUME_PART + 1) uniform samplerBuffer volumePart2;
+layout(set = 0, binding = VMLS_BINDING_VOLUME_PART + 2) uniform samplerBuffer volumePart3;
 layout(set = 0, binding = VMLS_BINDING_POINTS) uniform samplerBuffer pointSamples;
 layout(set = 0, binding = VMLS_BINDING_POINT_BALLS) uniform samplerBuffer pointBalls;
 layout(set = 0, binding = VMLS_BINDING_POINT_METRICS) uniform samplerBuffer pointMetrics;
@@ -26,5 +30,16 @@ layout(set = 0, binding = VMLS_BINDING_OCTREE_NODES) uniform usamplerBuffer octr
 layout(set = 0, binding = VMLS_BINDING_OCTREE_REFS) uniform usamplerBuffer octreeRefs;
 layout(set = 0, binding = VMLS_BINDING_TETS) uniform usamplerBuffer tetIndices;
 layout(set = 0, binding = VMLS_BINDING_VERTEX_GRADIENTS) uniform samplerBuffer vertexGradients;
+
+// Sample i (index x + nx (y + ny z)) of the regular grid, from its part when it is split.
+float volumeSample(int i) {
+    if (kVolumeShift == 0) return texelFetch(volumeSamples, i).r;
+    int part = i >> kVolumeShift;
+    int j = i & ((1 << kVolumeShift) - 1);
+    if (part == 0) return texelFetch(volumeSamples, j).r;
+    if (part == 1) return texelFetch(volumePart1, j).r;
+    if (part == 2) return texelFetch(volumePart2, j).r;
+    return texelFetch(volumePart3, j).r;
+}
 
 #endif

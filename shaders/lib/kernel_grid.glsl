@@ -70,7 +70,7 @@ MlsResult kernelGrid(vec3 xWorld) {
             float vez = vy[j] * ez[k];
             [[unroll]] for (int i = 0; i < 4; ++i) {
                 if (kMethod == VMLS_METHOD_TRILINEAR && (i == 0 || i == 3) && (jOut || kOut)) continue;
-                float f = texelFetch(volumeSamples, row + xs[i]).r;
+                float f = volumeSample(row + xs[i]);
                 value += vx[i] * vyz * f;
                 grad += f * vec3(ex[i] * vyz, vx[i] * eyz, vx[i] * vez);
             }

@@ -167,7 +167,7 @@ void mlsWindow(const int pass, vec3 g, inout MlsSums s, inout MlsQuadSums qs, Ml
                 float q = dot(d, d) * invH2;
                 if (q >= 1.0) continue;
                 if (pass == 0) gNeighbours += 1u;
-                float f = texelFetch(volumeSamples, row + i).r;
+                float f = volumeSample(row + i);
                 mlsVisit(pass, d, q, d * invH2, f, s, qs, c, z, correction);
             }
         }

@@ -26,6 +26,10 @@
                                        // (world^-2), VMLS_METRIC_TEXELS each (metricTexel0, 1)
 #define VMLS_BINDING_SKIP 21  // uniform texel buffer R32UI: 1 per transparent macrocell, index
                               // x + dims.x * (y + dims.y * z) (src/skip/value_ranges.h)
+// A volume of more samples than one texel buffer holds is split into parts of 2^shift samples
+// (VMLS_SC_VOLUME_SHIFT): part 0 at VMLS_BINDING_VOLUME, part k at VMLS_BINDING_VOLUME_PART + k - 1.
+#define VMLS_VOLUME_PARTS 4
+#define VMLS_BINDING_VOLUME_PART 22  // 22..24: uniform texel buffers R32F, parts 1..3
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -50,6 +54,8 @@
                                // ellipsoids (metrics, Eq. 7)
 #define VMLS_SC_PIVOT 10       // float: the relative LDL^T pivot threshold (VMLS_PIVOT_RELATIVE)
 #define VMLS_SC_SKIP 11        // int: 1 to leap over transparent macrocells (empty-space skipping)
+#define VMLS_SC_VOLUME_SHIFT 12  // int: 0, the volume in one texel buffer; else log2 of the
+                                 // samples per part (VMLS_VOLUME_PARTS)
 
 // Macrocells one leap over transparent space crosses at most (lib/skip.glsl; the host's pass
 // budget counts them); a longer empty stretch takes several leaps.

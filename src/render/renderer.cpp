@@ -21,7 +21,8 @@ vk::BufferUsageFlags texelUsage() { return vk::BufferUsageFlagBits::eUniformTexe
 /// scattered samples with their octree and the tets, plus the kernel's own.
 std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own) {
     using T = vk::DescriptorType;
-    for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_BALLS,
+    for (uint32_t b : {VMLS_BINDING_VOLUME, VMLS_BINDING_VOLUME_PART, VMLS_BINDING_VOLUME_PART + 1,
+                       VMLS_BINDING_VOLUME_PART + 2, VMLS_BINDING_POINTS, VMLS_BINDING_POINT_BALLS,
                        VMLS_BINDING_OCTREE_NODES, VMLS_BINDING_OCTREE_REFS, VMLS_BINDING_TETS,
                        VMLS_BINDING_VERTEX_GRADIENTS, VMLS_BINDING_POINT_METRICS})
         own.push_back({b, T::eUniformTexelBuffer});
@@ -33,7 +34,7 @@ std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own
 /// the method and its MLS options, the neighbour search (the octree over scattered `points`, else
 /// the grid's index window) and the samples' supports, plus the kernel's own.
 SpecializationConstants reconstructionConstants(const ReconstructionParams& mls,
-                                                const PointSet* points,
+                                                const PointSet* points, const GpuGrid& grid,
                                                 SpecializationConstants own) {
     const int neighbours = points ? VMLS_NEIGHBOURS_OCTREE : VMLS_NEIGHBOURS_GRID;
     const int support =
@@ -44,7 +45,8 @@ SpecializationConstants reconstructionConstants(const ReconstructionParams& mls,
                            {VMLS_SC_WEIGHT, uint32_t(mls.weight)},
                            {VMLS_SC_NEIGHBOURS, uint32_t(neighbours)},
                            {VMLS_SC_SUPPORT, uint32_t(support)},
-                           {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(mls.pivot))}});
+                           {VMLS_SC_PIVOT, std::bit_cast<uint32_t>(float(mls.pivot))},
+                           {VMLS_SC_VOLUME_SHIFT, grid.partShift()}});
     return own;
 }
 
@@ -123,13 +125,34 @@ struct FinalRay {
 
 }  // namespace
 
-GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid)
-    : m_buffer(ctx, grid.samples().size() * sizeof(float), texelUsage()) {
-    if (grid.samples().size() > ctx.limits().maxTexelBufferElements)
-        fail("the volume has ", grid.samples().size(), " samples, more than the device's ",
-             ctx.limits().maxTexelBufferElements, " texel-buffer elements");
-    m_buffer.upload(grid.samples());
-    m_view = m_buffer.makeView(ctx, vk::Format::eR32Sfloat);
+GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid, size_t partLimit) {
+    const std::span<const float> samples = grid.samples();
+    const size_t limit = partLimit > 0 ? std::min<size_t>(partLimit, ctx.limits().maxTexelBufferElements)
+                                       : ctx.limits().maxTexelBufferElements;
+    size_t perPart = samples.size();
+    if (samples.size() > limit) {
+        m_shift = uint32_t(std::bit_width(limit) - 1);  // the largest power of two in the limit
+        perPart = size_t(1) << m_shift;
+        const size_t parts = (samples.size() + perPart - 1) / perPart;
+        if (parts > VMLS_VOLUME_PARTS)
+            fail("the volume has ", samples.size(), " samples, more than the ", VMLS_VOLUME_PARTS,
+                 " texel buffers of ", perPart, " samples the device can bind (",
+                 VMLS_VOLUME_PARTS * perPart, ")");
+    }
+    for (size_t first = 0; first < std::max<size_t>(samples.size(), 1); first += perPart) {
+        const size_t n = std::min(perPart, samples.size() - first);
+        Part part{GpuBuffer(ctx, std::max<size_t>(n, 1) * sizeof(float), texelUsage())};
+        if (n > 0) part.buffer.upload(samples.subspan(first, n));
+        part.view = part.buffer.makeView(ctx, vk::Format::eR32Sfloat);
+        m_parts.push_back(std::move(part));
+    }
+}
+
+void GpuGrid::bind(ComputeKernel& kernel) const {
+    kernel.bindTexelView(VMLS_BINDING_VOLUME, *m_parts[0].view);
+    for (uint32_t k = 1; k < VMLS_VOLUME_PARTS; ++k)
+        kernel.bindTexelView(VMLS_BINDING_VOLUME_PART + k - 1,
+                             *m_parts[k < m_parts.size() ? k : 0].view);
 }
 
 GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
@@ -248,7 +271,7 @@ Renderer::Renderer(const GpuContext& ctx, std::unique_ptr<RegularGrid> ownGrid,
       m_origin(renderOrigin(domain, mls)),
       m_tables(tables),
       m_settings(settings),
-      m_gpuGrid(ctx, *m_grid),
+      m_gpuGrid(std::make_unique<GpuGrid>(ctx, *m_grid)),
       m_gpuPoints(ctx, points, octree, tets, m_origin),
       m_tableBuffer(ctx, tables.texels.size() * sizeof(vec4), texelUsage()) {
     setValueRanges(nullptr);
@@ -296,6 +319,11 @@ void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
     m_skipView = m_skipBuffer->makeView(m_ctx, vk::Format::eR32Uint);
 }
 
+void Renderer::setVolumePartLimit(size_t samples) {
+    m_gpuGrid = std::make_unique<GpuGrid>(m_ctx, *m_grid, samples);
+    m_kernel.reset();
+}
+
 ComputeKernel& Renderer::prepareKernel(bool domain) {
     // The pipeline is compiled once per renderer (lavapipe spends ~0.15 s on it, more than a
     // small frame's rays): only whether the rays have spans changes between frames.
@@ -308,7 +336,7 @@ ComputeKernel& Renderer::prepareKernel(bool domain) {
             m_ctx, shaderSpirv(shader),
             raycastBindings(),
             reconstructionConstants(
-                m_mls, m_points,
+                m_mls, m_points, *m_gpuGrid,
                 {{VMLS_SC_WORKGROUP_X, kWorkgroup},
                  {VMLS_SC_WORKGROUP_Y, kWorkgroup},
                  {VMLS_SC_LIGHTING, uint32_t(lit ? VMLS_LIGHTING_ON : VMLS_LIGHTING_OFF)},
@@ -407,7 +435,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
                          vk::BufferUsageFlagBits::eStorageBuffer);
     if (!m_spans.empty()) spanBuffer.upload(std::span<const shared::RaySpans>(m_spans));
     kernel.bindBuffer(VMLS_BINDING_SPANS, T::eStorageBuffer, spanBuffer.buffer());
-    kernel.bindTexelView(VMLS_BINDING_VOLUME, m_gpuGrid.view());
+    m_gpuGrid->bind(kernel);
     m_gpuPoints.bind(kernel);
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
@@ -515,8 +543,8 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                          reconstructionBindings({{VMLS_BINDING_PROBE_IN, T::eStorageBuffer},
                                                  {outBinding, T::eStorageBuffer}}),
                          reconstructionConstants(
-                             mls, samples, {{VMLS_SC_WORKGROUP_X, kGroup}, {VMLS_SC_WORKGROUP_Y, 1u}}));
-    kernel.bindTexelView(VMLS_BINDING_VOLUME, gpuGrid.view());
+                             mls, samples, gpuGrid, {{VMLS_SC_WORKGROUP_X, kGroup}, {VMLS_SC_WORKGROUP_Y, 1u}}));
+    gpuGrid.bind(kernel);
     gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());

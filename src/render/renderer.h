@@ -22,15 +22,25 @@
 
 namespace vmls {
 
-/// Volume samples of a regular grid on the GPU as a uniform texel buffer (R32F).
+/// Volume samples of a regular grid on the GPU as uniform texel buffers (R32F): one, or, past
+/// what one holds (maxTexelBufferElements, or `partLimit` samples where tests set it), up to
+/// VMLS_VOLUME_PARTS parts of 2^partShift() samples each (lib/bindings.glsl volumeSample).
 class GpuGrid {
 public:
-    GpuGrid(const GpuContext& ctx, const RegularGrid& grid);
-    vk::BufferView view() const { return *m_view; }
+    GpuGrid(const GpuContext& ctx, const RegularGrid& grid, size_t partLimit = 0);
+    /// Binds the parts (the unused part bindings to part 0).
+    void bind(ComputeKernel& kernel) const;
+    /// 0: one texel buffer; else log2 of the samples per part (VMLS_SC_VOLUME_SHIFT).
+    uint32_t partShift() const { return m_shift; }
+    size_t parts() const { return m_parts.size(); }
 
 private:
-    GpuBuffer m_buffer;
-    vk::raii::BufferView m_view{nullptr};
+    struct Part {
+        GpuBuffer buffer;
+        vk::raii::BufferView view{nullptr};
+    };
+    std::vector<Part> m_parts;
+    uint32_t m_shift = 0;
 };
 
 /// The tets and vertex gradients of method = "tet_linear" (the octree then lists tets).
@@ -107,6 +117,10 @@ public:
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
     /// Rays per tile (ray states are allocated for one tile); tests may lower it.
     void setTileRays(uint32_t rays) { m_tileRays = rays; }
+    /// Uploads the grid again in parts of at most `samples` (0: as many as a texel buffer
+    /// holds), so that tests split small volumes as large ones are.
+    void setVolumePartLimit(size_t samples);
+    size_t volumeParts() const { return m_gpuGrid->parts(); }
     /// Integrate over these spans per pixel (row-major, the image's size) instead of the box.
     void setSpans(std::vector<shared::RaySpans> spans) { m_spans = std::move(spans); }
     /// Leap over the macrocells of `ranges` the tables make transparent (empty-space skipping),
@@ -135,7 +149,7 @@ private:
     dvec3 m_origin;  // renderOrigin
     const PreintTables& m_tables;
     IntegratorSettings m_settings;
-    GpuGrid m_gpuGrid;
+    std::unique_ptr<GpuGrid> m_gpuGrid;
     GpuPoints m_gpuPoints;
     GpuBuffer m_tableBuffer;
     vk::raii::BufferView m_tableView{nullptr};
