@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -127,19 +128,24 @@ struct FinalRay {
 
 GpuGrid::GpuGrid(const GpuContext& ctx, const RegularGrid& grid, size_t partLimit) {
     const std::span<const float> samples = grid.samples();
-    const size_t limit = partLimit > 0 ? std::min<size_t>(partLimit, ctx.limits().maxTexelBufferElements)
-                                       : ctx.limits().maxTexelBufferElements;
-    size_t perPart = samples.size();
+    const size_t deviceLimit = ctx.limits().maxTexelBufferElements;
+    const size_t limit = partLimit > 0 ? std::min(partLimit, deviceLimit) : deviceLimit;
+    // The shaders index the grid with 32-bit signed integers.
+    if (samples.size() > size_t(std::numeric_limits<int32_t>::max()))
+        fail("the volume has ", samples.size(), " samples, more than the 2^31 - 1 that vmls "
+             "can index");
+    size_t perPart = std::max<size_t>(samples.size(), 1);
     if (samples.size() > limit) {
         m_shift = uint32_t(std::bit_width(limit) - 1);  // the largest power of two in the limit
         perPart = size_t(1) << m_shift;
-        const size_t parts = (samples.size() + perPart - 1) / perPart;
-        if (parts > VMLS_VOLUME_PARTS)
-            fail("the volume has ", samples.size(), " samples, more than the ", VMLS_VOLUME_PARTS,
-                 " texel buffers of ", perPart, " samples the device can bind (",
-                 VMLS_VOLUME_PARTS * perPart, ")");
     }
-    for (size_t first = 0; first < std::max<size_t>(samples.size(), 1); first += perPart) {
+    const size_t parts = (std::max<size_t>(samples.size(), 1) + perPart - 1) / perPart;
+    if (parts > VMLS_VOLUME_PARTS)
+        fail("the volume has ", samples.size(), " samples, more than the ", VMLS_VOLUME_PARTS,
+             " texel buffers of ", perPart, " samples the device can bind (",
+             VMLS_VOLUME_PARTS * perPart, ")");
+    for (size_t k = 0; k < parts; ++k) {
+        const size_t first = k * perPart;
         const size_t n = std::min(perPart, samples.size() - first);
         Part part{GpuBuffer(ctx, std::max<size_t>(n, 1) * sizeof(float), texelUsage())};
         if (n > 0) part.buffer.upload(samples.subspan(first, n));
