@@ -10,6 +10,7 @@ add_subdirectory(cli)
 add_subdirectory(view)
 add_subdirectory(support/tests)
 add_subdirectory(architecture)
+add_subdirectory(distributed)
 
 # The readers under libFuzzer with the sanitizers, a fixed count of executions each (clang from
 # .ci/install; tests/fuzz/README.md for long runs).

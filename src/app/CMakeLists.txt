@@ -5,4 +5,4 @@ add_executable(vmls main.cpp command_line.cpp render_command.cpp view_command.cp
                bench.cpp study_command.cpp mesh_command.cpp)
 target_compile_definitions(vmls PRIVATE VMLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            VMLS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(vmls PRIVATE vmls_scene vmls_view vmls_studies CLI11::CLI11 vmls_warnings)
+target_link_libraries(vmls PRIVATE vmls_scene vmls_distributed vmls_view vmls_studies CLI11::CLI11 vmls_warnings)

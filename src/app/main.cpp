@@ -2,11 +2,13 @@
 // chosen subcommand and reports; every error is caught here and printed as one sentence with a
 // non-zero exit.
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "distributed/mpi_session.h"
 
 using namespace vmls;
 
@@ -39,14 +41,24 @@ int runParsed(const CLI::App& app, const std::vector<Command>& commands) {
     fail(withUsage(cat("unknown ", option ? "option" : "command", " '", first, "'"), app));
 }
 
+// One sentence on stderr; under mpirun with several ranks, this rank's number first, and every
+// rank stops (a rank left waiting in a collective would hang the launch).
 int report(const std::string& sentence) {
-    std::cerr << "vmls: error: " << sentence << "\n";
+    const MpiSession& mpi = MpiSession::current();
+    std::cerr << "vmls: error: " << mpi.prefix() << sentence << std::endl;
+    mpi.abort(1);
     return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::unique_ptr<MpiSession> mpi;  // under mpirun: MPI from here to the end of main
+    try {
+        mpi = std::make_unique<MpiSession>(argc, argv);
+    } catch (const Error& e) {
+        return report(e.what());
+    }
     CLI::App app(kDescription, "vmls");
     useUsageLines(app);
     app.set_version_flag("--version", "vmls " VMLS_VERSION, "prints the version and exits");

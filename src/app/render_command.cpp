@@ -9,13 +9,17 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "distributed/bricked_render.h"
+#include "distributed/brick_volume.h"
+#include "distributed/distributed_render.h"
+#include "io/scene_file.h"
+#include "distributed/mpi_session.h"
 #include "gpu/vulkan_context.h"
 #include "preint/preint_table.h"
 #include "reference/reference_renderer.h"
 #include "scene/auto_scheme.h"
 #include "scene/outputs.h"
 #include "scene/prepared_scene.h"
-#include "scene/render_scene.h"
 #include "scene/stability_warnings.h"
 #include "scene/tables.h"
 
@@ -38,13 +42,41 @@ struct RenderArgs {
     std::vector<std::string> overrides;
     bool reference = false;
     bool truth = false;
+    std::optional<std::string> distribute;  // under mpirun: "data" (default) or "image"
+    std::string compositing = "direct";
+    bool noGhosts = false;
     GpuOptions gpu;
 };
 
 int runRender(const CLI::App& app, const RenderArgs& args) {
     rejectUnknown(app);
-    Prepared p = prepare(oneInput(app, args.inputs, "scene file"), args.overrides, args.truth);
-    for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
+    const MpiSession& mpi = MpiSession::current();
+    DistributedOptions distributed;
+    if (args.distribute) distributed.mode = parseDistribute(*args.distribute);
+    distributed.compositing = parseCompositing(args.compositing);
+    distributed.ghosts = !args.noGhosts;
+    if (!mpi.active() && (args.distribute || args.noGhosts))
+        fail("--distribute and --no-ghosts are for runs under mpirun (mpirun -np N vmls render "
+             "SCENE); this process was not launched by it");
+    if (mpi.active() && args.reference)
+        fail("--reference renders on the CPU of one process; run it without mpirun");
+    // Data-parallel ranks read only their brick where the format allows it (a raw grid).
+    Scene scene = loadScene(oneInput(app, args.inputs, "scene file"), args.overrides);
+    std::shared_ptr<const BrickVolume> brick;
+    Prepared p;
+    if (mpi.active() && distributed.mode == Distribute::Data && readsInParts(scene)) {
+        PartPrepared part = prepareInParts(std::move(scene), args.truth, distributed.ghosts);
+        p = std::move(part.p);
+        brick = std::move(part.brick);
+    } else {
+        p = prepareScene(std::move(scene), args.truth);
+    }
+    if (mpi.active() && p.scene.integration.scheme == Scheme::Auto)
+        fail(p.scene.file.string(), ": [integration] scheme = \"auto\" picks by a timed pilot, on "
+             "which ranks would not agree; run the pilot in one process (vmls render prints its "
+             "choice) and give that choice with --set");
+    if (mpi.rank() == 0)
+        for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
     // scheme = "auto": a pilot on the GPU picks the scheme (for --reference too).
     resolveAutoScheme(p, args.gpu);
     if (p.autoChoice) {
@@ -57,9 +89,11 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
     double tableMs = 0.0;
     PreintTables tables = buildTables(p, tableMs);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
-    Rendering rendering = args.reference
-                              ? renderReference(p.field(), tables, p.settings(), camera)
-                              : renderOnGpu(p, tables, camera, args.gpu);
+    Rendering rendering =
+        mpi.active()     ? renderDistributed(p, tables, camera, args.gpu, distributed, brick)
+        : args.reference ? renderReference(p.field(), tables, p.settings(), camera)
+                         : renderFitting(GpuContext(args.gpu), p, tables, camera);
+    if (mpi.rank() != 0) return 0;  // rank 0 writes the outputs
     RenderStats& stats = rendering.stats;
     stats.tableMs = tableMs;
     writeRenderOutputs(out, p, rendering, args.reference ? "cpu-reference" : "gpu", args.heatmap);
@@ -89,6 +123,16 @@ Command addRenderCommand(CLI::App& vmls) {
     addValue(*app, "--heatmap", "a PNG path", "FILE.png",
              "writes the MLS evaluations per pixel as a colour-mapped PNG",
              [args](const std::string& v) { args->heatmap = v; });
+    addValue(*app, "--distribute", "data or image", "MODE",
+             "under mpirun: split the volume into bricks, one per rank (data, the default), or "
+             "the image into bands of rows over the whole volume (image)",
+             [args](const std::string& v) { args->distribute = v; });
+    addValue(*app, "--compositing", "direct or reduce_scatter", "HOW",
+             "data-parallel compositing: all-to-all direct send (default) or "
+             "MPI_Reduce_scatter_block with a non-commutative over",
+             [args](const std::string& v) { args->compositing = v; });
+    app->add_flag("--no-ghosts", args->noGhosts,
+                  "data-parallel diagnostic: bricks hold no ghost samples (shows seams)");
     addGpuOptions(*app, args->gpu);
     return {app, [app, args] { return runRender(*app, *args); }};
 }

@@ -10,6 +10,18 @@
 
 namespace vmls {
 
+/// What one rank of a multi-process render (src/distributed) held and spent.
+struct RankStats {
+    int rank = 0;
+    uint64_t samples = 0;      // volume samples held (data-parallel: its brick and ghosts)
+    uint64_t ghosts = 0;       // of those, outside its brick
+    uint64_t deviceBytes = 0;  // peak device memory of its buffers
+    uint64_t volumeBytes = 0;  // of those, the volume's samples and neighbour structure
+    uint64_t evaluations = 0;
+    double renderMs = 0.0;     // its GPU time (hull pass and ray casting)
+    double compositeMs = 0.0;  // wall time of the compositing exchange and the gather
+};
+
 struct RenderStats {
     uint32_t width = 0, height = 0;
     uint64_t rays = 0;
@@ -32,6 +44,12 @@ struct RenderStats {
     double tableMs = 0.0;            // preintegration table build, host wall time
     double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)
     std::string device;
+    // Multi-process renders: "data" or "image", and each rank's figures (rank order); renderMs
+    // is then the slowest rank's render plus the slowest compositing.
+    std::string distribute;
+    uint32_t bricks = 1;  // one process: bricks rendered one after the other (data past a binding)
+    std::string compositing;  // data-parallel: "direct" (all-to-all) or "reduce_scatter"
+    std::vector<RankStats> ranks;
 };
 
 /// An image with what it cost: MLS evaluations per pixel (row-major like the image) and totals.

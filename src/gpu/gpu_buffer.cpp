@@ -1,6 +1,8 @@
 // Buffer allocation: one allocation per buffer, persistently mapped, coherent.
 #include "gpu/gpu_buffer.h"
 
+#include <utility>
+
 #include "core/error.h"
 
 namespace vmls {
@@ -16,10 +18,22 @@ GpuBuffer::GpuBuffer(const GpuContext& ctx, vk::DeviceSize bytes, vk::BufferUsag
     m_memory = vk::raii::DeviceMemory(ctx.device(), vk::MemoryAllocateInfo(req.size, type));
     m_buffer.bindMemory(*m_memory, 0);
     m_mapped = m_memory.mapMemory(0, m_size);
+    m_ctx = &ctx;
+    m_allocated = req.size;
+    ctx.countDeviceBytes(int64_t(m_allocated));
 }
+
+GpuBuffer::GpuBuffer(GpuBuffer&& other) noexcept
+    : m_buffer(std::move(other.m_buffer)),
+      m_memory(std::move(other.m_memory)),
+      m_size(other.m_size),
+      m_mapped(std::exchange(other.m_mapped, nullptr)),
+      m_ctx(std::exchange(other.m_ctx, nullptr)),
+      m_allocated(std::exchange(other.m_allocated, 0)) {}
 
 GpuBuffer::~GpuBuffer() {
     if (m_mapped && *m_memory) m_memory.unmapMemory();
+    if (m_ctx) m_ctx->countDeviceBytes(-int64_t(m_allocated));
 }
 
 vk::raii::BufferView GpuBuffer::makeView(const GpuContext& ctx, vk::Format format) const {

@@ -13,7 +13,8 @@ class GpuBuffer {
 public:
     /// A buffer of `bytes` for `usage`, persistently mapped.
     GpuBuffer(const GpuContext& ctx, vk::DeviceSize bytes, vk::BufferUsageFlags usage);
-    GpuBuffer(GpuBuffer&&) = default;
+    GpuBuffer(GpuBuffer&& other) noexcept;
+    GpuBuffer& operator=(GpuBuffer&&) = delete;
     ~GpuBuffer();
 
     template <class T>
@@ -40,6 +41,8 @@ private:
     vk::raii::DeviceMemory m_memory{nullptr};
     vk::DeviceSize m_size = 0;
     void* m_mapped = nullptr;
+    const GpuContext* m_ctx = nullptr;  // counts the allocation (GpuContext::deviceBytes)
+    vk::DeviceSize m_allocated = 0;
 };
 
 }  // namespace vmls

@@ -231,4 +231,11 @@ void GpuContext::submitAndWait(
     if (result != vk::Result::eSuccess) fail("waiting for the Vulkan device failed: ", vk::to_string(result));
 }
 
+void GpuContext::countDeviceBytes(int64_t bytes) const {
+    const uint64_t now = m_deviceBytes += uint64_t(bytes);
+    uint64_t peak = m_peakDeviceBytes;
+    while (now > peak && !m_peakDeviceBytes.compare_exchange_weak(peak, now)) {
+    }
+}
+
 }  // namespace vmls

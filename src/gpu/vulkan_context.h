@@ -59,6 +59,11 @@ public:
     double timestampPeriodNs() const { return m_timestampPeriodNs; }
     const vk::PhysicalDeviceLimits& limits() const { return m_limits; }
     const ValidationCounter& validation() const { return *m_validation; }
+    /// Device memory held by GpuBuffers now and at most since the context was made (bytes).
+    uint64_t deviceBytes() const { return m_deviceBytes; }
+    uint64_t peakDeviceBytes() const { return m_peakDeviceBytes; }
+    /// GpuBuffer's accounting of its allocations (`bytes` < 0: freed).
+    void countDeviceBytes(int64_t bytes) const;
     bool validationEnabled() const { return m_validationEnabled; }
 
     /// Memory type index with all `required` flags, preferring also `preferred`; throws if none.
@@ -69,6 +74,7 @@ public:
     void submitAndWait(const std::function<void(const vk::raii::CommandBuffer&)>& record) const;
 
 private:
+    mutable std::atomic<uint64_t> m_deviceBytes{0}, m_peakDeviceBytes{0};
     vk::raii::Context m_context;
     vk::raii::Instance m_instance{nullptr};
     vk::raii::DebugUtilsMessengerEXT m_messenger{nullptr};

@@ -232,6 +232,13 @@ RedundantOctree RedundantOctree::build(const PointSet& points, const OctreeParam
     if (!(tree.size > 0.0)) tree.size = 1.0;
     tree.size *= 1.0 + 1e-6;  // the box's upper faces inside the root cube
     tree.lo = 0.5 * (box.lo + box.hi) - 0.5 * tree.size;
+    if (params.rootSize > 0.0) {
+        if (glm::any(glm::lessThan(box.lo, params.rootLo)) ||
+            glm::any(glm::greaterThan(box.hi, params.rootLo + dvec3(params.rootSize))))
+            fail("internal: the given octree root cube does not hold every support");
+        tree.lo = params.rootLo;
+        tree.size = params.rootSize;
+    }
     if (params.subcells < 1 || params.subcells > 8)
         fail("octree sub-cells per axis must be 1 to 8, not ", params.subcells);
     builder.setRootSize(tree.size);

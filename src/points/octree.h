@@ -28,6 +28,10 @@ struct OctreeParams {
     // and fewer (halved) where the masks would take the references past this many words: one
     // 128 MiB texel buffer of lavapipe
     size_t maxReferences = size_t(1) << 25;
+    // rootSize > 0: this root cube instead of the one around the supports (a brick of a
+    // data-parallel render takes the whole data's, so that its leaves are the whole tree's)
+    dvec3 rootLo{0.0};
+    double rootSize = 0.0;
 };
 
 struct OctreeStats {

@@ -179,6 +179,19 @@ GpuPoints::GpuPoints(const GpuContext& ctx, const PointSet* points, const Redund
     m_refsView = m_refs.makeView(ctx, vk::Format::eR32Uint);
 }
 
+uint64_t GpuPoints::bytes() const {
+    uint64_t sum = 0;
+    for (const GpuBuffer* b : {&m_samples, &m_balls, &m_metrics, &m_nodes, &m_refs, &m_tets, &m_gradients})
+        sum += b->size();
+    return sum;
+}
+
+uint64_t GpuGrid::bytes() const {
+    uint64_t sum = 0;
+    for (const Part& p : m_parts) sum += p.buffer.size();
+    return sum;
+}
+
 void GpuPoints::bind(ComputeKernel& kernel) const {
     kernel.bindTexelView(VMLS_BINDING_POINTS, *m_samplesView);
     kernel.bindTexelView(VMLS_BINDING_POINT_BALLS, *m_ballsView);
@@ -463,12 +476,15 @@ Rendering Renderer::render(const CameraBasis& camera) {
     out.image.pixels.resize(size_t(width) * camera.height);
     out.evaluations.resize(out.image.pixels.size());
 
-    Progress progress("render", double(out.image.pixels.size()));
+    const uint32_t rowBegin = std::min(m_rowFirst, camera.height);
+    const uint32_t rowEnd =
+        m_rowCount == 0 ? camera.height : std::min(camera.height, rowBegin + m_rowCount);
+    Progress progress("render", double(size_t(rowEnd - rowBegin) * width));
     GpuTimer timer(m_ctx);
     auto* live = static_cast<shared::PassCounters*>(counters.mapped());
     const uint32_t gx = (width + kWorkgroup - 1) / kWorkgroup;
-    for (uint32_t row0 = 0; row0 < camera.height; row0 += tileRows) {
-        const uint32_t rows = std::min(tileRows, camera.height - row0);
+    for (uint32_t row0 = rowBegin; row0 < rowEnd; row0 += tileRows) {
+        const uint32_t rows = std::min(tileRows, rowEnd - row0);
         const size_t rayCount = size_t(rows) * width;
         static_assert(VMLS_RAY_START == 0u, "cleared ray states start their first span");
         rays.fill(0);
@@ -488,7 +504,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
             stats.candidatesVisited += uint64_t(live->visits.x) | uint64_t(live->visits.y) << 32;
             stats.neighboursUsed += uint64_t(live->visits.z) | uint64_t(live->visits.w) << 32;
             stats.passes++;
-            progress.update(double(size_t(row0) * width + rayCount - liveRays));
+            progress.update(double(size_t(row0 - rowBegin) * width + rayCount - liveRays));
         }
         stats.tiles++;
         // The colour comes first in every state; the counters and spans where its layout says.

@@ -33,6 +33,8 @@ public:
     /// 0: one texel buffer; else log2 of the samples per part (VMLS_SC_VOLUME_SHIFT).
     uint32_t partShift() const { return m_shift; }
     size_t parts() const { return m_parts.size(); }
+    /// Device bytes of the samples.
+    uint64_t bytes() const;
 
 private:
     struct Part {
@@ -59,6 +61,8 @@ public:
     GpuPoints(const GpuContext& ctx, const PointSet* points, const RedundantOctree* octree,
               const TetTexels* tets = nullptr, const dvec3& origin = dvec3(0.0));
     void bind(ComputeKernel& kernel) const;
+    /// Device bytes of the samples, supports, octree and tets.
+    uint64_t bytes() const;
 
 private:
     GpuBuffer m_samples, m_balls, m_metrics, m_nodes, m_refs, m_tets, m_gradients;
@@ -121,8 +125,14 @@ public:
     /// holds), so that tests split small volumes as large ones are.
     void setVolumePartLimit(size_t samples);
     size_t volumeParts() const { return m_gpuGrid->parts(); }
+    /// Device bytes of the volume: its samples and neighbour structure (a grid's parts, or the
+    /// points' samples, supports, octree and tets), without tables, ray states or the hull.
+    uint64_t volumeBytes() const { return m_gpuGrid->bytes() + m_gpuPoints.bytes(); }
     /// Integrate over these spans per pixel (row-major, the image's size) instead of the box.
     void setSpans(std::vector<shared::RaySpans> spans) { m_spans = std::move(spans); }
+    /// Render only rows [first, first + count) of the image (the others stay transparent, with
+    /// no evaluations): a tile of an image-parallel render. count 0: every row.
+    void setRows(uint32_t first, uint32_t count) { m_rowFirst = first; m_rowCount = count; }
     /// Leap over the macrocells of `ranges` the tables make transparent (empty-space skipping),
     /// classified now and on every reloadTables; null: no skipping. Must outlive the renderer.
     void setValueRanges(const ValueRangeGrid* ranges);
@@ -160,6 +170,7 @@ private:
     vk::raii::BufferView m_skipView{nullptr};
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 65536;
+    uint32_t m_rowFirst = 0, m_rowCount = 0;  // setRows
     std::unique_ptr<ComputeKernel> m_kernel;  // the ray caster, kept across frames
     bool m_kernelDomain = false;              // whether m_kernel was built for ray spans
     bool m_kernelSkip = false;                // and with empty-space skipping

@@ -2,6 +2,7 @@
 #include "render/scene_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "core/error.h"
@@ -31,24 +32,84 @@ void SceneRenderer::prepareKernels() {
     if (m_hull) m_hull->prepareKernel(true);
 }
 
+double sampleAtOrBeyond(double t, double step) {
+    const float s = float(step);
+    double k = std::ceil(t / double(s));
+    if (double(float(k - 1.0) * s) >= t) k -= 1.0;  // rounding of t / s
+    while (double(float(k) * s) < t) k += 1.0;
+    return double(float(k) * s);
+}
+
+namespace {
+
+/// The ray's parameter range inside `box` (tIn >= 0), or tIn >= tOut.
+dvec2 boxRange(const Box& box, const dvec3& eye, const dvec3& dir) {
+    const dvec3 inv = 1.0 / dir;
+    const dvec3 t0 = (box.lo - eye) * inv, t1 = (box.hi - eye) * inv;
+    const dvec3 lo = glm::min(t0, t1), hi = glm::max(t0, t1);
+    return {std::max({lo.x, lo.y, lo.z, 0.0}), std::min({hi.x, hi.y, hi.z})};
+}
+
+}  // namespace
+
+std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,
+                             const dvec3& eye, const dvec3& dir) {
+    std::vector<dvec2> out;
+    // Only faces inside the domain cut: a brick's faces on the domain's boundary reach out to
+    // infinity, so that spans found by the hull in float (whose ends on the boundary differ from
+    // the box's in the last digits) are not cut there.
+    Box reach = clip.own;
+    constexpr double kFar = 1e30;
+    for (int a = 0; a < 3; ++a) {
+        if (reach.lo[a] <= clip.domain.lo[a]) reach.lo[a] = -kFar;
+        if (reach.hi[a] >= clip.domain.hi[a]) reach.hi[a] = kFar;
+    }
+    const dvec2 own = boxRange(reach, eye, dir);
+    if (!(own.x < own.y)) return out;
+    for (const dvec2& s : spans) {
+        // A face inside the span cuts it at the next sample; the span's own ends stay. A span
+        // starting beyond the brick is the next brick's.
+        if (s.x >= own.y) continue;
+        const double a = own.x > s.x ? std::min(sampleAtOrBeyond(own.x, clip.step), s.y) : s.x;
+        const double b = own.y < s.y ? std::min(sampleAtOrBeyond(own.y, clip.step), s.y) : s.y;
+        if (a < b) out.push_back({a, b});
+    }
+    return out;
+}
+
 Rendering SceneRenderer::render(const CameraBasis& camera) {
     m_hullMs = 0.0;
-    if (m_hull) {
-        // The spans inside the hull of every pixel's ray, from the GPU hull pass.
-        HullGpuResult hull = m_hull->intervals(camera);
-        m_hullMs = hull.gpuMs;
-        std::vector<shared::RaySpans> spans(hull.rays.size());
+    if (m_hull || m_clip) {
+        // The spans of every pixel's ray: inside the hull (the GPU hull pass), or the domain box
+        // of a brick; cut to the brick where there is one.
+        HullGpuResult hull;
+        if (m_hull) {
+            hull = m_hull->intervals(camera);
+            m_hullMs = hull.gpuMs;
+        }
+        std::vector<shared::RaySpans> spans(size_t(camera.width) * camera.height);
+        std::vector<dvec2> ray;
         size_t clipped = 0;
-        for (size_t i = 0; i < hull.rays.size(); ++i) {
-            const shared::HullRayIntervals& h = hull.rays[i];
+        for (size_t i = 0; i < spans.size(); ++i) {
+            const uint32_t x = uint32_t(i % camera.width), y = uint32_t(i / camera.width);
+            ray.clear();
+            if (m_hull) {
+                const shared::HullRayIntervals& h = hull.rays[i];
+                const uint32_t n = std::min<uint32_t>(h.info.x, VMLS_HULL_MAX_INTERVALS);
+                clipped += n > VMLS_MAX_SPANS || h.info.y != 0u;
+                for (uint32_t k = 0; k < std::min<uint32_t>(n, VMLS_MAX_SPANS); ++k)
+                    ray.push_back(dvec2(h.intervals[k]));
+            } else {
+                const dvec2 r = boxRange(m_clip->domain, camera.eye, camera.rayDirection(x, y));
+                if (r.x < r.y) ray.push_back(r);
+            }
+            if (m_clip) ray = clipSpans(ray, *m_clip, camera.eye, camera.rayDirection(x, y));
             shared::RaySpans& r = spans[i];
             r = {};
-            const uint32_t n = std::min<uint32_t>(h.info.x, VMLS_HULL_MAX_INTERVALS);
-            clipped += n > VMLS_MAX_SPANS || h.info.y != 0u;
-            r.info.x = std::min<uint32_t>(n, VMLS_MAX_SPANS);
+            r.info.x = uint32_t(std::min<size_t>(ray.size(), VMLS_MAX_SPANS));
             for (uint32_t k = 0; k < r.info.x; ++k) {
                 vec4& pair = r.spans[shared::raySpanPair(k)];
-                pair = shared::raySpanIntoPair(pair, k, h.intervals[k]);
+                pair = shared::raySpanIntoPair(pair, k, vec2(ray[k]));
             }
         }
         if (clipped > 0)

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "base/camera.h"
 #include "base/integrator_settings.h"
@@ -36,6 +38,24 @@ struct RenderInputs {
     IntegratorSettings settings;
 };
 
+/// A brick of a data-parallel render (src/distributed): each ray integrates only over its spans
+/// (inside the hull, or the domain box) within the brick's own box. Every cut inside a span is
+/// moved to the first sample k*step from the eye at or beyond the face, so the bricks of one ray
+/// hold whole intervals of the one-process ray, end to end (the brick's ghosts cover the step
+/// past its faces).
+struct SpanClip {
+    Box domain;   // the whole data's box (rays without a hull integrate over it)
+    Box own;      // this brick; the bricks tile the domain
+    double step;  // world: the scheme's longest interval (tables' first length x unit)
+};
+
+/// The k*step sample at or beyond t, as the ray casters place samples (float k x float step).
+double sampleAtOrBeyond(double t, double step);
+
+/// The spans of one ray cut to a brick by the rule of SpanClip.
+std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,
+                             const dvec3& eye, const dvec3& dir);
+
 class SceneRenderer {
 public:
     SceneRenderer(const GpuContext& ctx, const RenderInputs& inputs, const PreintTables& tables);
@@ -44,6 +64,10 @@ public:
     Rendering render(const CameraBasis& camera);
     double hullMs() const { return m_hullMs; }
     Renderer& renderer() { return *m_renderer; }
+    /// Rays integrate only inside a brick (data-parallel rendering); none: everywhere.
+    void setSpanClip(std::optional<SpanClip> clip) { m_clip = std::move(clip); }
+    /// See Renderer::setRows (image-parallel rendering).
+    void setRows(uint32_t first, uint32_t count) { m_renderer->setRows(first, count); }
     /// See Renderer::reloadTables.
     void reloadTables() { m_renderer->reloadTables(); }
     /// Compiles the pipelines the first render would (the window builds an edited scene's
@@ -54,6 +78,7 @@ private:
     std::unique_ptr<Renderer> m_renderer;
     std::unique_ptr<HullGpu> m_hull;
     double m_hullMs = 0.0;
+    std::optional<SpanClip> m_clip;
 };
 
 }  // namespace vmls

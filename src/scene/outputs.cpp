@@ -1,7 +1,9 @@
 // The files of a render, in one place for vmls render and the window.
 #include "scene/outputs.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "io/heatmap.h"
@@ -61,6 +63,42 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     j.set("unfinished_rays", stats.unfinishedRays);
     j.set("device", stats.device);
     if (p.autoChoice) j.set("auto_choice", p.autoChoice->json());
+    if (stats.bricks > 1) j.set("bricks", uint64_t(stats.bricks));
+    if (!stats.ranks.empty()) {
+        JsonObject d;
+        d.set("mode", stats.distribute);
+        if (!stats.compositing.empty()) d.set("compositing", stats.compositing);
+        d.set("ranks", stats.ranks.size());
+        RankStats total;
+        for (const RankStats& r : stats.ranks) {
+            JsonObject o;
+            o.set("samples", r.samples);
+            o.set("ghost_samples", r.ghosts);
+            o.set("device_bytes", r.deviceBytes);
+            o.set("volume_bytes", r.volumeBytes);
+            o.set("mls_evaluations", r.evaluations);
+            o.set("render_ms", r.renderMs);
+            o.set("composite_ms", r.compositeMs);
+            d.set("rank_" + std::to_string(r.rank), o);
+            total.samples += r.samples;
+            total.ghosts += r.ghosts;
+            total.deviceBytes += r.deviceBytes;
+            total.volumeBytes += r.volumeBytes;
+            total.evaluations += r.evaluations;
+            total.renderMs = std::max(total.renderMs, r.renderMs);
+            total.compositeMs = std::max(total.compositeMs, r.compositeMs);
+        }
+        JsonObject t;
+        t.set("samples", total.samples);
+        t.set("ghost_samples", total.ghosts);
+        t.set("device_bytes", total.deviceBytes);
+        t.set("volume_bytes", total.volumeBytes);
+        t.set("mls_evaluations", total.evaluations);
+        t.set("render_ms_max", total.renderMs);
+        t.set("composite_ms_max", total.compositeMs);
+        d.set("totals", t);
+        j.set("distributed", d);
+    }
     return j;
 }
 

@@ -12,6 +12,15 @@
 #include "scene/volume_data.h"
 
 namespace vmls {
+namespace {
+
+void checkLights(const Scene& scene) {
+    for (const DirectionalLight& light : scene.lighting.lights)
+        if (glm::length(light.direction) == 0.0)
+            fail(scene.file.string(), ": [[lighting.lights]] direction must not be zero");
+}
+
+}  // namespace
 
 IntegratorSettings Prepared::settings() const {
     return IntegratorSettings::of(scene.integration, scene.lighting, range, unit());
@@ -104,10 +113,32 @@ Prepared prepareScene(Scene scene, bool truth, const VolumeData* samples) {
             p.irregular = gridSamples(p.scene, p.grid);
     }
     p.range = transferRange(p.scene.volume, p.grid.minValue, p.grid.maxValue);
-    for (const DirectionalLight& light : p.scene.lighting.lights)
-        if (glm::length(light.direction) == 0.0)
-            fail(p.scene.file.string(), ": [[lighting.lights]] direction must not be zero");
+    checkLights(p.scene);
     p.ranges = buildValueRanges(p);
+    return p;
+}
+
+bool readsInParts(const Scene& scene) {
+    const ReconstructionParams& rec = scene.reconstruction;
+    return (scene.volume.source == VolumeSource::Raw ||
+            scene.volume.source == VolumeSource::MarschnerLobb) &&
+           rec.neighbourSearch != NeighbourSearch::Octree && rec.method != Method::TetLinear &&
+           rec.supportShape != SupportShape::Ellipsoid;
+}
+
+Prepared prepareGridGeometry(Scene scene, bool truth) {
+    Prepared p;
+    p.scene = std::move(scene);
+    if (truth) p.scene.integration.scheme = Scheme::Truth;
+    if (!readsInParts(p.scene))
+        fail("internal: the samples of '", p.scene.file.string(), "' cannot be read in parts");
+    const VolumeParams& v = p.scene.volume;
+    checkGridGeometry(v.dims, v.spacing, p.scene.file.string() + ": [volume]");
+    p.grid.dims = v.dims;
+    p.grid.origin = v.origin + v.translate;
+    p.grid.spacing = v.spacing;
+    resolveCamera(p.scene.camera, p.grid.box());
+    checkLights(p.scene);
     return p;
 }
 

@@ -51,4 +51,14 @@ struct VolumeData;
 /// samples are borrowed stays borrowed).
 Prepared prepareScene(Scene scene, bool truth = false, const VolumeData* samples = nullptr);
 
+/// Whether a scene's samples can be read in parts (source = "raw" or "marschner_lobb" on its index
+/// window; neither the octree nor per-sample supports need the whole grid).
+bool readsInParts(const Scene& scene);
+
+/// The preparation of such a scene without its samples: the grid's geometry (dims, origin with
+/// the translation, spacing; no values), the resolved camera and the checks of prepareScene. The
+/// value range, the transfer range and the skipping ranges are the caller's, who reads the parts
+/// (a data-parallel rank: src/distributed).
+Prepared prepareGridGeometry(Scene scene, bool truth);
+
 }  // namespace vmls

@@ -45,26 +45,42 @@ double gridOvershootBound(const ReconstructionParams& mls, const glm::uvec3& dim
     return kSafety * worst;
 }
 
-std::shared_ptr<const ValueRangeGrid> gridValueRanges(const RegularGrid& grid,
-                                                      const ReconstructionParams& mls) {
-    const Box box = grid.box();
-    ValueRangeBuilder builder(box, macrocellDims(box, kCellUnits * grid.unit()));
+ValueRangeBuilder gridRangeBuilder(const RegularGrid& whole) {
+    const Box box = whole.box();
+    return ValueRangeBuilder(box, macrocellDims(box, kCellUnits * whole.unit()));
+}
+
+void addGridSamples(ValueRangeBuilder& builder, const RegularGrid& grid,
+                    const ReconstructionParams& mls) {
     // A sample reaches the points within its support (MLS: h spacings per axis; the kernels: the
     // 4 x 4 x 4 window, 2 spacings).
     const double reach = mls.method == Method::Mls ? mls.support : 2.0;
     const dvec3 half = reach * grid.spacing;
+    const std::span<const float> samples = grid.samples();
     for (uint32_t k = 0; k < grid.dims.z; ++k)
         for (uint32_t j = 0; j < grid.dims.y; ++j)
             for (uint32_t i = 0; i < grid.dims.x; ++i) {
                 const dvec3 x = grid.origin + dvec3(i, j, k) * grid.spacing;
-                builder.add(x - half, x + half, grid.samples()[grid.index(i, j, k)]);
+                builder.add(x - half, x + half, samples[grid.index(i, j, k)]);
             }
+}
+
+std::shared_ptr<const ValueRangeGrid> finishGridRanges(ValueRangeBuilder& builder,
+                                                       const RegularGrid& whole,
+                                                       const ReconstructionParams& mls) {
     double overshoot = 1.0;
-    if (mls.method == Method::Mls) overshoot = gridOvershootBound(mls, grid.dims);
+    if (mls.method == Method::Mls) overshoot = gridOvershootBound(mls, whole.dims);
     // The B-spline's linear extension folds weights of -1/6 per axis into the face samples.
     if (mls.method == Method::Bspline) overshoot = std::pow(5.0 / 3.0, 3.0);
-    const double margin = kFloatMargin * (grid.maxValue - grid.minValue);
+    const double margin = kFloatMargin * (whole.maxValue - whole.minValue);
     return std::make_shared<ValueRangeGrid>(builder.finish(overshoot, margin));
+}
+
+std::shared_ptr<const ValueRangeGrid> gridValueRanges(const RegularGrid& grid,
+                                                      const ReconstructionParams& mls) {
+    ValueRangeBuilder builder = gridRangeBuilder(grid);
+    addGridSamples(builder, grid, mls);
+    return finishGridRanges(builder, grid, mls);
 }
 
 std::shared_ptr<const ValueRangeGrid> pointValueRanges(const IrregularVolume& v,

@@ -21,6 +21,16 @@ double gridOvershootBound(const ReconstructionParams& mls, const glm::uvec3& dim
 std::shared_ptr<const ValueRangeGrid> gridValueRanges(const RegularGrid& grid,
                                                       const ReconstructionParams& mls);
 
+/// The same in parts (the bricks of data-parallel ranks): a builder over the whole grid's box
+/// (`whole` needs its geometry only), each part's samples added, the builders' raw ranges merged
+/// (ValueRangeBuilder::rawRanges: least low, largest high), then finished with the whole grid's
+/// dims and value range. gridValueRanges is these three steps over one part, the grid.
+ValueRangeBuilder gridRangeBuilder(const RegularGrid& whole);
+void addGridSamples(ValueRangeBuilder& builder, const RegularGrid& part,
+                    const ReconstructionParams& mls);
+std::shared_ptr<const ValueRangeGrid> finishGridRanges(ValueRangeBuilder& builder,
+                                                       const RegularGrid& whole,
+                                                       const ReconstructionParams& mls);
 struct IrregularVolume;
 /// The ranges of scattered samples by MLS through their octree, or of tet_linear's tets.
 std::shared_ptr<const ValueRangeGrid> pointValueRanges(const IrregularVolume& v,

@@ -47,6 +47,9 @@ public:
     /// c +- (overshoot h + margin) per macrocell, rounded outwards to floats.
     ValueRangeGrid finish(double overshoot, double margin);
     const Box& box() const { return m_grid.box; }
+    /// [lo, hi] per macrocell of the samples added so far (lo > hi: none), before finish: what
+    /// builders over parts of the samples merge.
+    std::vector<vec2>& rawRanges() { return m_grid.ranges; }
     const glm::uvec3& dims() const { return m_grid.dims; }
 
 private:

@@ -39,10 +39,11 @@ double decode(const unsigned char* p, DType dtype, bool bigEndian) {
 }  // namespace
 
 RegularGrid readRawVolume(const VolumeParams& desc, const std::filesystem::path& sceneFile) {
-    RegularGrid grid;
-    grid.dims = desc.dims;
-    grid.origin = desc.origin;
-    grid.spacing = desc.spacing;
+    return readRawVolumeBox(desc, sceneFile, glm::uvec3(0u), glm::max(desc.dims, glm::uvec3(1u)) - glm::uvec3(1u));
+}
+
+RegularGrid readRawVolumeBox(const VolumeParams& desc, const std::filesystem::path& sceneFile,
+                             const glm::uvec3& lo, const glm::uvec3& hi) {
     const std::filesystem::path& path = desc.file;
     const std::string from = cat(" (the [volume] file of scene '", sceneFile.string(), "')");
     if (path.empty()) fail(sceneFile.string(), ": [volume] source = \"raw\" needs file = \"...\"");
@@ -62,19 +63,36 @@ RegularGrid readRawVolume(const VolumeParams& desc, const std::filesystem::path&
              " = header_bytes ", desc.headerBytes, " + ", desc.dims.x, " x ", desc.dims.y, " x ",
              desc.dims.z, " samples x ", sampleBytes, " bytes (", toString(desc.dtype),
              "); check dims, dtype and header_bytes in [volume] of '", sceneFile.string(), "'");
+    if (glm::any(glm::greaterThan(lo, hi)) || glm::any(glm::greaterThanEqual(hi, desc.dims)))
+        fail("internal: a box of samples outside the grid of raw volume file '", path.string(), "'");
 
+    RegularGrid grid;
+    grid.dims = hi - lo + glm::uvec3(1u);
+    grid.origin = desc.origin + dvec3(lo) * desc.spacing;
+    grid.spacing = desc.spacing;
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) fail("cannot open raw volume file '", path.string(), "': ", std::strerror(errno));
-    std::vector<unsigned char> bytes(size_t(count) * sampleBytes);
-    const bool ok = fseeko(f, off_t(desc.headerBytes), SEEK_SET) == 0 &&
-                    std::fread(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    // Whole rows of x; one read when the box is the whole grid.
+    const bool whole = grid.dims == desc.dims;
+    const size_t rowBytes = size_t(grid.dims.x) * sampleBytes;
+    const size_t rows = whole ? 1 : size_t(grid.dims.y) * grid.dims.z;
+    const size_t chunk = whole ? size_t(count) * sampleBytes : rowBytes;
+    std::vector<unsigned char> bytes(chunk * rows);
+    bool ok = true;
+    for (size_t r = 0; r < rows && ok; ++r) {
+        const uint64_t j = lo.y + r % grid.dims.y, k = lo.z + r / grid.dims.y;
+        const uint64_t first = whole ? 0 : (k * desc.dims.y + j) * desc.dims.x + lo.x;
+        ok = fseeko(f, off_t(desc.headerBytes + first * sampleBytes), SEEK_SET) == 0 &&
+             std::fread(bytes.data() + r * chunk, 1, chunk, f) == chunk;
+    }
     const int err = errno;
     std::fclose(f);
     if (!ok) fail("cannot read raw volume file '", path.string(), "': ", std::strerror(err));
 
-    grid.values.resize(size_t(count));
-    for (size_t n = 0; n < size_t(count); ++n)
-        grid.values[n] = float(decode(bytes.data() + n * sampleBytes, desc.dtype, desc.bigEndian));
+    const size_t n = size_t(grid.dims.x) * grid.dims.y * grid.dims.z;
+    grid.values.resize(n);
+    for (size_t i = 0; i < n; ++i)
+        grid.values[i] = float(decode(bytes.data() + i * sampleBytes, desc.dtype, desc.bigEndian));
     grid.checkFinite(cat("raw volume file '", path.string(), "'"));
     grid.updateValueRange();
     return grid;

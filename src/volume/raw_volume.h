@@ -14,4 +14,9 @@ namespace vmls {
 /// shorter or longer than the samples and header, or holds a NaN or infinite sample.
 RegularGrid readRawVolume(const VolumeParams& desc, const std::filesystem::path& sceneFile);
 
+/// The samples [lo, hi] (inclusive, per axis) of that grid: what one rank of a data-parallel
+/// render reads (its brick and ghosts), row by row; the same checks of the file.
+RegularGrid readRawVolumeBox(const VolumeParams& desc, const std::filesystem::path& sceneFile,
+                             const glm::uvec3& lo, const glm::uvec3& hi);
+
 }  // namespace vmls

@@ -1,0 +1,122 @@
+// A rank's part of the volume: a sub-grid with ghost layers, or the samples whose supports reach
+// its brick, with the octree over them.
+#include "distributed/brick_volume.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace vmls {
+namespace {
+
+bool overlaps(const Box& a, const Box& b) {
+    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+bool inside(const dvec3& p, const Box& b) {
+    return p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y && p.z >= b.lo.z &&
+           p.z <= b.hi.z;
+}
+
+}  // namespace
+
+RenderInputs BrickVolume::renderInputs(const Prepared& global) const {
+    RenderInputs in = global.renderInputs();
+    if (irregular) {
+        in.volume.points = &points;
+        in.volume.octree = &octree;
+    } else {
+        in.volume.grid = &grid;
+    }
+    // The box stays the whole data's: the GPU's coordinates are relative to its centre on every
+    // rank as in one process (renderOrigin), hull spans included, so the ranks agree on them.
+    return in;
+}
+
+void brickSampleBox(const RegularGrid& whole, const Brick& b, double margin, double support,
+                    bool ghosts, glm::uvec3& lo, glm::uvec3& hi) {
+    // Ghost layers: the step past a face, then the support (a grid's window is `support`
+    // spacings per axis; 2 for the spline methods) and a layer against rounding.
+    lo = b.cellLo;
+    hi = b.cellHi;
+    if (!ghosts) return;
+    for (int a = 0; a < 3; ++a) {
+        const uint32_t layers =
+            uint32_t(std::ceil(margin / whole.spacing[a] + std::max(support, 2.0))) + 1u;
+        lo[a] = lo[a] > layers ? lo[a] - layers : 0u;
+        hi[a] = std::min(hi[a] + layers, whole.dims[a] - 1u);
+    }
+}
+
+BrickVolume gridBrick(RegularGrid part, const Brick& b) {
+    BrickVolume v;
+    v.grid = std::move(part);
+    v.samples = v.grid.values.size();
+    const glm::uvec3 own = b.cellHi - b.cellLo + glm::uvec3(1u);
+    v.ghosts = v.samples - size_t(own.x) * own.y * own.z;
+    v.held = v.grid.box();
+    return v;
+}
+
+BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts) {
+    BrickVolume v;
+    const ReconstructionParams& rec = global.scene.reconstruction;
+    const IrregularVolume* irr = global.irregular.get();
+    if (!irr) {
+        const RegularGrid& g = global.grid;
+        glm::uvec3 lo, hi;
+        brickSampleBox(g, b, margin, rec.support, ghosts, lo, hi);
+        RegularGrid part;
+        part.dims = hi - lo + glm::uvec3(1u);
+        part.origin = g.origin + dvec3(lo) * g.spacing;
+        part.spacing = g.spacing;
+        part.values.resize(size_t(part.dims.x) * part.dims.y * part.dims.z);
+        const std::span<const float> s = g.samples();
+        for (uint32_t k = 0; k < part.dims.z; ++k)
+            for (uint32_t j = 0; j < part.dims.y; ++j) {
+                const size_t from = g.index(lo.x, lo.y + j, lo.z + k);
+                std::copy_n(s.begin() + std::ptrdiff_t(from), part.dims.x,
+                            part.values.begin() + std::ptrdiff_t(part.index(0, j, k)));
+            }
+        part.minValue = g.minValue;
+        part.maxValue = g.maxValue;
+        return gridBrick(std::move(part), b);
+    }
+    if (irr->tetLinear)
+        fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
+             "in one process or with --distribute image");
+    // The samples whose support (its bounding ball) reaches the brick widened by the margin.
+    const PointSet& all = irr->points;
+    Box reach = b.own;
+    reach.lo -= dvec3(margin);
+    reach.hi += dvec3(margin);
+    v.irregular = true;
+    v.points.unit = all.unit;
+    for (size_t i = 0; i < all.size(); ++i) {
+        const dvec3& p = all.positions[i];
+        const bool own = inside(p, b.own);
+        if (ghosts ? !overlaps({p - dvec3(all.radii[i]), p + dvec3(all.radii[i])}, reach) : !own)
+            continue;
+        v.points.positions.push_back(p);
+        v.points.values.push_back(all.values[i]);
+        v.points.radii.push_back(all.radii[i]);
+        if (all.ellipsoidal()) v.points.metrics.push_back(all.metrics[i]);
+        v.ghosts += own ? 0u : 1u;
+    }
+    v.samples = v.points.size();
+    if (v.empty()) {
+        v.held = b.own;
+        return v;
+    }
+    v.held = v.points.box();
+    OctreeParams params;
+    params.subcells = rec.octreeSubcells;
+    params.rootLo = irr->octree.lo;
+    params.rootSize = irr->octree.size;
+    v.octree = RedundantOctree::build(v.points, params);
+    return v;
+}
+
+}  // namespace vmls

@@ -1,0 +1,46 @@
+// What one rank of a data-parallel render holds: its brick's samples and the ghost samples whose
+// support reaches into it, with its own neighbour structure (a grid's index window, or an octree
+// over the held samples); the hull and the value ranges of empty-space skipping stay the whole
+// data's (they are small, and the spans are cut to the brick: render/scene_renderer SpanClip).
+#pragma once
+
+#include <cstddef>
+
+#include "distributed/decomposition.h"
+#include "points/octree.h"
+#include "points/point_set.h"
+#include "render/scene_renderer.h"
+#include "scene/prepared_scene.h"
+#include "volume/regular_grid.h"
+
+namespace vmls {
+
+struct BrickVolume {
+    RegularGrid grid;  // a grid's brick: its cells' samples and the ghost layers around them
+    PointSet points;   // scattered samples (mesh vertices, points): those reaching the brick
+    RedundantOctree octree;
+    bool irregular = false;
+    size_t samples = 0;  // held, ghosts included
+    size_t ghosts = 0;   // held samples outside the brick (a grid: outside its cells' corners)
+    Box held;            // the held samples' box
+
+    /// Nothing to render: no held sample (every ray is transparent here).
+    bool empty() const { return samples == 0; }
+    /// The renderer's inputs over `global`'s settings, tables' range, hull and value ranges.
+    RenderInputs renderInputs(const Prepared& global) const;
+};
+
+/// The samples [lo, hi] (inclusive) a grid's brick holds: its cells' corners and, with `ghosts`,
+/// the layers that `margin` (world) and the support need around them, within the grid.
+void brickSampleBox(const RegularGrid& whole, const Brick& b, double margin, double support,
+                    bool ghosts, glm::uvec3& lo, glm::uvec3& hi);
+
+/// A grid's brick from its samples [lo, hi] read alone (`part`, at its place in the grid).
+BrickVolume gridBrick(RegularGrid part, const Brick& b);
+
+/// The samples of brick `b` of `global`'s volume and, with `ghosts`, those within `margin`
+/// (world: the longest interval a ray takes past a face, SpanClip) plus one support of it.
+/// Throws Error for what a brick cannot hold (tet_linear's tets).
+BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts);
+
+}  // namespace vmls

@@ -1,0 +1,120 @@
+// Bricks rendered one after the other on one device and composited on the host.
+#include "distributed/bricked_render.h"
+
+#include <algorithm>
+#include <iostream>
+#include <optional>
+
+#include "core/error.h"
+#include "distributed/brick_volume.h"
+#include "distributed/decomposition.h"
+#include "render/scene_renderer.h"
+#include "shared/raycast_layout.h"
+
+namespace vmls {
+namespace {
+
+size_t octreeArray(const RedundantOctree& o) { return std::max(o.refs.size(), o.nodes.size()); }
+
+void checkRender(const GpuContext& ctx, const Rendering& r) {
+    if (ctx.validation().errors + ctx.validation().warnings > 0)
+        fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
+             " errors and ", ctx.validation().warnings.load(), " warnings");
+    if (r.stats.unfinishedRays > 0)
+        fail(r.stats.unfinishedRays, " rays did not finish within ", r.stats.passes,
+             " passes; this is a bug, please report it");
+}
+
+}  // namespace
+
+size_t largestVolumeArray(const Prepared& p) {
+    if (!p.irregular) return (p.grid.samples().size() + VMLS_VOLUME_PARTS - 1) / VMLS_VOLUME_PARTS;
+    const IrregularVolume& v = *p.irregular;
+    const RedundantOctree& o = v.tetLinear ? v.tetLinear->octree : v.octree;
+    return std::max(octreeArray(o), v.points.size());
+}
+
+Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTables& tables,
+                        const CameraBasis& camera, size_t elementLimit, int minBricks) {
+    const size_t limit = elementLimit > 0 ? elementLimit : size_t(ctx.limits().maxTexelBufferElements);
+    const size_t largest = largestVolumeArray(p);
+    if (largest <= limit && minBricks <= 1) {
+        SceneRenderer renderer(ctx, p.renderInputs(), tables);
+        Rendering r = renderer.render(camera);
+        checkRender(ctx, r);
+        return r;
+    }
+    if (p.irregular && p.irregular->tetLinear)
+        fail("the octree of method = \"tet_linear\" has ", largest, " elements, more than one "
+             "binding holds (", limit, "); only method = \"mls\" renders in bricks");
+    // Bricks enough for the arrays plus their ghosts; more where a brick still does not fit.
+    const IrregularVolume* irr = p.irregular.get();
+    const double step = double(float(tables.lengths[0]) * float(p.unit()));
+    const Box domain = irr ? irr->box : p.grid.box();
+    const size_t cap = irr ? irr->points.size() : size_t(p.grid.dims.x - 1) * (p.grid.dims.y - 1) *
+                                                      (p.grid.dims.z - 1);
+    int bricks = std::max(minBricks, int((largest * 3 / 2 + limit - 1) / limit));
+    for (;; bricks *= 2) {
+        if (size_t(bricks) > cap)
+            fail("the volume's arrays (", largest, " elements) do not fit one binding (", limit,
+                 ") even in ", cap, " bricks");
+        std::optional<Decomposition> split;
+        try {
+            split = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, bricks)
+                        : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, bricks);
+        } catch (const Error&) {
+            fail("the volume's arrays (", largest, " elements) do not fit one binding (", limit,
+                 "): its samples cannot be split into the ", bricks, " bricks that would take");
+        }
+        const Decomposition& d = *split;
+        std::cerr << "vmls: the volume's largest array has " << largest << " elements, more than "
+                  << "one binding holds (" << limit << "); rendering it in " << bricks
+                  << " bricks\n";
+        // Front to back: each brick's image composes behind the ones before it.
+        const std::vector<int> order = d.visibilityOrder(camera.eye);
+        Rendering out;
+        out.image.width = camera.width;
+        out.image.height = camera.height;
+        out.image.pixels.assign(size_t(camera.width) * camera.height, vec4(0.0f));
+        out.evaluations.assign(out.image.pixels.size(), 0u);
+        RenderStats& stats = out.stats;
+        bool fits = true;
+        for (int b : order) {
+            const BrickVolume v = makeBrickVolume(p, d.bricks()[size_t(b)], step * (1.0 + 1e-3), true);
+            if (v.empty()) continue;
+            if ((v.irregular ? std::max(octreeArray(v.octree), v.points.size())
+                             : v.grid.samples().size() / VMLS_VOLUME_PARTS) > limit) {
+                fits = false;
+                break;
+            }
+            SceneRenderer renderer(ctx, v.renderInputs(p), tables);
+            renderer.setSpanClip(SpanClip{domain, d.bricks()[size_t(b)].own, step});
+            const Rendering r = renderer.render(camera);
+            checkRender(ctx, r);
+            for (size_t i = 0; i < out.image.pixels.size(); ++i) {
+                vec4& acc = out.image.pixels[i];
+                acc += (1.0f - acc.a) * r.image.pixels[i];
+                out.evaluations[i] += r.evaluations[i];
+            }
+            stats.renderMs += r.stats.renderMs;
+            stats.fallbacks += r.stats.fallbacks;
+            stats.candidatesVisited += r.stats.candidatesVisited;
+            stats.neighboursUsed += r.stats.neighboursUsed;
+            stats.passes += r.stats.passes;
+            stats.tiles += r.stats.tiles;
+            stats.skipEmpty = r.stats.skipEmpty;
+            stats.transparentCells = r.stats.transparentCells;
+            stats.stepsPerPass = r.stats.stepsPerPass;
+            stats.skippedShare += r.stats.skippedShare / bricks;
+        }
+        if (!fits) continue;
+        stats.width = camera.width;
+        stats.height = camera.height;
+        stats.device = ctx.deviceName();
+        stats.bricks = uint32_t(bricks);
+        summarizeEvaluations(out.evaluations, camera.width, stats);
+        return out;
+    }
+}
+
+}  // namespace vmls

@@ -1,0 +1,344 @@
+// Data- and image-parallel renders over MPI: the decomposition, each rank's render, ordered
+// compositing ("over" front to back) and the gather to rank 0.
+#include "distributed/distributed_render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "core/error.h"
+#include "distributed/brick_volume.h"
+#include "distributed/decomposition.h"
+#include "distributed/mpi_session.h"
+#include "render/scene_renderer.h"
+#include "scene/grid_loading.h"
+#include "scene/value_ranges.h"
+
+#ifdef VMLS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace vmls {
+
+Distribute parseDistribute(const std::string& text) {
+    if (text == "data") return Distribute::Data;
+    if (text == "image") return Distribute::Image;
+    fail("--distribute must be \"data\" or \"image\", not \"", text, "\"");
+}
+
+Compositing parseCompositing(const std::string& text) {
+    if (text == "direct") return Compositing::Direct;
+    if (text == "reduce_scatter") return Compositing::ReduceScatter;
+    fail("--compositing must be \"direct\" or \"reduce_scatter\", not \"", text, "\"");
+}
+
+#ifndef VMLS_HAVE_MPI
+
+Rendering renderDistributed(const Prepared&, const PreintTables&, const CameraBasis&, GpuOptions,
+                            const DistributedOptions&, std::shared_ptr<const BrickVolume>) {
+    fail("this vmls was built without MPI; a distributed render needs it (Debian: libopenmpi-dev)");
+}
+
+PartPrepared prepareInParts(Scene, bool, bool) {
+    fail("this vmls was built without MPI; a distributed render needs it (Debian: libopenmpi-dev)");
+}
+
+#else
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// One rank's render with the checks of a one-process render (validation, finished rays).
+Rendering renderChecked(const GpuContext& ctx, SceneRenderer& renderer, const CameraBasis& camera) {
+    Rendering r = renderer.render(camera);
+    if (ctx.validation().errors + ctx.validation().warnings > 0)
+        fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
+             " errors and ", ctx.validation().warnings.load(), " warnings");
+    if (r.stats.unfinishedRays > 0)
+        fail(r.stats.unfinishedRays, " rays did not finish within ", r.stats.passes,
+             " passes; this is a bug, please report it");
+    return r;
+}
+
+/// A rank's device: with several suitable ones and none asked for, the one of its local rank.
+GpuOptions deviceOfRank(GpuOptions gpu, const MpiSession& mpi) {
+    if (gpu.device >= 0) return gpu;
+    std::vector<uint32_t> suitable;
+    for (const DeviceInfo& d : GpuContext::enumerateDevices())
+        if (d.suitable) suitable.push_back(d.index);
+    if (suitable.size() > 1) gpu.device = int(suitable[size_t(mpi.localRank()) % suitable.size()]);
+    return gpu;
+}
+
+/// "over" for MPI_Reduce_scatter_block: inout = in over inout, `in` being the lower rank of the
+/// visibility-ordered communicator (the nearer brick); RGBA premultiplied, 4 floats per item.
+void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
+    const float* f = static_cast<const float*>(in);
+    float* b = static_cast<float*>(inout);
+    for (int i = 0; i < *len; ++i, f += 4, b += 4) {
+        const float t = 1.0f - f[3];
+        for (int c = 0; c < 4; ++c) b[c] = f[c] + t * b[c];
+    }
+}
+
+/// The figures every rank sends to rank 0, as doubles.
+struct RankFigures {
+    double samples, ghosts, deviceBytes, volumeBytes, evaluations, renderMs, compositeMs;
+    double fallbacks, candidates, neighbours, passes, skipped, transparent;
+};
+
+}  // namespace
+
+/// The rays' samples sit at k * step (float, as the shaders place them): the longest table length.
+static double sampleStep(const std::vector<double>& lengths, double unit) {
+    return double(float(lengths[0]) * float(unit));
+}
+
+PartPrepared prepareInParts(Scene scene, bool truth, bool ghosts) {
+    const MpiSession& mpi = MpiSession::current();
+    PartPrepared out;
+    Prepared& p = out.p;
+    p = prepareGridGeometry(std::move(scene), truth);
+    const Decomposition d = Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing,
+                                                  mpi.size());
+    const Brick& brick = d.bricks()[size_t(mpi.rank())];
+    const double step = sampleStep(tableLengths(p.scene.integration), p.unit());
+    glm::uvec3 lo, hi;
+    brickSampleBox(p.grid, brick, step * (1.0 + 1e-3), p.scene.reconstruction.support, ghosts, lo,
+                   hi);
+    RegularGrid part = loadRegularGridBox(p.scene.volume, p.scene.file, lo, hi);
+    part.origin += p.scene.volume.translate;
+    // The whole grid's value range, and the transfer function's.
+    double range[2] = {-part.minValue, part.maxValue};
+    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    p.grid.minValue = part.minValue = -range[0];
+    p.grid.maxValue = part.maxValue = range[1];
+    p.range = transferRange(p.scene.volume, p.grid.minValue, p.grid.maxValue);
+    // Skipping: every rank adds its samples to a builder over the whole grid; the raw ranges
+    // merge over ranks (each sample is some rank's), then finish as one process's do.
+    const ReconstructionParams& rec = p.scene.reconstruction;
+    if (p.scene.integration.skipEmpty && rec.method != Method::Analytic) {
+        ValueRangeBuilder builder = gridRangeBuilder(p.grid);
+        addGridSamples(builder, part, rec);
+        std::vector<vec2>& raw = builder.rawRanges();
+        std::vector<float> low(raw.size()), high(raw.size());
+        for (size_t i = 0; i < raw.size(); ++i) {
+            low[i] = raw[i].x;
+            high[i] = raw[i].y;
+        }
+        MPI_Allreduce(MPI_IN_PLACE, low.data(), int(low.size()), MPI_FLOAT, MPI_MIN, MPI_COMM_WORLD);
+        MPI_Allreduce(MPI_IN_PLACE, high.data(), int(high.size()), MPI_FLOAT, MPI_MAX, MPI_COMM_WORLD);
+        for (size_t i = 0; i < raw.size(); ++i) raw[i] = vec2(low[i], high[i]);
+        p.ranges = finishGridRanges(builder, p.grid, rec);
+    }
+    out.brick = std::make_shared<const BrickVolume>(gridBrick(std::move(part), brick));
+    return out;
+}
+
+Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
+                            const CameraBasis& camera, GpuOptions gpu,
+                            const DistributedOptions& options,
+                            std::shared_ptr<const BrickVolume> read) {
+    const MpiSession& mpi = MpiSession::current();
+    const int rank = mpi.rank(), n = mpi.size();
+    const size_t pixels = size_t(camera.width) * camera.height;
+    // Data-parallel: bricks balanced by samples (a rank count the data cannot split fails here,
+    // on every rank alike, before any device work).
+    const IrregularVolume* irr = p.irregular.get();
+    std::optional<Decomposition> d;
+    if (options.mode == Distribute::Data)
+        d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
+                : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
+    GpuContext ctx(deviceOfRank(gpu, mpi));
+
+    Rendering local;
+    double compositeMs = 0.0;
+    uint64_t samples = 0, ghosts = 0, volumeBytes = 0;
+    std::vector<vec4> image;              // rank 0: the composited image
+    std::vector<uint32_t> evaluations;    // rank 0: summed over ranks
+    if (options.mode == Distribute::Image) {
+        // Bands of rows over the whole volume; rank 0 gathers them.
+        const uint32_t first = uint32_t(uint64_t(camera.height) * uint64_t(rank) / uint64_t(n));
+        const uint32_t last = uint32_t(uint64_t(camera.height) * uint64_t(rank + 1) / uint64_t(n));
+        samples = p.irregular ? p.irregular->points.size() : p.grid.samples().size();
+        if (last > first) {
+            SceneRenderer renderer(ctx, p.renderInputs(), tables);
+            renderer.setRows(first, last - first);
+            local = renderChecked(ctx, renderer, camera);
+            volumeBytes = renderer.renderer().volumeBytes();
+        } else {
+            local.image.pixels.assign(pixels, vec4(0.0f));
+            local.evaluations.assign(pixels, 0u);
+        }
+        // Compositing time starts when every rank has rendered (the wait for the slowest is
+        // load imbalance, not compositing).
+        MPI_Barrier(MPI_COMM_WORLD);
+        const auto t0 = Clock::now();
+        std::vector<int> counts(static_cast<size_t>(n)), displs(static_cast<size_t>(n));
+        for (int r = 0; r < n; ++r) {
+            const uint64_t a = uint64_t(camera.height) * uint64_t(r) / uint64_t(n);
+            const uint64_t b = uint64_t(camera.height) * uint64_t(r + 1) / uint64_t(n);
+            counts[size_t(r)] = int((b - a) * camera.width);
+            displs[size_t(r)] = int(a * camera.width);
+        }
+        const size_t mine = size_t(first) * camera.width;
+        const int count = counts[size_t(rank)];
+        if (rank == 0) {
+            image.resize(pixels);
+            evaluations.resize(pixels);
+        }
+        std::vector<int> counts4(counts), displs4(displs);
+        for (int r = 0; r < n; ++r) {
+            counts4[size_t(r)] *= 4;
+            displs4[size_t(r)] *= 4;
+        }
+        MPI_Gatherv(local.image.pixels.data() + mine, count * 4, MPI_FLOAT, image.data(),
+                    counts4.data(), displs4.data(), MPI_FLOAT, 0, MPI_COMM_WORLD);
+        MPI_Gatherv(local.evaluations.data() + mine, count, MPI_UINT32_T, evaluations.data(),
+                    counts.data(), displs.data(), MPI_UINT32_T, 0, MPI_COMM_WORLD);
+        compositeMs = msSince(t0);
+    } else {
+        // Each rank renders its own brick's spans of every ray.
+        const Brick& brick = d->bricks()[size_t(rank)];
+        const double step = sampleStep(tables.lengths, p.unit());
+        if (read && sampleStep(tableLengths(p.scene.integration), p.unit()) != step)
+            fail("internal: the tables' longest length is not the one the brick was read for");
+        std::shared_ptr<const BrickVolume> own =
+            read ? read
+                 : std::make_shared<const BrickVolume>(
+                       makeBrickVolume(p, brick, step * (1.0 + 1e-3), options.ghosts));
+        const BrickVolume& v = *own;
+        samples = v.samples;
+        ghosts = v.ghosts;
+        if (!v.empty()) {
+            SceneRenderer renderer(ctx, v.renderInputs(p), tables);
+            renderer.setSpanClip(SpanClip{irr ? irr->box : p.grid.box(), brick.own, step});
+            local = renderChecked(ctx, renderer, camera);
+            volumeBytes = renderer.renderer().volumeBytes();
+        } else {
+            local.image.pixels.assign(pixels, vec4(0.0f));
+            local.evaluations.assign(pixels, 0u);
+        }
+        // Visibility order for this eye: the ranks renumbered front to back.
+        // Compositing time starts when every rank has rendered (the wait for the slowest is
+        // load imbalance, not compositing).
+        MPI_Barrier(MPI_COMM_WORLD);
+        const auto t0 = Clock::now();
+        const std::vector<int> order = d->visibilityOrder(camera.eye);
+        int position = 0, rootPosition = 0;
+        for (int i = 0; i < n; ++i) {
+            if (order[size_t(i)] == rank) position = i;
+            if (order[size_t(i)] == 0) rootPosition = i;
+        }
+        MPI_Comm ordered;
+        MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
+        MPI_Datatype rgba;
+        MPI_Type_contiguous(4, MPI_FLOAT, &rgba);
+        MPI_Type_commit(&rgba);
+        // Each rank composites one block of pixels (the last ones padded with transparency).
+        const size_t block = (pixels + size_t(n) - 1) / size_t(n);
+        std::vector<vec4> padded(block * size_t(n), vec4(0.0f));
+        std::copy(local.image.pixels.begin(), local.image.pixels.end(), padded.begin());
+        std::vector<vec4> mineComposited(block, vec4(0.0f));
+        if (options.compositing == Compositing::Direct) {
+            // Direct send: block j of every rank goes to rank j, which composes the n layers it
+            // receives in visibility order (position order of the ordered communicator).
+            std::vector<vec4> layers(block * size_t(n));
+            MPI_Alltoall(padded.data(), int(block), rgba, layers.data(), int(block), rgba, ordered);
+            for (size_t i = 0; i < block; ++i) {
+                vec4 acc(0.0f);
+                for (int j = 0; j < n; ++j) {
+                    const vec4& c = layers[size_t(j) * block + i];
+                    acc += (1.0f - acc.a) * c;
+                }
+                mineComposited[i] = acc;
+            }
+        } else {
+            // MPI_Reduce_scatter_block with a non-commutative "over": the standard fixes the
+            // operand order by rank, which the ordered communicator makes the visibility order.
+            MPI_Op over;
+            MPI_Op_create(&overOp, 0, &over);
+            MPI_Reduce_scatter_block(padded.data(), mineComposited.data(), int(block), rgba, over,
+                                     ordered);
+            MPI_Op_free(&over);
+        }
+        std::vector<vec4> gathered(position == rootPosition ? block * size_t(n) : 0);
+        MPI_Gather(mineComposited.data(), int(block), rgba, gathered.data(), int(block), rgba,
+                   rootPosition, ordered);
+        if (rank == 0) {
+            gathered.resize(pixels);
+            image = std::move(gathered);
+            evaluations.resize(pixels);
+        }
+        MPI_Reduce(local.evaluations.data(), evaluations.data(), int(pixels), MPI_UINT32_T,
+                   MPI_SUM, 0, MPI_COMM_WORLD);
+        MPI_Type_free(&rgba);
+        MPI_Comm_free(&ordered);
+        compositeMs = msSince(t0);
+    }
+
+    // Every rank's figures to rank 0.
+    const RenderStats& s = local.stats;
+    const RankFigures mine{double(samples),
+                           double(ghosts),
+                           double(ctx.peakDeviceBytes()),
+                           double(volumeBytes),
+                           double(s.mlsEvaluations),
+                           s.renderMs,
+                           compositeMs,
+                           double(s.fallbacks),
+                           double(s.candidatesVisited),
+                           double(s.neighboursUsed),
+                           double(s.passes),
+                           s.skippedShare,
+                           s.transparentCells};
+    constexpr int kFigures = int(sizeof(RankFigures) / sizeof(double));
+    std::vector<RankFigures> all(rank == 0 ? size_t(n) : 0);
+    MPI_Gather(&mine, kFigures, MPI_DOUBLE, all.data(), kFigures, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    if (rank != 0) return {};
+
+    Rendering out;
+    out.image.width = camera.width;
+    out.image.height = camera.height;
+    out.image.pixels = std::move(image);
+    out.evaluations = std::move(evaluations);
+    RenderStats& stats = out.stats;
+    stats.width = camera.width;
+    stats.height = camera.height;
+    stats.device = ctx.deviceName();
+    stats.skipEmpty = s.skipEmpty;
+    stats.stepsPerPass = s.stepsPerPass;
+    stats.distribute = options.mode == Distribute::Data ? "data" : "image";
+    if (options.mode == Distribute::Data)
+        stats.compositing = options.compositing == Compositing::Direct ? "direct" : "reduce_scatter";
+    double renderMax = 0.0, compositeMax = 0.0;
+    for (int r = 0; r < n; ++r) {
+        const RankFigures& f = all[size_t(r)];
+        stats.ranks.push_back(RankStats{r, uint64_t(f.samples), uint64_t(f.ghosts),
+                                        uint64_t(f.deviceBytes), uint64_t(f.volumeBytes),
+                                        uint64_t(f.evaluations),
+                                        f.renderMs, f.compositeMs});
+        stats.fallbacks += uint64_t(f.fallbacks);
+        stats.candidatesVisited += uint64_t(f.candidates);
+        stats.neighboursUsed += uint64_t(f.neighbours);
+        stats.passes = std::max(stats.passes, uint32_t(f.passes));
+        stats.skippedShare += f.skipped / n;
+        stats.transparentCells = f.transparent;
+        renderMax = std::max(renderMax, f.renderMs);
+        compositeMax = std::max(compositeMax, f.compositeMs);
+    }
+    stats.renderMs = renderMax + compositeMax;
+    summarizeEvaluations(out.evaluations, camera.width, stats);
+    return out;
+}
+
+#endif
+
+}  // namespace vmls

@@ -1,0 +1,65 @@
+// Data past one binding on one device: a volume whose arrays exceed the binding limit renders in
+// bricks one after the other (distributed/bricked_render), equal to the image of one render.
+#include <string>
+#include <vector>
+
+#include "distributed/bricked_render.h"
+#include "gpu_fixture.h"
+#include "io/image_compare.h"
+#include "scene/prepared_scene.h"
+#include "scene/tables.h"
+
+using namespace vmls;
+using vmls::testing::GpuTest;
+
+namespace {
+
+struct Loaded {
+    Prepared p;
+    PreintTables tables;
+    CameraBasis camera;
+};
+
+Loaded load(const std::string& name, std::vector<std::string> overrides) {
+    for (const char* o : {"camera.width=48", "camera.height=48", "integration.scheme=standard",
+                          "integration.opacity_cutoff=1"})
+        overrides.emplace_back(o);
+    Loaded s{prepare(std::string(VMLS_SOURCE_DIR) + "/scenes/" + name, overrides, false), {}, {}};
+    double ms = 0.0;
+    s.tables = buildTables(s.p, ms);
+    s.camera = makeCameraBasis(s.p.scene.camera);
+    return s;
+}
+
+}  // namespace
+
+class GpuBricks : public GpuTest {};
+
+TEST_F(GpuBricks, ArraysPastTheBindingRenderInBricksAsOne) {
+    // The binding limit lowered below the volume's largest array (the octree's references, the
+    // grid's samples per part): the render splits the volume into bricks that fit.
+    for (const char* name : {"torso.toml", "torus_tets.toml", "marschner_lobb.toml"}) {
+        Loaded s = load(name, {"lighting.enabled=true"});
+        const Rendering whole = renderFitting(ctx(), s.p, s.tables, s.camera);
+        EXPECT_EQ(whole.stats.bricks, 1u) << name;
+        const size_t largest = largestVolumeArray(s.p);
+        const Rendering split = renderFitting(ctx(), s.p, s.tables, s.camera, largest / 3);
+        const ImageDiff d = compareImages(split.image, whole.image);
+        std::printf("%s: %u bricks (largest array %zu, limit %zu), RMSE %.3g, max %.3g\n", name,
+                    split.stats.bricks, largest, largest / 3, d.rmse, d.maxAbs);
+        EXPECT_GE(split.stats.bricks, 3u) << name;
+        EXPECT_LE(d.rmse, 1e-5) << name;  // fails on NaN
+        EXPECT_GT(whole.stats.mlsEvaluations, 0u) << name;
+    }
+}
+
+TEST_F(GpuBricks, NoSplitThatFitsIsAClearError) {
+    Loaded s = load("marschner_lobb.toml", {});
+    try {
+        renderFitting(ctx(), s.p, s.tables, s.camera, 2);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        std::printf("%s\n", e.what());
+        EXPECT_NE(std::string(e.what()).find("do not fit one binding"), std::string::npos) << e.what();
+    }
+}
