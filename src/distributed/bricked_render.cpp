@@ -9,6 +9,7 @@
 #include "distributed/brick_volume.h"
 #include "distributed/decomposition.h"
 #include "render/scene_renderer.h"
+#include "scene/render_scene.h"
 #include "shared/raycast_layout.h"
 
 namespace vmls {
@@ -16,14 +17,6 @@ namespace {
 
 size_t octreeArray(const RedundantOctree& o) { return std::max(o.refs.size(), o.nodes.size()); }
 
-void checkRender(const GpuContext& ctx, const Rendering& r) {
-    if (ctx.validation().errors + ctx.validation().warnings > 0)
-        fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
-             " errors and ", ctx.validation().warnings.load(), " warnings");
-    if (r.stats.unfinishedRays > 0)
-        fail(r.stats.unfinishedRays, " rays did not finish within ", r.stats.passes,
-             " passes; this is a bug, please report it");
-}
 
 }  // namespace
 
@@ -41,7 +34,7 @@ Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTa
     if (largest <= limit && minBricks <= 1) {
         SceneRenderer renderer(ctx, p.renderInputs(), tables);
         Rendering r = renderer.render(camera);
-        checkRender(ctx, r);
+        checkGpuRendering(ctx, r);
         return r;
     }
     if (p.irregular && p.irregular->tetLinear)
@@ -90,7 +83,7 @@ Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTa
             SceneRenderer renderer(ctx, v.renderInputs(p), tables);
             renderer.setSpanClip(SpanClip{domain, d.bricks()[size_t(b)].own, step});
             const Rendering r = renderer.render(camera);
-            checkRender(ctx, r);
+            checkGpuRendering(ctx, r);
             for (size_t i = 0; i < out.image.pixels.size(); ++i) {
                 vec4& acc = out.image.pixels[i];
                 acc += (1.0f - acc.a) * r.image.pixels[i];

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "distributed/decomposition.h"
 #include "distributed/mpi_session.h"
 #include "render/scene_renderer.h"
+#include "scene/render_scene.h"
 #include "scene/grid_loading.h"
 #include "scene/value_ranges.h"
 
@@ -55,15 +57,22 @@ double msSince(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// One rank's render with the checks of a one-process render (validation, finished rays).
-Rendering renderChecked(const GpuContext& ctx, SceneRenderer& renderer, const CameraBasis& camera) {
-    Rendering r = renderer.render(camera);
-    if (ctx.validation().errors + ctx.validation().warnings > 0)
-        fail("the Vulkan validation layer reported ", ctx.validation().errors.load(),
-             " errors and ", ctx.validation().warnings.load(), " warnings");
-    if (r.stats.unfinishedRays > 0)
-        fail(r.stats.unfinishedRays, " rays did not finish within ", r.stats.passes,
-             " passes; this is a bug, please report it");
+/// This rank's part of the image: `place` sets the renderer's rows or brick; no inputs (an empty
+/// band or brick): transparent, no evaluations. `volumeBytes`: the volume's device bytes.
+Rendering renderPart(const GpuContext& ctx, const RenderInputs* inputs, const PreintTables& tables,
+                     const CameraBasis& camera, const std::function<void(SceneRenderer&)>& place,
+                     uint64_t& volumeBytes) {
+    Rendering r;
+    if (!inputs) {
+        r.image.pixels.assign(size_t(camera.width) * camera.height, vec4(0.0f));
+        r.evaluations.assign(r.image.pixels.size(), 0u);
+        return r;
+    }
+    SceneRenderer renderer(ctx, *inputs, tables);
+    place(renderer);
+    r = renderer.render(camera);
+    checkGpuRendering(ctx, r);
+    volumeBytes = renderer.renderer().volumeBytes();
     return r;
 }
 
@@ -168,15 +177,9 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         const uint32_t first = uint32_t(uint64_t(camera.height) * uint64_t(rank) / uint64_t(n));
         const uint32_t last = uint32_t(uint64_t(camera.height) * uint64_t(rank + 1) / uint64_t(n));
         samples = p.irregular ? p.irregular->points.size() : p.grid.samples().size();
-        if (last > first) {
-            SceneRenderer renderer(ctx, p.renderInputs(), tables);
-            renderer.setRows(first, last - first);
-            local = renderChecked(ctx, renderer, camera);
-            volumeBytes = renderer.renderer().volumeBytes();
-        } else {
-            local.image.pixels.assign(pixels, vec4(0.0f));
-            local.evaluations.assign(pixels, 0u);
-        }
+        const RenderInputs inputs = p.renderInputs();
+        local = renderPart(ctx, last > first ? &inputs : nullptr, tables, camera,
+                           [&](SceneRenderer& r) { r.setRows(first, last - first); }, volumeBytes);
         // Compositing time starts when every rank has rendered (the wait for the slowest is
         // load imbalance, not compositing).
         MPI_Barrier(MPI_COMM_WORLD);
@@ -217,15 +220,10 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         const BrickVolume& v = *own;
         samples = v.samples;
         ghosts = v.ghosts;
-        if (!v.empty()) {
-            SceneRenderer renderer(ctx, v.renderInputs(p), tables);
-            renderer.setSpanClip(SpanClip{irr ? irr->box : p.grid.box(), brick.own, step});
-            local = renderChecked(ctx, renderer, camera);
-            volumeBytes = renderer.renderer().volumeBytes();
-        } else {
-            local.image.pixels.assign(pixels, vec4(0.0f));
-            local.evaluations.assign(pixels, 0u);
-        }
+        const RenderInputs inputs = v.renderInputs(p);
+        const SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step};
+        local = renderPart(ctx, v.empty() ? nullptr : &inputs, tables, camera,
+                           [&](SceneRenderer& r) { r.setSpanClip(clip); }, volumeBytes);
         // Visibility order for this eye: the ranks renumbered front to back.
         // Compositing time starts when every rank has rendered (the wait for the slowest is
         // load imbalance, not compositing).

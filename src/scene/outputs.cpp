@@ -69,17 +69,21 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
         d.set("mode", stats.distribute);
         if (!stats.compositing.empty()) d.set("compositing", stats.compositing);
         d.set("ranks", stats.ranks.size());
-        RankStats total;
-        for (const RankStats& r : stats.ranks) {
+        // A rank's figures; the totals' times are the slowest rank's.
+        auto figures = [](const RankStats& r, bool total) {
             JsonObject o;
             o.set("samples", r.samples);
             o.set("ghost_samples", r.ghosts);
             o.set("device_bytes", r.deviceBytes);
             o.set("volume_bytes", r.volumeBytes);
             o.set("mls_evaluations", r.evaluations);
-            o.set("render_ms", r.renderMs);
-            o.set("composite_ms", r.compositeMs);
-            d.set("rank_" + std::to_string(r.rank), o);
+            o.set(total ? "render_ms_max" : "render_ms", r.renderMs);
+            o.set(total ? "composite_ms_max" : "composite_ms", r.compositeMs);
+            return o;
+        };
+        RankStats total;
+        for (const RankStats& r : stats.ranks) {
+            d.set("rank_" + std::to_string(r.rank), figures(r, false));
             total.samples += r.samples;
             total.ghosts += r.ghosts;
             total.deviceBytes += r.deviceBytes;
@@ -88,15 +92,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             total.renderMs = std::max(total.renderMs, r.renderMs);
             total.compositeMs = std::max(total.compositeMs, r.compositeMs);
         }
-        JsonObject t;
-        t.set("samples", total.samples);
-        t.set("ghost_samples", total.ghosts);
-        t.set("device_bytes", total.deviceBytes);
-        t.set("volume_bytes", total.volumeBytes);
-        t.set("mls_evaluations", total.evaluations);
-        t.set("render_ms_max", total.renderMs);
-        t.set("composite_ms_max", total.compositeMs);
-        d.set("totals", t);
+        d.set("totals", figures(total, true));
         j.set("distributed", d);
     }
     return j;

@@ -11,6 +11,10 @@
 
 namespace vmls {
 
+/// Throws Error when the validation layer (if enabled) reported anything on `ctx` or a ray of `r`
+/// did not finish: the checks every GPU render of a scene ends with.
+void checkGpuRendering(const GpuContext& ctx, const Rendering& r);
+
 /// Renders `p` on the device `gpu` picks. Throws Error when the validation layer (if enabled)
 /// reported anything or when a ray did not finish.
 Rendering renderOnGpu(const Prepared& p, const PreintTables& tables, const CameraBasis& camera,
