@@ -1,13 +1,15 @@
 // Pipeline and descriptor creation for one compute entry point, and the barrier to the host.
 #include "gpu/compute_kernel.h"
 
+#include "core/error.h"
+
 namespace vmls {
 
 ComputeKernel::ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> spirv,
                              const std::vector<KernelBinding>& bindings,
                              const SpecializationConstants& specialization,
                              uint32_t pushConstantBytes)
-    : m_ctx(ctx), m_pushBytes(pushConstantBytes) {
+    : m_ctx(ctx), m_bindings(bindings), m_pushBytes(pushConstantBytes) {
     std::vector<vk::DescriptorSetLayoutBinding> layoutBindings;
     std::vector<vk::DescriptorPoolSize> poolSizes;
     for (const auto& b : bindings) {
@@ -44,13 +46,26 @@ ComputeKernel::ComputeKernel(const GpuContext& ctx, std::span<const uint32_t> sp
     m_set = std::move(sets[0]);
 }
 
+void ComputeKernel::checkBinding(uint32_t binding, vk::DescriptorType type) const {
+    for (const KernelBinding& b : m_bindings)
+        if (b.binding == binding) {
+            if (b.type != type)
+                fail("internal: binding ", binding, " of a kernel is a ", vk::to_string(b.type),
+                     ", not a ", vk::to_string(type));
+            return;
+        }
+    fail("internal: binding ", binding, " is not in the kernel's layout");
+}
+
 void ComputeKernel::bindBuffer(uint32_t binding, vk::DescriptorType type, vk::Buffer buffer) {
+    checkBinding(binding, type);
     vk::DescriptorBufferInfo info(buffer, 0, VK_WHOLE_SIZE);
     vk::WriteDescriptorSet write(*m_set, binding, 0, type, {}, info);
     m_ctx.device().updateDescriptorSets(write, {});
 }
 
 void ComputeKernel::bindTexelView(uint32_t binding, vk::BufferView view) {
+    checkBinding(binding, vk::DescriptorType::eUniformTexelBuffer);
     vk::WriteDescriptorSet write(*m_set, binding, 0, 1, vk::DescriptorType::eUniformTexelBuffer,
                                  nullptr, nullptr, &view);
     m_ctx.device().updateDescriptorSets(write, {});

@@ -26,6 +26,8 @@ public:
                   const SpecializationConstants& specialization,
                   uint32_t pushConstantBytes = 0);
 
+    /// Bind to a binding of the layout given at construction, of its type; any other is an
+    /// internal Error (without the validation layer, a write there would go unnoticed).
     void bindBuffer(uint32_t binding, vk::DescriptorType type, vk::Buffer buffer);
     void bindTexelView(uint32_t binding, vk::BufferView view);
     /// Records bind + dispatch of `groups` workgroups.
@@ -34,7 +36,9 @@ public:
     void pushConstants(const vk::raii::CommandBuffer& cmd, const void* data) const;
 
 private:
+    void checkBinding(uint32_t binding, vk::DescriptorType type) const;
     const GpuContext& m_ctx;
+    std::vector<KernelBinding> m_bindings;
     uint32_t m_pushBytes = 0;
     vk::raii::DescriptorSetLayout m_setLayout{nullptr};
     vk::raii::PipelineLayout m_pipelineLayout{nullptr};

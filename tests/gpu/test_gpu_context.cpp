@@ -2,7 +2,12 @@
 // counts (a test that fails on validation messages is only as good as this).
 #include <gtest/gtest.h>
 
+#include "gpu/compute_kernel.h"
+#include "gpu/gpu_buffer.h"
 #include "gpu/vulkan_context.h"
+#include "shader_registry.h"
+#include "shared/hull_layout.h"
+#include "shared/raycast_layout.h"
 #include "gpu_fixture.h"
 
 using namespace vmls;
@@ -37,4 +42,24 @@ TEST(GpuContextTest, ValidationCounterCountsInvalidUsage) {
         // A driver may refuse it too; the layer must still have reported it.
     }
     EXPECT_GE(ctx.validation().errors, 1u) << "the validation layer did not report invalid usage";
+}
+
+class ComputeKernelTest : public vmls::testing::GpuTest {};
+
+TEST_F(ComputeKernelTest, BindingOutsideTheLayoutIsAnError) {
+    // Without the validation layer a write to an undeclared binding corrupts nothing visible and
+    // fails nothing; the kernel refuses it (and a binding of another type) itself.
+    using T = vk::DescriptorType;
+    ComputeKernel kernel(ctx(), shaderSpirv(ShaderId::HullIntervals),
+                         {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                          {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
+                          {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
+                         {{VMLS_SC_WORKGROUP_X, 8u}, {VMLS_SC_WORKGROUP_Y, 8u}},
+                         sizeof(shared::HullPush));
+    GpuBuffer buffer(ctx(), 256, vk::BufferUsageFlagBits::eStorageBuffer);
+    EXPECT_NO_THROW(kernel.bindBuffer(VMLS_BINDING_HULL_OUT, T::eStorageBuffer, buffer.buffer()));
+    EXPECT_THROW(kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, buffer.buffer()), Error);
+    EXPECT_THROW(kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eStorageBuffer, buffer.buffer()), Error);
 }
