@@ -57,8 +57,9 @@ lines = [f"# Data-parallel scaling: {os.path.basename(a.scene)}, {a.size}x{a.siz
          "per rank and P x 16 / N B to rank 0 (P pixels).",
          "",
          "| N | samples / rank | ghosts / rank | S/N | volume MiB / rank | volume MiB model | device MiB / rank | "
-         "render ms (slowest) | composite ms | exchange KiB / rank | evaluations | wall s |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "host MiB / rank | render ms (slowest) | composite ms | exchange KiB / rank | evaluations | "
+         "wall s |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for row in rows:
     n, rk = row["n"], row["ranks"]
     samples = max(r["samples"] for r in rk)
@@ -68,10 +69,11 @@ for row in rows:
     vmodel = one_vol * samples / s1
     vol = max(r["volume_bytes"] for r in rk) / mib
     dev = max(r["device_bytes"] for r in rk) / mib
+    host = max(r["host_peak_bytes"] for r in rk) / mib
     render = max(r["render_ms"] for r in rk)
     comp = max(r["composite_ms"] for r in rk)
     exch = 2 * (n - 1) / n * pixels * 16 / 1024
-    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | "
+    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | {host:.0f} | "
                  f"{render:.0f} | {comp:.1f} | {exch:.0f} | {row['stats']['mls_evaluations']} | "
                  f"{row['wall']:.1f} |")
 os.makedirs(os.path.dirname(a.out), exist_ok=True)

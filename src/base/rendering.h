@@ -17,6 +17,7 @@ struct RankStats {
     uint64_t ghosts = 0;       // of those, outside its brick
     uint64_t deviceBytes = 0;  // peak device memory of its buffers
     uint64_t volumeBytes = 0;  // of those, the volume's samples and neighbour structure
+    uint64_t hostPeakBytes = 0;  // the process's peak resident memory (its whole run so far)
     uint64_t evaluations = 0;
     double renderMs = 0.0;     // its GPU time (hull pass and ray casting)
     double compositeMs = 0.0;  // wall time of the compositing exchange and the gather

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <sys/resource.h>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -76,6 +77,13 @@ Rendering renderPart(const GpuContext& ctx, const RenderInputs* inputs, const Pr
     return r;
 }
 
+/// This process's peak resident memory, bytes (Linux reports KiB).
+double hostPeakBytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return double(usage.ru_maxrss) * 1024.0;
+}
+
 /// A rank's device: with several suitable ones and none asked for, the one of its local rank.
 GpuOptions deviceOfRank(GpuOptions gpu, const MpiSession& mpi) {
     if (gpu.device >= 0) return gpu;
@@ -99,7 +107,8 @@ void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
 
 /// The figures every rank sends to rank 0, as doubles.
 struct RankFigures {
-    double samples, ghosts, deviceBytes, volumeBytes, evaluations, renderMs, compositeMs;
+    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, renderMs,
+        compositeMs;
     double fallbacks, candidates, neighbours, passes, skipped, transparent;
 };
 
@@ -288,6 +297,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                            double(ghosts),
                            double(ctx.peakDeviceBytes()),
                            double(volumeBytes),
+                           hostPeakBytes(),
                            double(s.mlsEvaluations),
                            s.renderMs,
                            compositeMs,
@@ -321,7 +331,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         const RankFigures& f = all[size_t(r)];
         stats.ranks.push_back(RankStats{r, uint64_t(f.samples), uint64_t(f.ghosts),
                                         uint64_t(f.deviceBytes), uint64_t(f.volumeBytes),
-                                        uint64_t(f.evaluations),
+                                        uint64_t(f.hostPeakBytes), uint64_t(f.evaluations),
                                         f.renderMs, f.compositeMs});
         stats.fallbacks += uint64_t(f.fallbacks);
         stats.candidatesVisited += uint64_t(f.candidates);

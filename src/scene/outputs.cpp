@@ -76,6 +76,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             o.set("ghost_samples", r.ghosts);
             o.set("device_bytes", r.deviceBytes);
             o.set("volume_bytes", r.volumeBytes);
+            o.set("host_peak_bytes", r.hostPeakBytes);
             o.set("mls_evaluations", r.evaluations);
             o.set(total ? "render_ms_max" : "render_ms", r.renderMs);
             o.set(total ? "composite_ms_max" : "composite_ms", r.compositeMs);
@@ -88,6 +89,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             total.ghosts += r.ghosts;
             total.deviceBytes += r.deviceBytes;
             total.volumeBytes += r.volumeBytes;
+            total.hostPeakBytes += r.hostPeakBytes;
             total.evaluations += r.evaluations;
             total.renderMs = std::max(total.renderMs, r.renderMs);
             total.compositeMs = std::max(total.compositeMs, r.compositeMs);
