@@ -78,8 +78,10 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     const bool cam = mode == VMLS_HULL_MODE_CAMERA;
     const uint32_t width = cam ? camera->width : 0;
     const size_t total = cam ? size_t(camera->width) * camera->height : rays->size();
-    // Camera tiles are bands of whole rows.
-    const uint32_t tileRows = cam ? std::max(1u, m_tileRays / std::max(width, 1u)) : 0;
+    // Camera tiles are bands of whole rows, no more than the image has (the buffers are made per
+    // pass: a small image's would otherwise take a full tile's 18 MiB).
+    const uint32_t tileRows =
+        cam ? std::min(camera->height, std::max(1u, m_tileRays / std::max(width, 1u))) : 0;
     const size_t tileRays = cam ? size_t(tileRows) * width : std::min<size_t>(m_tileRays, total);
     if (tileRays * sizeof(shared::HullRayIntervals) > m_ctx.limits().maxStorageBufferRange)
         fail("a hull tile of ", tileRays, " rays needs more than one storage buffer holds");
