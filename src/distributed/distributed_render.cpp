@@ -257,11 +257,14 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         if (options.compositing == Compositing::Direct) {
             // Direct send: block j of every rank goes to rank j, which composes the n layers it
             // receives in visibility order (position order of the ordered communicator).
+            // A ray whose bricks in front reach the opacity cutoff ends there, as one process's
+            // does (the shaders' test); only a ray crossing the cutoff inside a brick differs.
+            const float cutoff = float(p.scene.integration.opacityCutoff);
             std::vector<vec4> layers(block * size_t(n));
             MPI_Alltoall(padded.data(), int(block), rgba, layers.data(), int(block), rgba, ordered);
             for (size_t i = 0; i < block; ++i) {
                 vec4 acc(0.0f);
-                for (int j = 0; j < n; ++j) {
+                for (int j = 0; j < n && acc.a < cutoff; ++j) {
                     const vec4& c = layers[size_t(j) * block + i];
                     acc += (1.0f - acc.a) * c;
                 }
