@@ -15,16 +15,18 @@
 namespace vmls {
 namespace {
 
-size_t octreeArray(const RedundantOctree& o) { return std::max(o.refs.size(), o.nodes.size()); }
+/// The largest texel array of a grid (its samples per part) or of points with their octree.
+size_t largestArray(const RegularGrid* grid, const PointSet* points, const RedundantOctree* octree) {
+    if (grid) return (grid->samples().size() + VMLS_VOLUME_PARTS - 1) / VMLS_VOLUME_PARTS;
+    return std::max({octree->refs.size(), octree->nodes.size(), points->size()});
+}
 
 
 }  // namespace
 
 size_t largestVolumeArray(const Prepared& p) {
-    if (!p.irregular) return (p.grid.samples().size() + VMLS_VOLUME_PARTS - 1) / VMLS_VOLUME_PARTS;
-    const IrregularVolume& v = *p.irregular;
-    const RedundantOctree& o = v.tetLinear ? v.tetLinear->octree : v.octree;
-    return std::max(octreeArray(o), v.points.size());
+    const RenderInputs in = p.renderInputs();
+    return largestArray(in.volume.grid, in.volume.points, in.volume.octree);
 }
 
 Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTables& tables,
@@ -75,8 +77,7 @@ Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTa
         for (int b : order) {
             const BrickVolume v = makeBrickVolume(p, d.bricks()[size_t(b)], step * (1.0 + 1e-3), true);
             if (v.empty()) continue;
-            if ((v.irregular ? std::max(octreeArray(v.octree), v.points.size())
-                             : v.grid.samples().size() / VMLS_VOLUME_PARTS) > limit) {
+            if (largestArray(v.irregular ? nullptr : &v.grid, &v.points, &v.octree) > limit) {
                 fits = false;
                 break;
             }

@@ -175,6 +175,9 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
                 : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
     GpuContext ctx(deviceOfRank(gpu, mpi));
+    MPI_Datatype rgba;  // one premultiplied RGBA pixel
+    MPI_Type_contiguous(4, MPI_FLOAT, &rgba);
+    MPI_Type_commit(&rgba);
 
     Rendering local;
     double compositeMs = 0.0;
@@ -183,16 +186,6 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
     std::vector<uint32_t> evaluations;    // rank 0: summed over ranks
     if (options.mode == Distribute::Image) {
         // Bands of rows over the whole volume; rank 0 gathers them.
-        const uint32_t first = uint32_t(uint64_t(camera.height) * uint64_t(rank) / uint64_t(n));
-        const uint32_t last = uint32_t(uint64_t(camera.height) * uint64_t(rank + 1) / uint64_t(n));
-        samples = p.irregular ? p.irregular->points.size() : p.grid.samples().size();
-        const RenderInputs inputs = p.renderInputs();
-        local = renderPart(ctx, last > first ? &inputs : nullptr, tables, camera,
-                           [&](SceneRenderer& r) { r.setRows(first, last - first); }, volumeBytes);
-        // Compositing time starts when every rank has rendered (the wait for the slowest is
-        // load imbalance, not compositing).
-        MPI_Barrier(MPI_COMM_WORLD);
-        const auto t0 = Clock::now();
         std::vector<int> counts(static_cast<size_t>(n)), displs(static_cast<size_t>(n));
         for (int r = 0; r < n; ++r) {
             const uint64_t a = uint64_t(camera.height) * uint64_t(r) / uint64_t(n);
@@ -200,21 +193,26 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
             counts[size_t(r)] = int((b - a) * camera.width);
             displs[size_t(r)] = int(a * camera.width);
         }
-        const size_t mine = size_t(first) * camera.width;
-        const int count = counts[size_t(rank)];
+        const uint32_t first = uint32_t(displs[size_t(rank)]) / camera.width;
+        const uint32_t rows = uint32_t(counts[size_t(rank)]) / camera.width;
+        samples = p.irregular ? p.irregular->points.size() : p.grid.samples().size();
+        const RenderInputs inputs = p.renderInputs();
+        local = renderPart(ctx, rows > 0 ? &inputs : nullptr, tables, camera,
+                           [&](SceneRenderer& r) { r.setRows(first, rows); }, volumeBytes);
+        // Compositing time starts when every rank has rendered (the wait for the slowest is
+        // load imbalance, not compositing).
+        MPI_Barrier(MPI_COMM_WORLD);
+        const auto t0 = Clock::now();
         if (rank == 0) {
             image.resize(pixels);
             evaluations.resize(pixels);
         }
-        std::vector<int> counts4(counts), displs4(displs);
-        for (int r = 0; r < n; ++r) {
-            counts4[size_t(r)] *= 4;
-            displs4[size_t(r)] *= 4;
-        }
-        MPI_Gatherv(local.image.pixels.data() + mine, count * 4, MPI_FLOAT, image.data(),
-                    counts4.data(), displs4.data(), MPI_FLOAT, 0, MPI_COMM_WORLD);
-        MPI_Gatherv(local.evaluations.data() + mine, count, MPI_UINT32_T, evaluations.data(),
-                    counts.data(), displs.data(), MPI_UINT32_T, 0, MPI_COMM_WORLD);
+        const size_t mine = size_t(displs[size_t(rank)]);
+        MPI_Gatherv(local.image.pixels.data() + mine, counts[size_t(rank)], rgba, image.data(),
+                    counts.data(), displs.data(), rgba, 0, MPI_COMM_WORLD);
+        MPI_Gatherv(local.evaluations.data() + mine, counts[size_t(rank)], MPI_UINT32_T,
+                    evaluations.data(), counts.data(), displs.data(), MPI_UINT32_T, 0,
+                    MPI_COMM_WORLD);
         compositeMs = msSince(t0);
     } else {
         // Each rank renders its own brick's spans of every ray.
@@ -233,11 +231,11 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         const SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step};
         local = renderPart(ctx, v.empty() ? nullptr : &inputs, tables, camera,
                            [&](SceneRenderer& r) { r.setSpanClip(clip); }, volumeBytes);
-        // Visibility order for this eye: the ranks renumbered front to back.
         // Compositing time starts when every rank has rendered (the wait for the slowest is
         // load imbalance, not compositing).
         MPI_Barrier(MPI_COMM_WORLD);
         const auto t0 = Clock::now();
+        // Visibility order for this eye: the ranks renumbered front to back.
         const std::vector<int> order = d->visibilityOrder(camera.eye);
         int position = 0, rootPosition = 0;
         for (int i = 0; i < n; ++i) {
@@ -246,9 +244,6 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         }
         MPI_Comm ordered;
         MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
-        MPI_Datatype rgba;
-        MPI_Type_contiguous(4, MPI_FLOAT, &rgba);
-        MPI_Type_commit(&rgba);
         // Each rank composites one block of pixels (the last ones padded with transparency).
         const size_t block = (pixels + size_t(n) - 1) / size_t(n);
         std::vector<vec4> padded(block * size_t(n), vec4(0.0f));
@@ -289,10 +284,11 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         }
         MPI_Reduce(local.evaluations.data(), evaluations.data(), int(pixels), MPI_UINT32_T,
                    MPI_SUM, 0, MPI_COMM_WORLD);
-        MPI_Type_free(&rgba);
         MPI_Comm_free(&ordered);
         compositeMs = msSince(t0);
     }
+
+    MPI_Type_free(&rgba);
 
     // Every rank's figures to rank 0.
     const RenderStats& s = local.stats;

@@ -91,7 +91,9 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
         std::vector<dvec2> ray;
         size_t clipped = 0;
         for (size_t i = 0; i < spans.size(); ++i) {
-            const uint32_t x = uint32_t(i % camera.width), y = uint32_t(i / camera.width);
+            const dvec3 dir = m_clip ? camera.rayDirection(uint32_t(i % camera.width),
+                                                           uint32_t(i / camera.width))
+                                     : dvec3(0.0);
             ray.clear();
             if (m_hull) {
                 const shared::HullRayIntervals& h = hull.rays[i];
@@ -100,10 +102,10 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
                 for (uint32_t k = 0; k < std::min<uint32_t>(n, VMLS_MAX_SPANS); ++k)
                     ray.push_back(dvec2(h.intervals[k]));
             } else {
-                const dvec2 r = boxRange(m_clip->domain, camera.eye, camera.rayDirection(x, y));
+                const dvec2 r = boxRange(m_clip->domain, camera.eye, dir);
                 if (r.x < r.y) ray.push_back(r);
             }
-            if (m_clip) ray = clipSpans(ray, *m_clip, camera.eye, camera.rayDirection(x, y));
+            if (m_clip) ray = clipSpans(ray, *m_clip, camera.eye, dir);
             shared::RaySpans& r = spans[i];
             r = {};
             r.info.x = uint32_t(std::min<size_t>(ray.size(), VMLS_MAX_SPANS));
