@@ -53,13 +53,14 @@ lines = [f"# Data-parallel scaling: {os.path.basename(a.scene)}, {a.size}x{a.siz
          f"`{' '.join(sys.argv)}` on {one['stats']['device']}, 2 cores; ranks oversubscribed, so",
          "times show work and exchange, not speedup. Per rank: the most over the ranks. Model:",
          "samples S/N + ghosts, volume bytes those of one process x samples held / S (the rest of\n"
-         "the device bytes is per rank: tables, ray states, the whole hull); compositing (direct send) sends and receives (N-1)/N x P x 16 B",
+         "the device bytes is per rank: tables, ray states, the whole hull). A mesh is read by rank 0,\n"
+         "which sends every other rank its brick: only rank 0's host memory holds the whole. Compositing (direct send) sends and receives (N-1)/N x P x 16 B",
          "per rank and P x 16 / N B to rank 0 (P pixels).",
          "",
          "| N | samples / rank | ghosts / rank | S/N | volume MiB / rank | volume MiB model | device MiB / rank | "
-         "host MiB / rank | render ms (slowest) | composite ms | exchange KiB / rank | evaluations | "
+         "host MiB rank 0 | host MiB other ranks | render ms (slowest) | composite ms | exchange KiB / rank | evaluations | "
          "wall s |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for row in rows:
     n, rk = row["n"], row["ranks"]
     samples = max(r["samples"] for r in rk)
@@ -69,11 +70,13 @@ for row in rows:
     vmodel = one_vol * samples / s1
     vol = max(r["volume_bytes"] for r in rk) / mib
     dev = max(r["device_bytes"] for r in rk) / mib
-    host = max(r["host_peak_bytes"] for r in rk) / mib
+    # Rank 0 reads files that cannot be read in parts (meshes) and sends the others their bricks.
+    host = rk[0]["host_peak_bytes"] / mib
+    others = f'{max(r["host_peak_bytes"] for r in rk[1:]) / mib:.0f}' if n > 1 else "-"
     render = max(r["render_ms"] for r in rk)
     comp = max(r["composite_ms"] for r in rk)
     exch = 2 * (n - 1) / n * pixels * 16 / 1024
-    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | {host:.0f} | "
+    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | {host:.0f} | {others} | "
                  f"{render:.0f} | {comp:.1f} | {exch:.0f} | {row['stats']['mls_evaluations']} | "
                  f"{row['wall']:.1f} |")
 os.makedirs(os.path.dirname(a.out), exist_ok=True)

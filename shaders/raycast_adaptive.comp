@@ -57,6 +57,7 @@ void main() {
     float leapChecked = -1.0;  // the l_max interval start where the last leap ended
     float period = lMax * unit;
     if (state == VMLS_RAY_START) {
+        acc = rays[index].color;  // transparent, or what lies in front (Renderer::setRayStarts)
         vec2 span;
         bool have = raySpan(pixel, 0u, eye, dir, span);
         float tStart = span.x;
@@ -71,7 +72,6 @@ void main() {
         }
         if (!have) {
             rays[index].info = uvec4(VMLS_RAY_DONE, 0u, 0u, 0u);
-            rays[index].color = vec4(0.0);
             rays[index].span = uvec4(spanIndex, floatBitsToUint(skipped), floatBitsToUint(entered), 0u);
             return;
         }

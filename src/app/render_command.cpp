@@ -62,19 +62,25 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
         fail("--reference renders on the CPU of one process; run it without mpirun");
     // Data-parallel ranks read only their brick where the format allows it (a raw grid).
     Scene scene = loadScene(oneInput(app, args.inputs, "scene file"), args.overrides);
+    // Otherwise one rank reads the file and sends each rank its brick.
     std::shared_ptr<const BrickVolume> brick;
+    std::shared_ptr<const Decomposition> split;
     Prepared p;
-    if (mpi.active() && distributed.mode == Distribute::Data && readsInParts(scene)) {
-        PartPrepared part = prepareInParts(std::move(scene), args.truth, distributed.ghosts);
+    if (mpi.active() && scene.integration.scheme == Scheme::Auto && !args.truth)
+        fail(scene.file.string(), ": [integration] scheme = \"auto\" picks by a timed pilot, on "
+             "which ranks would not agree; run the pilot in one process (vmls render prints its "
+             "choice) and give that choice with --set");
+    if (mpi.active() && distributed.mode == Distribute::Data &&
+        (readsInParts(scene) || mpi.size() > 1)) {
+        PartPrepared part = readsInParts(scene)
+                                ? prepareInParts(std::move(scene), args.truth, distributed.ghosts)
+                                : prepareByOneReader(std::move(scene), args.truth, distributed.ghosts);
         p = std::move(part.p);
         brick = std::move(part.brick);
+        split = std::move(part.split);
     } else {
         p = prepareScene(std::move(scene), args.truth);
     }
-    if (mpi.active() && p.scene.integration.scheme == Scheme::Auto)
-        fail(p.scene.file.string(), ": [integration] scheme = \"auto\" picks by a timed pilot, on "
-             "which ranks would not agree; run the pilot in one process (vmls render prints its "
-             "choice) and give that choice with --set");
     if (mpi.rank() == 0)
         for (const std::string& w : stabilityWarnings(p)) std::cerr << "vmls: warning: " << w << "\n";
     // scheme = "auto": a pilot on the GPU picks the scheme (for --reference too).
@@ -90,7 +96,7 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
     PreintTables tables = buildTables(p, tableMs);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
     Rendering rendering =
-        mpi.active()     ? renderDistributed(p, tables, camera, args.gpu, distributed, brick)
+        mpi.active()     ? renderDistributed(p, tables, camera, args.gpu, distributed, brick, split)
         : args.reference ? renderReference(p.field(), tables, p.settings(), camera)
                          : renderFitting(GpuContext(args.gpu), p, tables, camera);
     if (mpi.rank() != 0) return 0;  // rank 0 writes the outputs

@@ -60,7 +60,7 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b) {
     return v;
 }
 
-BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts) {
+BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double margin, bool ghosts) {
     BrickVolume v;
     const ReconstructionParams& rec = global.scene.reconstruction;
     const IrregularVolume* irr = global.irregular.get();
@@ -106,16 +106,24 @@ BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margi
         v.ghosts += own ? 0u : 1u;
     }
     v.samples = v.points.size();
-    if (v.empty()) {
-        v.held = b.own;
-        return v;
-    }
-    v.held = v.points.box();
+    v.held = v.empty() ? b.own : v.points.box();
+    return v;
+}
+
+void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells) {
+    if (!v.irregular || v.empty()) return;
     OctreeParams params;
-    params.subcells = rec.octreeSubcells;
-    params.rootLo = irr->octree.lo;
-    params.rootSize = irr->octree.size;
+    params.subcells = subcells;
+    params.rootLo = rootLo;
+    params.rootSize = rootSize;
     v.octree = RedundantOctree::build(v.points, params);
+}
+
+BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts) {
+    BrickVolume v = selectBrickSamples(global, b, margin, ghosts);
+    if (const IrregularVolume* irr = global.irregular.get())
+        buildBrickOctree(v, irr->octree.lo, irr->octree.size,
+                         global.scene.reconstruction.octreeSubcells);
     return v;
 }
 

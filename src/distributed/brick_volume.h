@@ -2,6 +2,8 @@
 // support reaches into it, with its own neighbour structure (a grid's index window, or an octree
 // over the held samples); the hull and the value ranges of empty-space skipping stay the whole
 // data's (they are small, and the spans are cut to the brick: render/scene_renderer SpanClip).
+// Where the file cannot be read in parts, one rank reads it and sends every rank its brick
+// (src/distributed/distributed_render prepareByOneReader).
 #pragma once
 
 #include <cstddef>
@@ -42,5 +44,12 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b);
 /// (world: the longest interval a ray takes past a face, SpanClip) plus one support of it.
 /// Throws Error for what a brick cannot hold (tet_linear's tets).
 BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts);
+
+/// makeBrickVolume without the octree: the samples alone (what the reading rank sends).
+BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double margin, bool ghosts);
+
+/// An irregular brick's octree over its held samples in the whole data's root cube (its leaves
+/// are the whole tree's); nothing for a grid or an empty brick.
+void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells);
 
 }  // namespace vmls

@@ -126,4 +126,37 @@ std::vector<int> Decomposition::visibilityOrder(const dvec3& eye) const {
     return order;
 }
 
+std::vector<double> Decomposition::toWords() const {
+    std::vector<double> w{double(m_nodes.size()), double(m_bricks.size())};
+    for (const Node& n : m_nodes) w.insert(w.end(), {double(n.axis), n.split, double(n.low), double(n.high)});
+    for (const Brick& b : m_bricks)
+        for (int a = 0; a < 3; ++a)
+            w.insert(w.end(), {b.own.lo[a], b.own.hi[a], double(b.cellLo[a]), double(b.cellHi[a])});
+    return w;
+}
+
+Decomposition Decomposition::fromWords(const std::vector<double>& w) {
+    if (w.size() < 2 || w.size() != 2 + size_t(w[0]) * 4 + size_t(w[1]) * 12)
+        fail("internal: a decomposition of ", w.size(), " words does not hold its tree");
+    Decomposition d;
+    d.m_nodes.resize(size_t(w[0]));
+    d.m_bricks.resize(size_t(w[1]));
+    size_t at = 2;
+    for (Node& n : d.m_nodes) {
+        n.axis = int(w[at]);
+        n.split = w[at + 1];
+        n.low = int(w[at + 2]);
+        n.high = int(w[at + 3]);
+        at += 4;
+    }
+    for (Brick& b : d.m_bricks)
+        for (int a = 0; a < 3; ++a, at += 4) {
+            b.own.lo[a] = w[at];
+            b.own.hi[a] = w[at + 1];
+            b.cellLo[a] = uint32_t(w[at + 2]);
+            b.cellHi[a] = uint32_t(w[at + 3]);
+        }
+    return d;
+}
+
 }  // namespace vmls

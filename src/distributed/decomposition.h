@@ -30,6 +30,10 @@ public:
     const std::vector<Brick>& bricks() const { return m_bricks; }
     /// The bricks front to back as seen from `eye` (anywhere, inside the domain too).
     std::vector<int> visibilityOrder(const dvec3& eye) const;
+    /// The split as numbers (its tree and bricks; integers are exact in doubles), for the rank
+    /// that computed it to send to the others; fromWords throws Error on a malformed list.
+    std::vector<double> toWords() const;
+    static Decomposition fromWords(const std::vector<double>& words);
 
 private:
     struct Node {

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <type_traits>
+#include <cstring>
 
 #include "core/error.h"
 #include "distributed/brick_volume.h"
@@ -18,6 +20,8 @@
 #include "scene/render_scene.h"
 #include "scene/grid_loading.h"
 #include "scene/value_ranges.h"
+#include "scene/camera_resolution.h"
+#include "hull/hull.h"
 
 #ifdef VMLS_HAVE_MPI
 #include <mpi.h>
@@ -40,11 +44,16 @@ Compositing parseCompositing(const std::string& text) {
 #ifndef VMLS_HAVE_MPI
 
 Rendering renderDistributed(const Prepared&, const PreintTables&, const CameraBasis&, GpuOptions,
-                            const DistributedOptions&, std::shared_ptr<const BrickVolume>) {
+                            const DistributedOptions&, std::shared_ptr<const BrickVolume>,
+                            std::shared_ptr<const Decomposition>) {
     fail("this vmls was built without MPI; a distributed render needs it (Debian: libopenmpi-dev)");
 }
 
 PartPrepared prepareInParts(Scene, bool, bool) {
+    fail("this vmls was built without MPI; a distributed render needs it (Debian: libopenmpi-dev)");
+}
+
+PartPrepared prepareByOneReader(Scene, bool, bool) {
     fail("this vmls was built without MPI; a distributed render needs it (Debian: libopenmpi-dev)");
 }
 
@@ -107,10 +116,125 @@ void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
 
 /// The figures every rank sends to rank 0, as doubles.
 struct RankFigures {
-    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, renderMs,
-        compositeMs;
+    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, continued,
+        renderMs, compositeMs;
     double fallbacks, candidates, neighbours, passes, skipped, transparent;
 };
+
+/// Bytes in one buffer, written and read back in order: what one rank sends another.
+class Packet {
+public:
+    std::vector<char> bytes;
+    template <class T>
+    void put(const T& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        const char* c = reinterpret_cast<const char*>(&v);
+        bytes.insert(bytes.end(), c, c + sizeof(T));
+    }
+    template <class T>
+    void putVector(const std::vector<T>& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        put(uint64_t(v.size()));
+        const char* c = reinterpret_cast<const char*>(v.data());
+        bytes.insert(bytes.end(), c, c + v.size() * sizeof(T));
+    }
+    template <class T>
+    T get() {
+        T v;
+        take(&v, sizeof(T));
+        return v;
+    }
+    template <class T>
+    std::vector<T> getVector() {
+        std::vector<T> v(size_t(get<uint64_t>()));
+        take(v.data(), v.size() * sizeof(T));
+        return v;
+    }
+
+private:
+    size_t m_at = 0;
+    void take(void* to, size_t n) {
+        if (m_at + n > bytes.size()) fail("internal: a packet from the reading rank ends early");
+        std::memcpy(to, bytes.data() + m_at, n);
+        m_at += n;
+    }
+};
+
+// MPI counts are ints: large packets go in pieces of 1 GiB.
+constexpr size_t kPiece = size_t(1) << 30;
+
+void broadcastPacket(Packet& packet, int root) {
+    uint64_t size = packet.bytes.size();
+    MPI_Bcast(&size, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
+    packet.bytes.resize(size_t(size));
+    for (size_t at = 0; at < size; at += kPiece)
+        MPI_Bcast(packet.bytes.data() + at, int(std::min(kPiece, size_t(size) - at)), MPI_BYTE,
+                  root, MPI_COMM_WORLD);
+}
+
+void sendPacket(const Packet& packet, int to) {
+    const uint64_t size = packet.bytes.size();
+    MPI_Send(&size, 1, MPI_UINT64_T, to, 0, MPI_COMM_WORLD);
+    for (size_t at = 0; at < size; at += kPiece)
+        MPI_Send(packet.bytes.data() + at, int(std::min(kPiece, size_t(size) - at)), MPI_BYTE, to,
+                 0, MPI_COMM_WORLD);
+}
+
+Packet receivePacket(int from) {
+    Packet packet;
+    uint64_t size = 0;
+    MPI_Recv(&size, 1, MPI_UINT64_T, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    packet.bytes.resize(size_t(size));
+    for (size_t at = 0; at < size; at += kPiece)
+        MPI_Recv(packet.bytes.data() + at, int(std::min(kPiece, size_t(size) - at)), MPI_BYTE,
+                 from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return packet;
+}
+
+/// A brick's samples (no octree) into a packet and back.
+void putBrick(Packet& out, const BrickVolume& v) {
+    out.put(uint8_t(v.irregular));
+    out.put(uint64_t(v.samples));
+    out.put(uint64_t(v.ghosts));
+    out.put(v.held);
+    if (v.irregular) {
+        out.put(v.points.unit);
+        out.putVector(v.points.positions);
+        out.putVector(v.points.values);
+        out.putVector(v.points.radii);
+        out.putVector(v.points.metrics);
+    } else {
+        out.put(v.grid.dims);
+        out.put(v.grid.origin);
+        out.put(v.grid.spacing);
+        out.put(v.grid.minValue);
+        out.put(v.grid.maxValue);
+        out.putVector(v.grid.values);
+    }
+}
+
+BrickVolume getBrick(Packet& in) {
+    BrickVolume v;
+    v.irregular = in.get<uint8_t>() != 0;
+    v.samples = size_t(in.get<uint64_t>());
+    v.ghosts = size_t(in.get<uint64_t>());
+    v.held = in.get<Box>();
+    if (v.irregular) {
+        v.points.unit = in.get<double>();
+        v.points.positions = in.getVector<dvec3>();
+        v.points.values = in.getVector<float>();
+        v.points.radii = in.getVector<double>();
+        v.points.metrics = in.getVector<glm::dmat3>();
+    } else {
+        v.grid.dims = in.get<glm::uvec3>();
+        v.grid.origin = in.get<dvec3>();
+        v.grid.spacing = in.get<dvec3>();
+        v.grid.minValue = in.get<double>();
+        v.grid.maxValue = in.get<double>();
+        v.grid.values = in.getVector<float>();
+    }
+    return v;
+}
 
 }  // namespace
 
@@ -160,10 +284,117 @@ PartPrepared prepareInParts(Scene scene, bool truth, bool ghosts) {
     return out;
 }
 
+PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
+    const MpiSession& mpi = MpiSession::current();
+    const int rank = mpi.rank(), n = mpi.size();
+    PartPrepared out;
+    Prepared& p = out.p;
+    // Rank 0 reads and prepares the whole (the supports need every sample's neighbours), splits
+    // it and sends what the others need: the geometry, the ranges, the hull and the split.
+    Packet head;
+    std::optional<Decomposition> d;
+    if (rank == 0) {
+        p = prepareScene(std::move(scene), truth);
+        const IrregularVolume* irr = p.irregular.get();
+        if (irr && irr->tetLinear)
+            fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
+                 "in one process or with --distribute image");
+        d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
+                : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
+        head.put(uint8_t(irr != nullptr));
+        head.put(p.grid.dims);
+        head.put(p.grid.origin);
+        head.put(p.grid.spacing);
+        head.put(p.grid.minValue);
+        head.put(p.grid.maxValue);
+        head.put(p.range);
+        if (irr) {
+            head.put(irr->box);
+            head.put(irr->points.unit);
+            head.put(irr->octree.lo);
+            head.put(irr->octree.size);
+            head.put(uint8_t(irr->hull != nullptr));
+            if (irr->hull) {
+                head.putVector(irr->hull->surface().vertices);
+                head.putVector(irr->hull->surface().triangles);
+            }
+        }
+        head.put(uint8_t(p.ranges != nullptr));
+        if (p.ranges) {
+            head.put(p.ranges->box);
+            head.put(p.ranges->dims);
+            head.putVector(p.ranges->ranges);
+            head.put(p.ranges->overshoot);
+        }
+        head.putVector(d->toWords());
+    } else {
+        p.scene = std::move(scene);
+        if (truth) p.scene.integration.scheme = Scheme::Truth;
+    }
+    broadcastPacket(head, 0);
+    if (rank != 0) {
+        const bool irregular = head.get<uint8_t>() != 0;
+        if (irregular) p.grid = placeholderGrid();
+        p.grid.dims = head.get<glm::uvec3>();
+        p.grid.origin = head.get<dvec3>();
+        p.grid.spacing = head.get<dvec3>();
+        p.grid.minValue = head.get<double>();
+        p.grid.maxValue = head.get<double>();
+        p.range = head.get<dvec2>();
+        if (irregular) {
+            auto v = std::make_shared<IrregularVolume>();
+            v->box = head.get<Box>();
+            v->points.unit = head.get<double>();
+            v->octree.lo = head.get<dvec3>();
+            v->octree.size = head.get<double>();
+            if (head.get<uint8_t>() != 0) {
+                HullSurface surface;
+                surface.vertices = head.getVector<dvec3>();
+                surface.triangles = head.getVector<glm::uvec3>();
+                v->hull = std::make_unique<Hull>(std::move(surface),
+                                                 p.scene.file.string() + " (its boundary)");
+            }
+            p.irregular = std::move(v);
+        }
+        if (head.get<uint8_t>() != 0) {
+            auto ranges = std::make_shared<ValueRangeGrid>();
+            ranges->box = head.get<Box>();
+            ranges->dims = head.get<glm::uvec3>();
+            ranges->ranges = head.getVector<vec2>();
+            ranges->overshoot = head.get<double>();
+            p.ranges = std::move(ranges);
+        }
+        d = Decomposition::fromWords(head.getVector<double>());
+        resolveCamera(p.scene.camera, p.irregular ? p.irregular->box : p.grid.box());
+    }
+    head = Packet{};
+    // Each rank's brick: its samples and ghosts, one packet per rank; the octree is its own.
+    const double step = sampleStep(tableLengths(p.scene.integration), p.unit());
+    BrickVolume mine;
+    if (rank == 0) {
+        for (int r = 1; r < n; ++r) {
+            Packet brick;
+            putBrick(brick, selectBrickSamples(p, d->bricks()[size_t(r)], step * (1.0 + 1e-3), ghosts));
+            sendPacket(brick, r);
+        }
+        mine = selectBrickSamples(p, d->bricks()[0], step * (1.0 + 1e-3), ghosts);
+    } else {
+        Packet brick = receivePacket(0);
+        mine = getBrick(brick);
+    }
+    if (p.irregular)
+        buildBrickOctree(mine, p.irregular->octree.lo, p.irregular->octree.size,
+                         p.scene.reconstruction.octreeSubcells);
+    out.brick = std::make_shared<const BrickVolume>(std::move(mine));
+    out.split = std::make_shared<const Decomposition>(std::move(*d));
+    return out;
+}
+
 Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                             const CameraBasis& camera, GpuOptions gpu,
                             const DistributedOptions& options,
-                            std::shared_ptr<const BrickVolume> read) {
+                            std::shared_ptr<const BrickVolume> read,
+                            std::shared_ptr<const Decomposition> split) {
     const MpiSession& mpi = MpiSession::current();
     const int rank = mpi.rank(), n = mpi.size();
     const size_t pixels = size_t(camera.width) * camera.height;
@@ -171,7 +402,9 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
     // on every rank alike, before any device work).
     const IrregularVolume* irr = p.irregular.get();
     std::optional<Decomposition> d;
-    if (options.mode == Distribute::Data)
+    if (split)
+        d = *split;
+    else if (options.mode == Distribute::Data)
         d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
                 : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
     GpuContext ctx(deviceOfRank(gpu, mpi));
@@ -181,7 +414,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
 
     Rendering local;
     double compositeMs = 0.0;
-    uint64_t samples = 0, ghosts = 0, volumeBytes = 0;
+    uint64_t samples = 0, ghosts = 0, volumeBytes = 0, continued = 0;
     std::vector<vec4> image;              // rank 0: the composited image
     std::vector<uint32_t> evaluations;    // rank 0: summed over ranks
     if (options.mode == Distribute::Image) {
@@ -229,12 +462,20 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         ghosts = v.ghosts;
         const RenderInputs inputs = v.renderInputs(p);
         const SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step};
-        local = renderPart(ctx, v.empty() ? nullptr : &inputs, tables, camera,
-                           [&](SceneRenderer& r) { r.setSpanClip(clip); }, volumeBytes);
+        std::unique_ptr<SceneRenderer> renderer;
+        if (v.empty()) {
+            local = renderPart(ctx, nullptr, tables, camera, {}, volumeBytes);
+        } else {
+            renderer = std::make_unique<SceneRenderer>(ctx, inputs, tables);
+            renderer->setSpanClip(clip);
+            local = renderer->render(camera);
+            checkGpuRendering(ctx, local);
+            volumeBytes = renderer->renderer().volumeBytes();
+        }
         // Compositing time starts when every rank has rendered (the wait for the slowest is
         // load imbalance, not compositing).
         MPI_Barrier(MPI_COMM_WORLD);
-        const auto t0 = Clock::now();
+        auto t0 = Clock::now();
         // Visibility order for this eye: the ranks renumbered front to back.
         const std::vector<int> order = d->visibilityOrder(camera.eye);
         int position = 0, rootPosition = 0;
@@ -244,6 +485,49 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         }
         MPI_Comm ordered;
         MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
+        MPI_Op over;
+        MPI_Op_create(&overOp, 0, &over);
+        const float cutoff = float(p.scene.integration.opacityCutoff);
+        if (cutoff < 1.0f && n > 1) {
+            // Early termination as in one process: the colour in front of this brick (an
+            // exclusive scan of "over" in visibility order). A ray already opaque in front
+            // contributes nothing; one that reaches the cutoff inside this brick is cast again
+            // from that colour, so that it stops at the sample where one process's stops.
+            std::vector<vec4> front(pixels, vec4(0.0f));
+            MPI_Exscan(local.image.pixels.data(), front.data(), int(pixels), rgba, over, ordered);
+            if (position == 0) std::fill(front.begin(), front.end(), vec4(0.0f));
+            std::vector<uint8_t> finished(pixels, 1u);
+            for (size_t i = 0; i < pixels; ++i) {
+                const float a = front[i].a;
+                if (a >= cutoff) {
+                    local.image.pixels[i] = vec4(0.0f);
+                } else if (a > 0.0f && a + (1.0f - a) * local.image.pixels[i].a >= cutoff &&
+                           renderer) {
+                    // (Nothing in front: the first pass already stopped where one process does.)
+                    finished[i] = 0u;
+                    ++continued;
+                }
+            }
+            compositeMs += msSince(t0);
+            if (continued > 0) {
+                renderer->renderer().setRayStarts(front, finished);
+                Rendering again = renderer->render(camera);
+                checkGpuRendering(ctx, again);
+                // This brick's layer: what, under the colour in front, gives the continued ray.
+                for (size_t i = 0; i < pixels; ++i) {
+                    if (finished[i]) continue;
+                    local.image.pixels[i] = (again.image.pixels[i] - front[i]) / (1.0f - front[i].a);
+                    local.evaluations[i] += again.evaluations[i];
+                }
+                local.stats.mlsEvaluations += again.stats.mlsEvaluations;
+                local.stats.renderMs += again.stats.renderMs;
+                local.stats.fallbacks += again.stats.fallbacks;
+                local.stats.candidatesVisited += again.stats.candidatesVisited;
+                local.stats.neighboursUsed += again.stats.neighboursUsed;
+            }
+            MPI_Barrier(MPI_COMM_WORLD);
+            t0 = Clock::now();
+        }
         // Each rank composites one block of pixels (the last ones padded with transparency).
         const size_t block = (pixels + size_t(n) - 1) / size_t(n);
         std::vector<vec4> padded(block * size_t(n), vec4(0.0f));
@@ -252,28 +536,20 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         if (options.compositing == Compositing::Direct) {
             // Direct send: block j of every rank goes to rank j, which composes the n layers it
             // receives in visibility order (position order of the ordered communicator).
-            // A ray whose bricks in front reach the opacity cutoff ends there, as one process's
-            // does (the shaders' test); only a ray crossing the cutoff inside a brick differs.
-            const float cutoff = float(p.scene.integration.opacityCutoff);
             std::vector<vec4> layers(block * size_t(n));
             MPI_Alltoall(padded.data(), int(block), rgba, layers.data(), int(block), rgba, ordered);
             for (size_t i = 0; i < block; ++i) {
                 vec4 acc(0.0f);
-                for (int j = 0; j < n && acc.a < cutoff; ++j) {
-                    const vec4& c = layers[size_t(j) * block + i];
-                    acc += (1.0f - acc.a) * c;
-                }
+                for (int j = 0; j < n; ++j) acc += (1.0f - acc.a) * layers[size_t(j) * block + i];
                 mineComposited[i] = acc;
             }
         } else {
             // MPI_Reduce_scatter_block with a non-commutative "over": the standard fixes the
             // operand order by rank, which the ordered communicator makes the visibility order.
-            MPI_Op over;
-            MPI_Op_create(&overOp, 0, &over);
             MPI_Reduce_scatter_block(padded.data(), mineComposited.data(), int(block), rgba, over,
                                      ordered);
-            MPI_Op_free(&over);
         }
+        MPI_Op_free(&over);
         std::vector<vec4> gathered(position == rootPosition ? block * size_t(n) : 0);
         MPI_Gather(mineComposited.data(), int(block), rgba, gathered.data(), int(block), rgba,
                    rootPosition, ordered);
@@ -285,7 +561,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         MPI_Reduce(local.evaluations.data(), evaluations.data(), int(pixels), MPI_UINT32_T,
                    MPI_SUM, 0, MPI_COMM_WORLD);
         MPI_Comm_free(&ordered);
-        compositeMs = msSince(t0);
+        compositeMs += msSince(t0);
     }
 
     MPI_Type_free(&rgba);
@@ -298,6 +574,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                            double(volumeBytes),
                            hostPeakBytes(),
                            double(s.mlsEvaluations),
+                           double(continued),
                            s.renderMs,
                            compositeMs,
                            double(s.fallbacks),
@@ -331,7 +608,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         stats.ranks.push_back(RankStats{r, uint64_t(f.samples), uint64_t(f.ghosts),
                                         uint64_t(f.deviceBytes), uint64_t(f.volumeBytes),
                                         uint64_t(f.hostPeakBytes), uint64_t(f.evaluations),
-                                        f.renderMs, f.compositeMs});
+                                        uint64_t(f.continued), f.renderMs, f.compositeMs});
         stats.fallbacks += uint64_t(f.fallbacks);
         stats.candidatesVisited += uint64_t(f.candidates);
         stats.neighboursUsed += uint64_t(f.neighbours);

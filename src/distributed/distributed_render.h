@@ -28,6 +28,7 @@ Distribute parseDistribute(const std::string& text);
 Compositing parseCompositing(const std::string& text);
 
 struct BrickVolume;
+class Decomposition;
 
 /// A rank's preparation where the samples can be read in parts (scene/prepared_scene
 /// readsInParts: a raw grid, the Marschner-Lobb grid): the scene with the whole grid's geometry
@@ -36,17 +37,27 @@ struct BrickVolume;
 struct PartPrepared {
     Prepared p;
     std::shared_ptr<const BrickVolume> brick;
+    std::shared_ptr<const Decomposition> split;  // prepareByOneReader's (the others need none)
 };
 PartPrepared prepareInParts(Scene scene, bool truth, bool ghosts);
+
+/// A rank's preparation where the file cannot be read in parts (meshes, curvilinear grids,
+/// points, grids of other formats): rank 0 reads and prepares the whole volume (supports,
+/// octree, hull, skipping ranges), splits it and sends every rank the scene's geometry, value
+/// ranges, hull and split, and its brick's samples and ghosts; each rank builds its brick's
+/// octree. Only rank 0 ever holds the whole volume. Collective.
+PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts);
 
 /// Renders on every rank of MpiSession::current() (collective: every rank calls it with the same
 /// scene); rank 0 returns the image, the per-pixel evaluations and the stats with every rank's
 /// figures, the other ranks an empty Rendering. Throws Error on this rank's failures (the caller
 /// stops every rank).
-/// `read`: this rank's brick from prepareInParts (p then holds no samples).
+/// `read`: this rank's brick from prepareInParts or prepareByOneReader (p then holds no
+/// samples); `split`: the decomposition it was cut by, where only the reader could compute it.
 Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                             const CameraBasis& camera, GpuOptions gpu,
                             const DistributedOptions& options,
-                            std::shared_ptr<const BrickVolume> read = nullptr);
+                            std::shared_ptr<const BrickVolume> read = nullptr,
+                            std::shared_ptr<const Decomposition> split = nullptr);
 
 }  // namespace vmls

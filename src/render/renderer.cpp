@@ -338,6 +338,13 @@ void Renderer::setValueRanges(const ValueRangeGrid* ranges) {
     m_skipView = m_skipBuffer->makeView(m_ctx, vk::Format::eR32Uint);
 }
 
+void Renderer::setRayStarts(std::vector<vec4> colors, std::vector<uint8_t> finished) {
+    if (colors.size() != finished.size())
+        fail("internal: ", colors.size(), " ray start colours for ", finished.size(), " pixels");
+    m_startColors = std::move(colors);
+    m_startFinished = std::move(finished);
+}
+
 void Renderer::setVolumePartLimit(size_t samples) {
     m_gpuGrid = std::make_unique<GpuGrid>(m_ctx, *m_grid, samples);
     m_kernel.reset();
@@ -488,6 +495,19 @@ Rendering Renderer::render(const CameraBasis& camera) {
         const size_t rayCount = size_t(rows) * width;
         static_assert(VMLS_RAY_START == 0u, "cleared ray states start their first span");
         rays.fill(0);
+        if (!m_startColors.empty()) {
+            if (m_startColors.size() != size_t(width) * camera.height)
+                fail("internal: ", m_startColors.size(), " ray start colours for a ", width, "x",
+                     camera.height, " image");
+            // The colour comes first in every state; a finished ray is marked done.
+            auto* base = static_cast<char*>(rays.mapped());
+            const glm::uvec4 done(VMLS_RAY_DONE, 0u, 0u, 0u);
+            for (size_t r = 0; r < rayCount; ++r) {
+                const size_t p = size_t(row0) * width + r;
+                std::memcpy(base + r * stateBytes, &m_startColors[p], sizeof(vec4));
+                if (m_startFinished[p]) std::memcpy(base + r * stateBytes + layout.info, &done, sizeof(done));
+            }
+        }
         shared::BandPush push{glm::uvec4(row0, rows, 0u, 0u)};
         uint32_t liveRays = uint32_t(rayCount);
         for (uint32_t pass = 0; pass < maxPasses && liveRays > 0; ++pass) {

@@ -133,6 +133,11 @@ public:
     /// Render only rows [first, first + count) of the image (the others stay transparent, with
     /// no evaluations): a tile of an image-parallel render. count 0: every row.
     void setRows(uint32_t first, uint32_t count) { m_rowFirst = first; m_rowCount = count; }
+    /// Rays that continue a composite (data-parallel rendering, src/distributed): pixel p's ray
+    /// starts with `colors[p]` accumulated in front of it (premultiplied; the opacity cutoff
+    /// counts it), and where `finished[p]` is set it keeps that colour and is not cast. Both the
+    /// image's size, row-major; empty: every ray starts transparent.
+    void setRayStarts(std::vector<vec4> colors, std::vector<uint8_t> finished);
     /// Leap over the macrocells of `ranges` the tables make transparent (empty-space skipping),
     /// classified now and on every reloadTables; null: no skipping. Must outlive the renderer.
     void setValueRanges(const ValueRangeGrid* ranges);
@@ -171,6 +176,8 @@ private:
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 65536;
     uint32_t m_rowFirst = 0, m_rowCount = 0;  // setRows
+    std::vector<vec4> m_startColors;          // setRayStarts
+    std::vector<uint8_t> m_startFinished;
     std::unique_ptr<ComputeKernel> m_kernel;  // the ray caster, kept across frames
     bool m_kernelDomain = false;              // whether m_kernel was built for ray spans
     bool m_kernelSkip = false;                // and with empty-space skipping

@@ -12,5 +12,6 @@ if(VMLS_HAVE_MPI)
   # Open MPI refuses root unless told (CI runs as root); the shared-memory transport's single
   # copy needs ptrace rights that containers often lack.
   set_tests_properties(distributed.mpi_renders PROPERTIES LABELS "gpu;mpi" TIMEOUT 900
+                       FIXTURES_REQUIRED torus_mesh
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()

@@ -4,9 +4,9 @@
 Usage: check_distributed.py VMLS MPIEXEC SCENES OUT
 
 Every render runs with the Vulkan validation layer (--validate: any message fails it). Early ray
-termination is off (opacity_cutoff = 1) where images must equal one process: a brick behind
-another cannot know the alpha in front of it, so with a cutoff c the images differ by at most
-1 - c per pixel, which one case checks. Exits non-zero with the failed checks listed.
+termination keeps its default (opacity_cutoff = 0.99): a ray that reaches the cutoff inside a
+brick behind another is cast again from the colour in front of it, so it stops where one
+process's does. Exits non-zero with the failed checks listed.
 """
 import json
 import os
@@ -18,7 +18,7 @@ vmls, mpiexec, scenes, out = sys.argv[1:5]
 os.makedirs(out, exist_ok=True)
 failures = []
 SMALL = ["--set", "camera.width=64", "--set", "camera.height=64"]
-EXACT = ["--set", "integration.scheme=standard", "--set", "integration.opacity_cutoff=1"]
+EXACT = ["--set", "integration.scheme=standard"]
 
 
 def run(cmd, expect_ok=True):
@@ -84,11 +84,20 @@ for n in (2, 3):
     check(f"torso image-parallel, {n} ranks against one process, RMSE", compare(one, img)[0],
           lambda v: v <= 1e-6)
 
-# 4. Early termination: with the default cutoff the difference stays within 1 - cutoff per pixel.
-one = render("marschner_lobb.toml", "ml_cutoff_one", 0, ["--set", "integration.scheme=standard"])
-img = render("marschner_lobb.toml", "ml_cutoff_n3", 3, ["--set", "integration.scheme=standard"])
-check("ml standard with cutoff 0.99, 3 ranks, max abs difference", compare(one, img)[1],
-      lambda v: v <= 0.01 + 1e-4)
+# 4. Early termination: the continued rays are what makes the default cutoff exact; without
+#    early termination (cutoff 1) the images are equal too, and no ray is cast again.
+img = render("marschner_lobb.toml", "ml_nocutoff_n3", 3,
+             EXACT + ["--set", "integration.opacity_cutoff=1"])
+one = render("marschner_lobb.toml", "ml_nocutoff_one", 0,
+             EXACT + ["--set", "integration.opacity_cutoff=1"])
+check("ml standard with cutoff 1, 3 ranks against one process, RMSE", compare(one, img)[0],
+      lambda v: v <= 1e-5)
+continued = [json.load(open(os.path.join(out, f"ml_n{n}.json")))["distributed"]["totals"]
+             ["continued_rays"] for n in (2, 3, 4)]
+none = json.load(open(os.path.join(out, "ml_nocutoff_n3.json")))["distributed"]["totals"]
+check(f"ml rays continued at cutoff 0.99 on 2-4 ranks {continued} (some must be)",
+      float(min(continued)), lambda v: v > 0)
+check("ml rays continued at cutoff 1, 3 ranks", float(none["continued_rays"]), lambda v: v == 0)
 
 # 5. Negative control: without ghosts the bricks' faces show (seams).
 one = os.path.join(out, "ml_one.exr")
