@@ -53,14 +53,15 @@ lines = [f"# Data-parallel scaling: {os.path.basename(a.scene)}, {a.size}x{a.siz
          f"`{' '.join(sys.argv)}` on {one['stats']['device']}, 2 cores; ranks oversubscribed, so",
          "times show work and exchange, not speedup. Per rank: the most over the ranks. Model:",
          "samples S/N + ghosts, volume bytes those of one process x samples held / S (the rest of\n"
-         "the device bytes is per rank: tables, ray states, the whole hull). A mesh is read by rank 0,\n"
-         "which sends every other rank its brick: only rank 0's host memory holds the whole. Compositing (direct send) sends and receives (N-1)/N x P x 16 B",
+         "the device bytes is per rank: tables, ray states). A mesh is read by rank 0, which sends every\n"
+         "other rank its brick and the hull's triangles reaching it: only rank 0's host memory holds\n"
+         "the whole. Compositing (direct send) sends and receives (N-1)/N x P x 16 B",
          "per rank and P x 16 / N B to rank 0 (P pixels).",
          "",
-         "| N | samples / rank | ghosts / rank | S/N | volume MiB / rank | volume MiB model | device MiB / rank | "
+         "| N | samples / rank | ghosts / rank | S/N | hull triangles / rank | volume MiB / rank | volume MiB model | device MiB / rank | "
          "host MiB rank 0 | host MiB other ranks | render ms (slowest) | composite ms | exchange KiB / rank | evaluations | "
          "wall s |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for row in rows:
     n, rk = row["n"], row["ranks"]
     samples = max(r["samples"] for r in rk)
@@ -76,7 +77,8 @@ for row in rows:
     render = max(r["render_ms"] for r in rk)
     comp = max(r["composite_ms"] for r in rk)
     exch = 2 * (n - 1) / n * pixels * 16 / 1024
-    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | {host:.0f} | {others} | "
+    hull = max(r.get("hull_triangles", 0) for r in rk)
+    lines.append(f"| {n} | {samples} | {ghosts} | {model:.0f} | {hull} | {vol:.1f} | {vmodel:.1f} | {dev:.1f} | {host:.0f} | {others} | "
                  f"{render:.0f} | {comp:.1f} | {exch:.0f} | {row['stats']['mls_evaluations']} | "
                  f"{row['wall']:.1f} |")
 os.makedirs(os.path.dirname(a.out), exist_ok=True)

@@ -32,6 +32,22 @@ void main() {
         origin = hullRays[index].origin.xyz;
         dir = hullRays[index].dir.xyz;
     }
+    hullTRange = vec2(0.0, 3.0e38);
+    if (push.mode.z == VMLS_HULL_OUTPUT_HITS) {
+        // The crossings inside the clip box only, and unpaired.
+        vec3 inv = 1.0 / dir;
+        vec3 t0 = (push.clipLo.xyz - origin) * inv, t1 = (push.clipHi.xyz - origin) * inv;
+        vec3 lo = min(t0, t1), hi = max(t0, t1);
+        hullTRange = vec2(max(max(lo.x, lo.y), max(lo.z, 0.0)), min(min(hi.x, hi.y), hi.z));
+        uint count = 0u;
+        if (hullTRange.x <= hullTRange.y) hullCollect(origin, dir, push.mode.y);
+        else hullHitCount = hullFlags = hullTrips = hullHitsTotal = 0u;
+        count = min(hullHitCount, uint(VMLS_HULL_MAX_INTERVALS));
+        if (hullHitCount > count) hullFlags |= VMLS_HULL_FLAG_INTERVAL_OVERFLOW;
+        hullOut[index].info = uvec4(count, hullFlags, hullTrips, hullHitsTotal);
+        for (uint i = 0u; i < count; ++i) hullOut[index].intervals[i] = hullHitList[i];
+        return;
+    }
     hullCollect(origin, dir, push.mode.y);
     hullPair();
     hullOut[index].info = uvec4(hullIntervalCount, hullFlags, hullTrips, hullHitsTotal);

@@ -31,6 +31,7 @@ uint hullFlags;       // VMLS_HULL_FLAG_*
 uint hullTrips;       // loop trips so far
 vec2 hullIntervalList[VMLS_HULL_MAX_INTERVALS];
 uint hullIntervalCount;
+vec2 hullTRange;  // crossings outside [x, y] are not counted (set before hullCollect)
 
 HullRaySpace hullRaySpace(vec3 origin, vec3 dir) {
     HullRaySpace r;
@@ -101,6 +102,7 @@ bool hullBoxHit(vec3 lo, vec3 hi, vec3 origin, vec3 invDir) {
 }
 
 void hullInsert(float t, bool entering) {
+    if (t < hullTRange.x || t > hullTRange.y) return;
     hullHitsTotal++;
     hullDepth0 += entering ? -1 : 1;
     if (hullHitCount == VMLS_HULL_MAX_HITS) {

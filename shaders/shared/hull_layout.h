@@ -38,6 +38,11 @@
 // HullPush.mode.x.
 #define VMLS_HULL_MODE_CAMERA 0u  // pinhole rays of RenderParams (lib/camera.glsl)
 #define VMLS_HULL_MODE_RAYS 1u    // rays from the HullRay buffer
+// HullPush.mode.z: what the kernel writes to HullRayIntervals.intervals.
+#define VMLS_HULL_OUTPUT_INTERVALS 0u  // the intervals inside the hull
+#define VMLS_HULL_OUTPUT_HITS 1u       // the crossings within HullPush.clipLo..clipHi, unpaired:
+                                       // (t, 1 = entering) in ray order (a brick's part of the
+                                       // hull, which alone cannot tell inside from outside)
 
 VMLS_SHARED_BEGIN
 
@@ -70,9 +75,12 @@ VMLS_ASSERT_SIZE(HullRayIntervals, 16 + 8 * VMLS_HULL_MAX_INTERVALS);
 struct HullPush {
     uvec4 rays;  // x = first image row (camera) or first ray (rays), y = rows or rays in the
                  // tile, z = image width (camera), w = 1 to write the camera rays to HullRay
-    uvec4 mode;  // x = VMLS_HULL_MODE_*, y = loop-trip budget of one invocation, zw unused
+    uvec4 mode;  // x = VMLS_HULL_MODE_*, y = loop-trip budget of one invocation, z =
+                 // VMLS_HULL_OUTPUT_*, w unused
+    vec4 clipLo;  // VMLS_HULL_OUTPUT_HITS: the box whose crossings are kept (relative to the
+    vec4 clipHi;  // hull's origin; w unused)
 };
-VMLS_ASSERT_SIZE(HullPush, 32);
+VMLS_ASSERT_SIZE(HullPush, 64);
 
 VMLS_SHARED_END
 

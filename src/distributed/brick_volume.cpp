@@ -30,6 +30,7 @@ RenderInputs BrickVolume::renderInputs(const Prepared& global) const {
     } else {
         in.volume.grid = &grid;
     }
+    if (hulled) in.volume.hull = hull.get();
     // The box stays the whole data's: the GPU's coordinates are relative to its centre on every
     // rank as in one process (renderOrigin), hull spans included, so the ranks agree on them.
     return in;
@@ -108,6 +109,13 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
     v.samples = v.points.size();
     v.held = v.empty() ? b.own : v.points.box();
     return v;
+}
+
+std::unique_ptr<Hull> brickHullPart(const HullSurface& whole, const SpanClip& clip) {
+    const Box reach = brickReach(clip);
+    // Twice the margin the hull pass keeps crossings in: triangles a float box test might want.
+    const dvec3 margin(2.0 * hullPartMargin(clip));
+    return Hull::part(whole, {reach.lo - margin, reach.hi + margin});
 }
 
 void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells) {

@@ -1,14 +1,18 @@
 // What one rank of a data-parallel render holds: its brick's samples and the ghost samples whose
 // support reaches into it, with its own neighbour structure (a grid's index window, or an octree
-// over the held samples); the hull and the value ranges of empty-space skipping stay the whole
-// data's (they are small, and the spans are cut to the brick: render/scene_renderer SpanClip).
+// over the held samples); the value ranges of empty-space skipping stay the whole data's (they
+// are small, and the spans are cut to the brick: render/scene_renderer SpanClip);
+// a mesh's hull is cut to the triangles reaching the brick (its depth at the brick's entry
+// comes from the other ranks' crossings).
 // Where the file cannot be read in parts, one rank reads it and sends every rank its brick
 // (src/distributed/distributed_render prepareByOneReader).
 #pragma once
 
 #include <cstddef>
+#include <memory>
 
 #include "distributed/decomposition.h"
+#include "hull/hull.h"
 #include "points/octree.h"
 #include "points/point_set.h"
 #include "render/scene_renderer.h"
@@ -25,6 +29,9 @@ struct BrickVolume {
     size_t samples = 0;  // held, ghosts included
     size_t ghosts = 0;   // held samples outside the brick (a grid: outside its cells' corners)
     Box held;            // the held samples' box
+    bool hulled = false;  // the data has a hull and this brick holds its part (SpanClip; else
+                          // the renderer takes the whole data's)
+    std::shared_ptr<const Hull> hull;  // the part: null where no triangle reaches the brick
 
     /// Nothing to render: no held sample (every ray is transparent here).
     bool empty() const { return samples == 0; }
@@ -51,5 +58,9 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
 /// An irregular brick's octree over its held samples in the whole data's root cube (its leaves
 /// are the whole tree's); nothing for a grid or an empty brick.
 void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells);
+
+/// The part of `whole` a brick holds: the triangles reaching its reach (SpanClip brickReach)
+/// widened by hullPartMargin, for `clip` (the brick's own box, the domain and the step).
+std::unique_ptr<Hull> brickHullPart(const HullSurface& whole, const SpanClip& clip);
 
 }  // namespace vmls

@@ -82,7 +82,7 @@ Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTa
                 break;
             }
             SceneRenderer renderer(ctx, v.renderInputs(p), tables);
-            renderer.setSpanClip(SpanClip{domain, d.bricks()[size_t(b)].own, step});
+            renderer.setSpanClip(SpanClip{domain, d.bricks()[size_t(b)].own, step, {}});
             const Rendering r = renderer.render(camera);
             checkGpuRendering(ctx, r);
             for (size_t i = 0; i < out.image.pixels.size(); ++i) {

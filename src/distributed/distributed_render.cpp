@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <type_traits>
+#include <limits>
 #include <cstring>
 
 #include "core/error.h"
@@ -116,8 +117,8 @@ void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
 
 /// The figures every rank sends to rank 0, as doubles.
 struct RankFigures {
-    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, continued,
-        renderMs, compositeMs;
+    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, hullTriangles,
+        continued, renderMs, compositeMs;
     double fallbacks, candidates, neighbours, passes, skipped, transparent;
 };
 
@@ -193,6 +194,12 @@ Packet receivePacket(int from) {
 
 /// A brick's samples (no octree) into a packet and back.
 void putBrick(Packet& out, const BrickVolume& v) {
+    out.put(uint8_t(v.hulled));
+    out.put(uint8_t(v.hull != nullptr));
+    if (v.hull) {
+        out.putVector(v.hull->surface().vertices);
+        out.putVector(v.hull->surface().triangles);
+    }
     out.put(uint8_t(v.irregular));
     out.put(uint64_t(v.samples));
     out.put(uint64_t(v.ghosts));
@@ -215,6 +222,14 @@ void putBrick(Packet& out, const BrickVolume& v) {
 
 BrickVolume getBrick(Packet& in) {
     BrickVolume v;
+    v.hulled = in.get<uint8_t>() != 0;
+    if (in.get<uint8_t>() != 0) {
+        HullSurface part;
+        part.vertices = in.getVector<dvec3>();
+        part.triangles = in.getVector<glm::uvec3>();
+        constexpr double kAll = std::numeric_limits<double>::max();
+        v.hull = Hull::part(part, {dvec3(-kAll), dvec3(kAll)});
+    }
     v.irregular = in.get<uint8_t>() != 0;
     v.samples = size_t(in.get<uint64_t>());
     v.ghosts = size_t(in.get<uint64_t>());
@@ -313,11 +328,6 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
             head.put(irr->points.unit);
             head.put(irr->octree.lo);
             head.put(irr->octree.size);
-            head.put(uint8_t(irr->hull != nullptr));
-            if (irr->hull) {
-                head.putVector(irr->hull->surface().vertices);
-                head.putVector(irr->hull->surface().triangles);
-            }
         }
         head.put(uint8_t(p.ranges != nullptr));
         if (p.ranges) {
@@ -347,13 +357,6 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
             v->points.unit = head.get<double>();
             v->octree.lo = head.get<dvec3>();
             v->octree.size = head.get<double>();
-            if (head.get<uint8_t>() != 0) {
-                HullSurface surface;
-                surface.vertices = head.getVector<dvec3>();
-                surface.triangles = head.getVector<glm::uvec3>();
-                v->hull = std::make_unique<Hull>(std::move(surface),
-                                                 p.scene.file.string() + " (its boundary)");
-            }
             p.irregular = std::move(v);
         }
         if (head.get<uint8_t>() != 0) {
@@ -370,14 +373,25 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
     head = Packet{};
     // Each rank's brick: its samples and ghosts, one packet per rank; the octree is its own.
     const double step = sampleStep(tableLengths(p.scene.integration), p.unit());
+    // A mesh's hull: each brick its part (the triangles reaching it), the whole on no rank but 0.
+    auto brickOf = [&](int r) {
+        const Brick& b = d->bricks()[size_t(r)];
+        BrickVolume v = selectBrickSamples(p, b, step * (1.0 + 1e-3), ghosts);
+        if (p.irregular && p.irregular->hull) {
+            v.hulled = true;
+            v.hull = brickHullPart(p.irregular->hull->surface(),
+                                   SpanClip{p.irregular->box, b.own, step, {}});
+        }
+        return v;
+    };
     BrickVolume mine;
     if (rank == 0) {
         for (int r = 1; r < n; ++r) {
             Packet brick;
-            putBrick(brick, selectBrickSamples(p, d->bricks()[size_t(r)], step * (1.0 + 1e-3), ghosts));
+            putBrick(brick, brickOf(r));
             sendPacket(brick, r);
         }
-        mine = selectBrickSamples(p, d->bricks()[0], step * (1.0 + 1e-3), ghosts);
+        mine = brickOf(0);
     } else {
         Packet brick = receivePacket(0);
         mine = getBrick(brick);
@@ -414,7 +428,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
 
     Rendering local;
     double compositeMs = 0.0;
-    uint64_t samples = 0, ghosts = 0, volumeBytes = 0, continued = 0;
+    uint64_t samples = 0, ghosts = 0, volumeBytes = 0, continued = 0, hullTriangles = 0;
     std::vector<vec4> image;              // rank 0: the composited image
     std::vector<uint32_t> evaluations;    // rank 0: summed over ranks
     if (options.mode == Distribute::Image) {
@@ -430,6 +444,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         const uint32_t rows = uint32_t(counts[size_t(rank)]) / camera.width;
         samples = p.irregular ? p.irregular->points.size() : p.grid.samples().size();
         const RenderInputs inputs = p.renderInputs();
+        if (inputs.volume.hull) hullTriangles = inputs.volume.hull->surface().triangles.size();
         local = renderPart(ctx, rows > 0 ? &inputs : nullptr, tables, camera,
                            [&](SceneRenderer& r) { r.setRows(first, rows); }, volumeBytes);
         // Compositing time starts when every rank has rendered (the wait for the slowest is
@@ -461,9 +476,37 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         samples = v.samples;
         ghosts = v.ghosts;
         const RenderInputs inputs = v.renderInputs(p);
-        const SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step};
+        if (inputs.volume.hull) hullTriangles = inputs.volume.hull->surface().triangles.size();
+        // Visibility order for this eye: the ranks renumbered front to back.
+        const std::vector<int> order = d->visibilityOrder(camera.eye);
+        int position = 0, rootPosition = 0;
+        for (int i = 0; i < n; ++i) {
+            if (order[size_t(i)] == rank) position = i;
+            if (order[size_t(i)] == 0) rootPosition = i;
+        }
+        MPI_Comm ordered;
+        MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
+        SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step, {}};
+        // A hull part: the depth at a ray's entry into this brick's stretch is the sum, over
+        // this stretch and those behind it, of leaving minus entering (beyond the last
+        // stretch a ray is outside): the total less an exclusive scan in visibility order.
+        // Collective, once per view (a continued ray's second render reuses it).
+        std::optional<std::vector<int32_t>> depths;
+        auto exchangeDepths = [&](const std::vector<int32_t>& own) {
+            if (depths) return *depths;
+            std::vector<int32_t> total(own.size()), front(own.size(), 0);
+            MPI_Allreduce(own.data(), total.data(), int(own.size()), MPI_INT32_T, MPI_SUM,
+                          MPI_COMM_WORLD);
+            MPI_Exscan(own.data(), front.data(), int(own.size()), MPI_INT32_T, MPI_SUM, ordered);
+            if (position == 0) std::fill(front.begin(), front.end(), 0);
+            for (size_t i = 0; i < own.size(); ++i) total[i] -= front[i];
+            depths = std::move(total);
+            return *depths;
+        };
+        if (v.hulled) clip.depthAtEntry = exchangeDepths;
         std::unique_ptr<SceneRenderer> renderer;
         if (v.empty()) {
+            if (v.hulled) exchangeDepths(std::vector<int32_t>(pixels, 0));
             local = renderPart(ctx, nullptr, tables, camera, {}, volumeBytes);
         } else {
             renderer = std::make_unique<SceneRenderer>(ctx, inputs, tables);
@@ -476,15 +519,6 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         // load imbalance, not compositing).
         MPI_Barrier(MPI_COMM_WORLD);
         auto t0 = Clock::now();
-        // Visibility order for this eye: the ranks renumbered front to back.
-        const std::vector<int> order = d->visibilityOrder(camera.eye);
-        int position = 0, rootPosition = 0;
-        for (int i = 0; i < n; ++i) {
-            if (order[size_t(i)] == rank) position = i;
-            if (order[size_t(i)] == 0) rootPosition = i;
-        }
-        MPI_Comm ordered;
-        MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
         MPI_Op over;
         MPI_Op_create(&overOp, 0, &over);
         const float cutoff = float(p.scene.integration.opacityCutoff);
@@ -574,6 +608,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                            double(volumeBytes),
                            hostPeakBytes(),
                            double(s.mlsEvaluations),
+                           double(hullTriangles),
                            double(continued),
                            s.renderMs,
                            compositeMs,
@@ -608,7 +643,8 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         stats.ranks.push_back(RankStats{r, uint64_t(f.samples), uint64_t(f.ghosts),
                                         uint64_t(f.deviceBytes), uint64_t(f.volumeBytes),
                                         uint64_t(f.hostPeakBytes), uint64_t(f.evaluations),
-                                        uint64_t(f.continued), f.renderMs, f.compositeMs});
+                                        uint64_t(f.hullTriangles), uint64_t(f.continued),
+                                        f.renderMs, f.compositeMs});
         stats.fallbacks += uint64_t(f.fallbacks);
         stats.candidatesVisited += uint64_t(f.candidates);
         stats.neighboursUsed += uint64_t(f.neighbours);

@@ -255,7 +255,39 @@ void validateHullSurface(const HullSurface& s, const std::string& what) {
 Hull::Hull(HullSurface surface, const std::string& what) : m_surface(std::move(surface)) {
     double t0 = nowMs();
     validateHullSurface(m_surface, what);
-    double t1 = nowMs();
+    m_stats.validateMs = nowMs() - t0;
+    build(what);
+}
+
+std::unique_ptr<Hull> Hull::part(const HullSurface& whole, const Box& region) {
+    HullSurface s;
+    std::vector<uint32_t> index(whole.vertices.size(), ~0u);
+    for (const glm::uvec3& tri : whole.triangles) {
+        Box box = emptyBox();
+        for (int k = 0; k < 3; ++k) grow(box, whole.vertices[tri[k]]);
+        if (box.lo.x > region.hi.x || box.hi.x < region.lo.x || box.lo.y > region.hi.y ||
+            box.hi.y < region.lo.y || box.lo.z > region.hi.z || box.hi.z < region.lo.z)
+            continue;
+        glm::uvec3 t;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t& v = index[tri[k]];
+            if (v == ~0u) {
+                v = uint32_t(s.vertices.size());
+                s.vertices.push_back(whole.vertices[tri[k]]);
+            }
+            t[k] = v;
+        }
+        s.triangles.push_back(t);
+    }
+    if (s.triangles.empty()) return nullptr;
+    std::unique_ptr<Hull> h(new Hull());
+    h->m_surface = std::move(s);
+    h->build("a part of a hull");
+    return h;
+}
+
+void Hull::build(const std::string& what) {
+    const double t1 = nowMs();
     const size_t n = m_surface.triangles.size();
     if (n >= (size_t(1) << 31)) fail(what, ": too many triangles (", n, ")");
     Box all = emptyBox();
@@ -280,7 +312,6 @@ Hull::Hull(HullSurface surface, const std::string& what) : m_surface(std::move(s
         m_order[t] = uint32_t(t);
     }
     b.build(0, uint32_t(n), 0);
-    m_stats.validateMs = t1 - t0;
     m_stats.buildMs = nowMs() - t1;
     m_stats.nodes = uint32_t(m_nodes.size());
     m_stats.leaves = b.leaves;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ class Hull {
 public:
     /// Validates (see validateHullSurface) and builds the BVH; `what` names the source in errors.
     explicit Hull(HullSurface surface, const std::string& what = "hull surface");
+    /// The triangles of `whole` (a validated surface) whose box overlaps `region`, with their
+    /// BVH: a brick's part of a hull, an open surface (not validated again); null when no
+    /// triangle reaches the region.
+    static std::unique_ptr<Hull> part(const HullSurface& whole, const Box& region);
 
     const HullSurface& surface() const { return m_surface; }
     const std::vector<BvhNode>& nodes() const { return m_nodes; }
@@ -63,6 +68,8 @@ public:
     HullGpuData gpuData(const dvec3& origin = dvec3(0.0)) const;
 
 private:
+    Hull() = default;
+    void build(const std::string& what);  // the BVH over m_surface
     HullSurface m_surface;
     std::vector<BvhNode> m_nodes;
     std::vector<uint32_t> m_order;

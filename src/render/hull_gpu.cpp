@@ -69,8 +69,16 @@ HullGpuResult HullGpu::intervals(const std::vector<shared::HullRay>& rays) {
     return run(VMLS_HULL_MODE_RAYS, nullptr, &rays, false);
 }
 
+HullGpuResult HullGpu::hits(const CameraBasis& camera, const Box& clip) {
+    // Far faces stay far in float (1e30 is finite), relative to the origin.
+    const dvec3 lo = glm::max(clip.lo - m_origin, dvec3(-1e30));
+    const dvec3 hi = glm::min(clip.hi - m_origin, dvec3(1e30));
+    const Box relative{lo, hi};
+    return run(VMLS_HULL_MODE_CAMERA, &camera, nullptr, false, &relative);
+}
+
 HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
-                           const std::vector<shared::HullRay>* rays, bool echo) {
+                           const std::vector<shared::HullRay>* rays, bool echo, const Box* clip) {
     using T = vk::DescriptorType;
     if (m_tripBudget > 65000 || m_tripBudget < 1)
         fail("internal: hull trip budget ", m_tripBudget, " outside 1..65000 (lavapipe stops an "
@@ -114,7 +122,12 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     for (size_t first = 0; first < total; first += tileRays) {
         const size_t count = std::min(tileRays, total - first);
         shared::HullPush push{};
-        push.mode = glm::uvec4(mode, m_tripBudget, 0u, 0u);
+        push.mode = glm::uvec4(mode, m_tripBudget,
+                               clip ? VMLS_HULL_OUTPUT_HITS : VMLS_HULL_OUTPUT_INTERVALS, 0u);
+        if (clip) {
+            push.clipLo = vec4(vec3(clip->lo), 0.0f);
+            push.clipHi = vec4(vec3(clip->hi), 0.0f);
+        }
         uint32_t gx, gy;
         if (cam) {
             uint32_t row0 = uint32_t(first / width), rows = uint32_t(count / width);

@@ -35,6 +35,10 @@ public:
     HullGpuResult intervals(const CameraBasis& camera, bool echo = false);
     /// Intervals of explicit rays, their origins relative to the origin (t in units of |dir|).
     HullGpuResult intervals(const std::vector<shared::HullRay>& rays);
+    /// The crossings of every pixel's ray within `clip` (world), unpaired: HullRayIntervals
+    /// holds up to VMLS_HULL_MAX_INTERVALS of them as (t, 1 = entering) in ray order (a brick's
+    /// part of the hull, which alone cannot tell inside from outside).
+    HullGpuResult hits(const CameraBasis& camera, const Box& clip);
 
     /// Loop-trip budget of one invocation (below lavapipe's 65,535); tests may lower it.
     void setTripBudget(uint32_t trips) { m_tripBudget = trips; }
@@ -50,7 +54,7 @@ public:
 
 private:
     HullGpuResult run(uint32_t mode, const CameraBasis* camera, const std::vector<shared::HullRay>* rays,
-                      bool echo);
+                      bool echo, const Box* clip = nullptr);
 
     const GpuContext& m_ctx;
     GpuBuffer m_nodes;

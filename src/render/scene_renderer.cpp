@@ -50,7 +50,22 @@ dvec2 boxRange(const Box& box, const dvec3& eye, const dvec3& dir) {
     return {std::max({lo.x, lo.y, lo.z, 0.0}), std::min({hi.x, hi.y, hi.z})};
 }
 
+constexpr double kFar = 1e30;
+
 }  // namespace
+
+Box brickReach(const SpanClip& clip) {
+    Box reach = clip.own;
+    for (int a = 0; a < 3; ++a) {
+        if (reach.lo[a] <= clip.domain.lo[a]) reach.lo[a] = -kFar;
+        if (reach.hi[a] >= clip.domain.hi[a]) reach.hi[a] = kFar;
+    }
+    return reach;
+}
+
+double hullPartMargin(const SpanClip& clip) {
+    return clip.step * (1.0 + 1e-3) + 1e-6 * glm::length(clip.domain.hi - clip.domain.lo);
+}
 
 std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,
                              const dvec3& eye, const dvec3& dir) {
@@ -58,13 +73,7 @@ std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& cl
     // Only faces inside the domain cut: a brick's faces on the domain's boundary reach out to
     // infinity, so that spans found by the hull in float (whose ends on the boundary differ from
     // the box's in the last digits) are not cut there.
-    Box reach = clip.own;
-    constexpr double kFar = 1e30;
-    for (int a = 0; a < 3; ++a) {
-        if (reach.lo[a] <= clip.domain.lo[a]) reach.lo[a] = -kFar;
-        if (reach.hi[a] >= clip.domain.hi[a]) reach.hi[a] = kFar;
-    }
-    const dvec2 own = boxRange(reach, eye, dir);
+    const dvec2 own = boxRange(brickReach(clip), eye, dir);
     if (!(own.x < own.y)) return out;
     for (const dvec2& s : spans) {
         // A face inside the span cuts it at the next sample; the span's own ends stay. A span
@@ -83,11 +92,33 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
         // The spans of every pixel's ray: inside the hull (the GPU hull pass), or the domain box
         // of a brick; cut to the brick where there is one.
         HullGpuResult hull;
-        if (m_hull) {
+        const size_t pixels = size_t(camera.width) * camera.height;
+        const bool part = m_clip && m_clip->depthAtEntry;
+        std::vector<int32_t> depth;  // a hull part's: the depth at each ray's stretch start
+        if (part) {
+            const Box reach = brickReach(*m_clip);
+            const dvec3 margin(hullPartMargin(*m_clip));
+            if (m_hull) {
+                hull = m_hull->hits(camera, {reach.lo - margin, reach.hi + margin});
+                m_hullMs = hull.gpuMs;
+            }
+            std::vector<int32_t> own(pixels, 0);
+            for (size_t i = 0; i < pixels && m_hull; ++i) {
+                const dvec3 dir = camera.rayDirection(uint32_t(i % camera.width), uint32_t(i / camera.width));
+                const dvec2 r = boxRange(reach, camera.eye, dir);
+                const shared::HullRayIntervals& h = hull.rays[i];
+                for (uint32_t k = 0; k < h.info.x; ++k) {
+                    const double t = double(h.intervals[k].x);
+                    if (t >= r.x && t < r.y) own[i] += h.intervals[k].y > 0.5f ? -1 : 1;
+                }
+            }
+            depth = m_clip->depthAtEntry(own);
+            if (depth.size() != pixels) fail("internal: ", depth.size(), " entry depths for ", pixels, " rays");
+        } else if (m_hull) {
             hull = m_hull->intervals(camera);
             m_hullMs = hull.gpuMs;
         }
-        std::vector<shared::RaySpans> spans(size_t(camera.width) * camera.height);
+        std::vector<shared::RaySpans> spans(pixels);
         std::vector<dvec2> ray;
         size_t clipped = 0;
         for (size_t i = 0; i < spans.size(); ++i) {
@@ -95,7 +126,29 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
                                                            uint32_t(i / camera.width))
                                      : dvec3(0.0);
             ray.clear();
-            if (m_hull) {
+            if (part) {
+                // Paired from the depth at the stretch's start: a span open there began in
+                // front of the brick (so the face cuts it at a sample, as the whole hull's).
+                const dvec2 r = boxRange(brickReach(*m_clip), camera.eye, dir);
+                if (r.x < r.y) {
+                    int d = depth[i];
+                    double open = r.x - 1.0;
+                    const uint32_t n = m_hull ? hull.rays[i].info.x : 0u;
+                    clipped += m_hull && hull.rays[i].info.y != 0u;
+                    for (uint32_t k = 0; k < n; ++k) {
+                        const vec2 h = hull.rays[i].intervals[k];
+                        if (double(h.x) < r.x) continue;
+                        if (h.y > 0.5f) {
+                            if (++d == 1) open = double(h.x);
+                        } else if (d-- == 1) {
+                            ray.push_back({open, double(h.x)});
+                        }
+                    }
+                    // Open past the last crossing: the margin's crossings are known, so a span
+                    // still open ends beyond the sample where the brick's last interval ends.
+                    if (d >= 1 && r.y < kFar) ray.push_back({open, r.y + 2.0 * m_clip->step});
+                }
+            } else if (m_hull) {
                 const shared::HullRayIntervals& h = hull.rays[i];
                 const uint32_t n = std::min<uint32_t>(h.info.x, VMLS_HULL_MAX_INTERVALS);
                 clipped += n > VMLS_MAX_SPANS || h.info.y != 0u;

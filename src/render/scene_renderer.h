@@ -2,6 +2,7 @@
 // over the spans the hull kernel finds inside the mesh (or over the points' box).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -47,10 +48,26 @@ struct SpanClip {
     Box domain;   // the whole data's box (rays without a hull integrate over it)
     Box own;      // this brick; the bricks tile the domain
     double step;  // world: the scheme's longest interval (tables' first length x unit)
+    // The hull is this brick's part (the triangles reaching the brick and `step` beyond;
+    // RenderVolume::hull, null where none does). Its crossings alone cannot tell inside from
+    // outside, so every rank sums, per pixel, leaving minus entering over the crossings in its
+    // own stretch of the ray (its brick, far faces at infinity: the stretches tile the ray) and
+    // `depthAtEntry` returns the depth at the stretch's start, the sum over the stretches
+    // behind it and its own (src/distributed exchanges them). Null: the hull is whole.
+    std::function<std::vector<int32_t>(const std::vector<int32_t>&)> depthAtEntry;
 };
 
 /// The k*step sample at or beyond t, as the ray casters place samples (float k x float step).
 double sampleAtOrBeyond(double t, double step);
+
+/// A brick's box with its faces on the domain's boundary out at infinity: the bricks then tile
+/// space, and every point of a ray lies in one brick's stretch.
+Box brickReach(const SpanClip& clip);
+
+/// How far past its reach a brick's part of the hull must go (the step a ray's last interval
+/// takes past a face, and rounding): the part holds the triangles reaching
+/// brickReach +- this margin, and the hull pass keeps their crossings there.
+double hullPartMargin(const SpanClip& clip);
 
 /// The spans of one ray cut to a brick by the rule of SpanClip.
 std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,

@@ -79,6 +79,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             o.set("host_peak_bytes", r.hostPeakBytes);
             o.set("mls_evaluations", r.evaluations);
             o.set("continued_rays", r.continuedRays);
+            o.set("hull_triangles", r.hullTriangles);
             o.set(total ? "render_ms_max" : "render_ms", r.renderMs);
             o.set(total ? "composite_ms_max" : "composite_ms", r.compositeMs);
             return o;
@@ -93,6 +94,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             total.hostPeakBytes += r.hostPeakBytes;
             total.evaluations += r.evaluations;
             total.continuedRays += r.continuedRays;
+            total.hullTriangles += r.hullTriangles;
             total.renderMs = std::max(total.renderMs, r.renderMs);
             total.compositeMs = std::max(total.compositeMs, r.compositeMs);
         }

@@ -120,6 +120,19 @@ img = render("marschner_lobb.toml", "ml_inside_n4", 4, inside)
 check("ml from inside the domain, 4 ranks against one process, RMSE", compare(one, img)[0],
       lambda v: v <= 1e-5)
 
+#    And from inside the torus's tube: each rank holds only the hull's triangles reaching its
+#    brick, and the depth at a ray's entry into a brick comes from the other ranks' crossings
+#    (here 1 at the eye).
+inside = EXACT + ["--set", "lighting.enabled=true", "--set", "camera.eye=[1.0,-0.1,0.05]",
+                  "--set", "camera.target=[0.6,0.9,0.0]"]
+one = render("torus_tets.toml", "torus_inside_one", 0, inside)
+for n in (2, 4):
+    img = render("torus_tets.toml", f"torus_inside_n{n}", n, inside)
+    check(f"torus from inside its tube, {n} ranks against one process, RMSE",
+          compare(one, img)[0], lambda v: v <= 1e-5)
+check("torus from inside its tube differs from the view outside (the case is live), RMSE",
+      compare(one, os.path.join(out, "torus_n1.exr"))[0], lambda v: v > 1e-2)
+
 # 8. More ranks than the data splits into: a clear error, non-zero exit; more ranks than image
 #    rows in image mode: ranks without rows render nothing, the image is whole.
 r = run([mpiexec, "-n", "9", "--oversubscribe", "--bind-to", "none", vmls, "render",
@@ -136,7 +149,8 @@ img = render("marschner_lobb.toml", "ml_rows_n4", 4, tiny + ["--distribute", "im
 check("ml image-parallel, 4 ranks on 3 rows against one process, RMSE", compare(one, img)[0],
       lambda v: v <= 1e-6)
 
-# 9. The stats JSON of rank 0 has every rank's figures.
+# 9. The stats JSON of rank 0 has every rank's figures; a mesh's ranks hold parts of its hull
+#    (fewer triangles each than the whole, which one process holds).
 stats = json.load(open(os.path.join(out, "torso_n4.json")))
 d = stats.get("distributed", {})
 ranks = [d.get(f"rank_{r}", {}) for r in range(4)]
@@ -144,6 +158,11 @@ ok = d.get("ranks") == 4 and all(r.get("samples", 0) > 0 and "device_bytes" in r
 print(f"{'ok  ' if ok else 'FAIL'} stats JSON per-rank figures: {[r.get('samples') for r in ranks]}")
 if not ok:
     failures.append(f"stats JSON distributed section: {d}")
+whole = json.load(open(os.path.join(out, "torus_n1.json")))["distributed"]["rank_0"]["hull_triangles"]
+parts = [json.load(open(os.path.join(out, "torus_n4.json")))["distributed"][f"rank_{r}"]
+         ["hull_triangles"] for r in range(4)]
+check(f"torus hull triangles per rank on 4 ranks {parts}, largest over the whole ({whole})",
+      max(parts) / whole if whole else float("nan"), lambda v: 0 < v < 0.75)
 
 if failures:
     print("\n".join(["", "failed:"] + failures))
