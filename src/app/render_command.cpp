@@ -2,6 +2,7 @@
 // GPU or with the CPU reference renderer.
 #include <filesystem>
 #include <iostream>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +46,7 @@ struct RenderArgs {
     std::optional<std::string> distribute;  // under mpirun: "data" (default) or "image"
     std::string compositing = "direct";
     bool noGhosts = false;
+    size_t brickTexels = 0;
     GpuOptions gpu;
 };
 
@@ -55,6 +57,9 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
     if (args.distribute) distributed.mode = parseDistribute(*args.distribute);
     distributed.compositing = parseCompositing(args.compositing);
     distributed.ghosts = !args.noGhosts;
+    distributed.brickTexels = args.brickTexels;
+    if (args.reference && args.brickTexels > 0)
+        fail("--brick-texels splits the volume on the GPU; --reference renders on the CPU");
     if (!mpi.active() && (args.distribute || args.noGhosts))
         fail("--distribute and --no-ghosts are for runs under mpirun (mpirun -np N vmls render "
              "SCENE); this process was not launched by it");
@@ -98,7 +103,7 @@ int runRender(const CLI::App& app, const RenderArgs& args) {
     Rendering rendering =
         mpi.active()     ? renderDistributed(p, tables, camera, args.gpu, distributed, brick, split)
         : args.reference ? renderReference(p.field(), tables, p.settings(), camera)
-                         : renderFitting(GpuContext(args.gpu), p, tables, camera);
+                         : renderFitting(GpuContext(args.gpu), p, tables, camera, args.brickTexels);
     if (mpi.rank() != 0) return 0;  // rank 0 writes the outputs
     RenderStats& stats = rendering.stats;
     stats.tableMs = tableMs;
@@ -137,6 +142,16 @@ Command addRenderCommand(CLI::App& vmls) {
              "data-parallel compositing: all-to-all direct send (default) or "
              "MPI_Reduce_scatter_block with a non-commutative over",
              [args](const std::string& v) { args->compositing = v; });
+    addValue(*app, "--brick-texels", "a positive integer", "N",
+             "diagnostic: render the volume (under mpirun: each rank's brick) in bricks whose "
+             "arrays hold at most N texels, as data past one binding is (default: the device's "
+             "limit)",
+             [args](const std::string& v) {
+                 const double n = positiveNumber("--brick-texels", v, false);
+                 if (n != std::floor(n) || n > 4e9)
+                     fail("--brick-texels needs a whole number of texels up to 4e9, got '", v, "'");
+                 args->brickTexels = size_t(n);
+             });
     app->add_flag("--no-ghosts", args->noGhosts,
                   "data-parallel diagnostic: bricks hold no ghost samples (shows seams)");
     addGpuOptions(*app, args->gpu);

@@ -19,6 +19,7 @@ struct RankStats {
     uint64_t volumeBytes = 0;  // of those, the volume's samples and neighbour structure
     uint64_t hostPeakBytes = 0;  // the process's peak resident memory (its whole run so far)
     uint64_t evaluations = 0;
+    uint64_t bricks = 1;         // rendered one after another on its device (past one binding)
     uint64_t hullTriangles = 0;  // of its hull (a mesh's: the part reaching its brick)
     uint64_t continuedRays = 0;  // rays cast again from the colour in front, to end at the
                                  // opacity cutoff where one process's would (their evaluations

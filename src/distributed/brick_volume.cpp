@@ -62,13 +62,21 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b) {
 }
 
 BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double margin, bool ghosts) {
-    BrickVolume v;
-    const ReconstructionParams& rec = global.scene.reconstruction;
     const IrregularVolume* irr = global.irregular.get();
-    if (!irr) {
-        const RegularGrid& g = global.grid;
+    if (irr && irr->tetLinear)
+        fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
+             "in one process or with --distribute image");
+    return selectBrickSamples(irr ? nullptr : &global.grid, irr ? &irr->points : nullptr,
+                              global.scene.reconstruction.support, b, margin, ghosts);
+}
+
+BrickVolume selectBrickSamples(const RegularGrid* grid, const PointSet* points, double support,
+                               const Brick& b, double margin, bool ghosts) {
+    BrickVolume v;
+    if (grid) {
+        const RegularGrid& g = *grid;
         glm::uvec3 lo, hi;
-        brickSampleBox(g, b, margin, rec.support, ghosts, lo, hi);
+        brickSampleBox(g, b, margin, support, ghosts, lo, hi);
         RegularGrid part;
         part.dims = hi - lo + glm::uvec3(1u);
         part.origin = g.origin + dvec3(lo) * g.spacing;
@@ -85,11 +93,8 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
         part.maxValue = g.maxValue;
         return gridBrick(std::move(part), b);
     }
-    if (irr->tetLinear)
-        fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
-             "in one process or with --distribute image");
     // The samples whose support (its bounding ball) reaches the brick widened by the margin.
-    const PointSet& all = irr->points;
+    const PointSet& all = *points;
     Box reach = b.own;
     reach.lo -= dvec3(margin);
     reach.hi += dvec3(margin);

@@ -54,6 +54,10 @@ BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margi
 
 /// makeBrickVolume without the octree: the samples alone (what the reading rank sends).
 BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double margin, bool ghosts);
+/// The same from a grid (b's cells in its indices) or points: the whole volume's or a brick's
+/// that holds b and its ghosts (a rank's, split further); `support` of the grid's window.
+BrickVolume selectBrickSamples(const RegularGrid* grid, const PointSet* points, double support,
+                               const Brick& b, double margin, bool ghosts);
 
 /// An irregular brick's octree over its held samples in the whole data's root cube (its leaves
 /// are the whole tree's); nothing for a grid or an empty brick.

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "distributed/brick_volume.h"
+#include "distributed/bricked_render.h"
 #include "distributed/decomposition.h"
 #include "distributed/mpi_session.h"
 #include "render/scene_renderer.h"
@@ -117,8 +118,8 @@ void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
 
 /// The figures every rank sends to rank 0, as doubles.
 struct RankFigures {
-    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, hullTriangles,
-        continued, renderMs, compositeMs;
+    double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, bricks,
+        hullTriangles, continued, renderMs, compositeMs;
     double fallbacks, candidates, neighbours, passes, skipped, transparent;
 };
 
@@ -429,6 +430,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
     Rendering local;
     double compositeMs = 0.0;
     uint64_t samples = 0, ghosts = 0, volumeBytes = 0, continued = 0, hullTriangles = 0;
+    size_t subBricks = 1;
     std::vector<vec4> image;              // rank 0: the composited image
     std::vector<uint32_t> evaluations;    // rank 0: summed over ranks
     if (options.mode == Distribute::Image) {
@@ -486,7 +488,6 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         }
         MPI_Comm ordered;
         MPI_Comm_split(MPI_COMM_WORLD, 0, position, &ordered);
-        SpanClip clip{irr ? irr->box : p.grid.box(), brick.own, step, {}};
         // A hull part: the depth at a ray's entry into this brick's stretch is the sum, over
         // this stretch and those behind it, of leaving minus entering (beyond the last
         // stretch a ray is outside): the total less an exclusive scan in visibility order.
@@ -503,17 +504,29 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
             depths = std::move(total);
             return *depths;
         };
-        if (v.hulled) clip.depthAtEntry = exchangeDepths;
-        std::unique_ptr<SceneRenderer> renderer;
+        // The brick on this rank's device: in sub-bricks where its arrays exceed one binding.
+        std::unique_ptr<BrickChain> chain;
         if (v.empty()) {
             if (v.hulled) exchangeDepths(std::vector<int32_t>(pixels, 0));
             local = renderPart(ctx, nullptr, tables, camera, {}, volumeBytes);
         } else {
-            renderer = std::make_unique<SceneRenderer>(ctx, inputs, tables);
-            renderer->setSpanClip(clip);
-            local = renderer->render(camera);
-            checkGpuRendering(ctx, local);
-            volumeBytes = renderer->renderer().volumeBytes();
+            BrickChain::Region region;
+            region.inputs = inputs;
+            region.grid = v.irregular ? nullptr : &v.grid;
+            region.points = v.irregular ? &v.points : nullptr;
+            region.own = brick;
+            if (!v.irregular) {
+                // The brick's cells in the indices of its part of the grid.
+                const glm::uvec3 partLo(glm::round((v.grid.origin - p.grid.origin) / p.grid.spacing));
+                region.own.cellLo -= partLo;
+                region.own.cellHi -= partLo;
+            }
+            region.hullPart = v.hulled;
+            region.clip = true;
+            chain = std::make_unique<BrickChain>(ctx, p, tables, region, options.brickTexels);
+            local = chain->render(camera, {}, {}, exchangeDepths);
+            volumeBytes = chain->volumeBytes();
+            subBricks = chain->bricks();
         }
         // Compositing time starts when every rank has rendered (the wait for the slowest is
         // load imbalance, not compositing).
@@ -536,7 +549,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                 if (a >= cutoff) {
                     local.image.pixels[i] = vec4(0.0f);
                 } else if (a > 0.0f && a + (1.0f - a) * local.image.pixels[i].a >= cutoff &&
-                           renderer) {
+                           chain) {
                     // (Nothing in front: the first pass already stopped where one process does.)
                     finished[i] = 0u;
                     ++continued;
@@ -544,9 +557,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
             }
             compositeMs += msSince(t0);
             if (continued > 0) {
-                renderer->renderer().setRayStarts(front, finished);
-                Rendering again = renderer->render(camera);
-                checkGpuRendering(ctx, again);
+                const Rendering again = chain->render(camera, front, finished, exchangeDepths);
                 // This brick's layer: what, under the colour in front, gives the continued ray.
                 for (size_t i = 0; i < pixels; ++i) {
                     if (finished[i]) continue;
@@ -608,6 +619,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                            double(volumeBytes),
                            hostPeakBytes(),
                            double(s.mlsEvaluations),
+                           double(subBricks),
                            double(hullTriangles),
                            double(continued),
                            s.renderMs,
@@ -643,7 +655,8 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         stats.ranks.push_back(RankStats{r, uint64_t(f.samples), uint64_t(f.ghosts),
                                         uint64_t(f.deviceBytes), uint64_t(f.volumeBytes),
                                         uint64_t(f.hostPeakBytes), uint64_t(f.evaluations),
-                                        uint64_t(f.hullTriangles), uint64_t(f.continued),
+                                        uint64_t(f.bricks), uint64_t(f.hullTriangles),
+                                        uint64_t(f.continued),
                                         f.renderMs, f.compositeMs});
         stats.fallbacks += uint64_t(f.fallbacks);
         stats.candidatesVisited += uint64_t(f.candidates);

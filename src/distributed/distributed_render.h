@@ -21,6 +21,8 @@ struct DistributedOptions {
     Distribute mode = Distribute::Data;
     Compositing compositing = Compositing::Direct;
     bool ghosts = true;  // false: each brick holds only its own samples (seams; a diagnostic)
+    size_t brickTexels = 0;  // > 0: a rank's brick is split where an array exceeds this many
+                             // texels (a diagnostic; 0: the device's binding limit)
 };
 
 /// Parses "data" / "image" and "direct" / "reduce_scatter"; throws Error naming the choices.

@@ -67,6 +67,28 @@ double hullPartMargin(const SpanClip& clip) {
     return clip.step * (1.0 + 1e-3) + 1e-6 * glm::length(clip.domain.hi - clip.domain.lo);
 }
 
+HullGpuResult hullPartHits(HullGpu& hull, const CameraBasis& camera, const SpanClip& clip) {
+    const Box reach = brickReach(clip);
+    const dvec3 margin(hullPartMargin(clip));
+    return hull.hits(camera, {reach.lo - margin, reach.hi + margin});
+}
+
+std::vector<int32_t> stretchCrossings(const HullGpuResult& hits, const CameraBasis& camera,
+                                      const SpanClip& clip) {
+    const Box reach = brickReach(clip);
+    std::vector<int32_t> own(size_t(camera.width) * camera.height, 0);
+    for (size_t i = 0; i < own.size(); ++i) {
+        const dvec3 dir = camera.rayDirection(uint32_t(i % camera.width), uint32_t(i / camera.width));
+        const dvec2 r = boxRange(reach, camera.eye, dir);
+        const shared::HullRayIntervals& h = hits.rays[i];
+        for (uint32_t k = 0; k < h.info.x; ++k) {
+            const double t = double(h.intervals[k].x);
+            if (t >= r.x && t < r.y) own[i] += h.intervals[k].y > 0.5f ? -1 : 1;
+        }
+    }
+    return own;
+}
+
 std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,
                              const dvec3& eye, const dvec3& dir) {
     std::vector<dvec2> out;
@@ -96,23 +118,12 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
         const bool part = m_clip && m_clip->depthAtEntry;
         std::vector<int32_t> depth;  // a hull part's: the depth at each ray's stretch start
         if (part) {
-            const Box reach = brickReach(*m_clip);
-            const dvec3 margin(hullPartMargin(*m_clip));
             if (m_hull) {
-                hull = m_hull->hits(camera, {reach.lo - margin, reach.hi + margin});
+                hull = hullPartHits(*m_hull, camera, *m_clip);
                 m_hullMs = hull.gpuMs;
             }
-            std::vector<int32_t> own(pixels, 0);
-            for (size_t i = 0; i < pixels && m_hull; ++i) {
-                const dvec3 dir = camera.rayDirection(uint32_t(i % camera.width), uint32_t(i / camera.width));
-                const dvec2 r = boxRange(reach, camera.eye, dir);
-                const shared::HullRayIntervals& h = hull.rays[i];
-                for (uint32_t k = 0; k < h.info.x; ++k) {
-                    const double t = double(h.intervals[k].x);
-                    if (t >= r.x && t < r.y) own[i] += h.intervals[k].y > 0.5f ? -1 : 1;
-                }
-            }
-            depth = m_clip->depthAtEntry(own);
+            depth = m_clip->depthAtEntry(m_hull ? stretchCrossings(hull, camera, *m_clip)
+                                                : std::vector<int32_t>(pixels, 0));
             if (depth.size() != pixels) fail("internal: ", depth.size(), " entry depths for ", pixels, " rays");
         } else if (m_hull) {
             hull = m_hull->intervals(camera);

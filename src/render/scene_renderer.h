@@ -69,6 +69,13 @@ Box brickReach(const SpanClip& clip);
 /// brickReach +- this margin, and the hull pass keeps their crossings there.
 double hullPartMargin(const SpanClip& clip);
 
+/// A brick's part of the hull: the crossings of every pixel's ray within its reach and margin
+/// (the GPU hull pass), and per ray the sum of leaving minus entering over those in its own
+/// stretch (what SpanClip::depthAtEntry is given).
+HullGpuResult hullPartHits(HullGpu& hull, const CameraBasis& camera, const SpanClip& clip);
+std::vector<int32_t> stretchCrossings(const HullGpuResult& hits, const CameraBasis& camera,
+                                      const SpanClip& clip);
+
 /// The spans of one ray cut to a brick by the rule of SpanClip.
 std::vector<dvec2> clipSpans(const std::vector<dvec2>& spans, const SpanClip& clip,
                              const dvec3& eye, const dvec3& dir);

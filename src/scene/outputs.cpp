@@ -80,11 +80,13 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             o.set("mls_evaluations", r.evaluations);
             o.set("continued_rays", r.continuedRays);
             o.set("hull_triangles", r.hullTriangles);
+            o.set("bricks", r.bricks);
             o.set(total ? "render_ms_max" : "render_ms", r.renderMs);
             o.set(total ? "composite_ms_max" : "composite_ms", r.compositeMs);
             return o;
         };
         RankStats total;
+        total.bricks = 0;
         for (const RankStats& r : stats.ranks) {
             d.set("rank_" + std::to_string(r.rank), figures(r, false));
             total.samples += r.samples;
@@ -95,6 +97,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
             total.evaluations += r.evaluations;
             total.continuedRays += r.continuedRays;
             total.hullTriangles += r.hullTriangles;
+            total.bricks += r.bricks;
             total.renderMs = std::max(total.renderMs, r.renderMs);
             total.compositeMs = std::max(total.compositeMs, r.compositeMs);
         }

@@ -133,6 +133,17 @@ for n in (2, 4):
 check("torus from inside its tube differs from the view outside (the case is live), RMSE",
       compare(one, os.path.join(out, "torus_n1.exr"))[0], lambda v: v > 1e-2)
 
+#    A rank's brick past one binding (lowered here to a third of what a rank's octree needs)
+#    renders as sub-bricks on its device, each continuing the rays of the ones in front.
+split = EXACT + ["--set", "lighting.enabled=true", "--brick-texels", "500000"]
+one = os.path.join(out, "torso_one.exr")
+img = render("torso.toml", "torso_split_n2", 2, split)
+check("torso, 2 ranks in sub-bricks of 500000 texels, against one process, RMSE",
+      compare(one, img)[0], lambda v: v <= 1e-5)
+per = [json.load(open(os.path.join(out, "torso_split_n2.json")))["distributed"][f"rank_{r}"]
+       ["bricks"] for r in range(2)]
+check(f"torso sub-bricks per rank {per}, fewest", float(min(per)), lambda v: v >= 2)
+
 # 8. More ranks than the data splits into: a clear error, non-zero exit; more ranks than image
 #    rows in image mode: ranks without rows render nothing, the image is whole.
 r = run([mpiexec, "-n", "9", "--oversubscribe", "--bind-to", "none", vmls, "render",

@@ -203,5 +203,36 @@ TEST(GridParts, RawBoxEqualsTheCropOfTheWholeFile) {
     std::filesystem::remove(file);
 }
 
+TEST(Decomposition, SentAsWordsItIsTheSameSplit) {
+    // The reading rank sends its split of a mesh's vertices to the others as numbers: the same
+    // bricks and, for any eye, the same visibility order.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<dvec3> p(2000);
+    for (dvec3& x : p) x = dvec3(u(rng), 0.5 * u(rng), 0.25 * u(rng));
+    const Box box{dvec3(-1.0, -0.5, -0.25), dvec3(1.0, 0.5, 0.25)};
+    for (int n : {1, 3, 8}) {
+        for (const Decomposition& d :
+             {Decomposition::ofPoints(p, box, n),
+              Decomposition::ofGrid(glm::uvec3(21, 11, 9), dvec3(-1.0), dvec3(0.1), n)}) {
+            const Decomposition e = Decomposition::fromWords(d.toWords());
+            ASSERT_EQ(e.bricks().size(), d.bricks().size());
+            for (size_t b = 0; b < d.bricks().size(); ++b) {
+                EXPECT_EQ(e.bricks()[b].own.lo, d.bricks()[b].own.lo);
+                EXPECT_EQ(e.bricks()[b].own.hi, d.bricks()[b].own.hi);
+                EXPECT_EQ(e.bricks()[b].cellLo, d.bricks()[b].cellLo);
+                EXPECT_EQ(e.bricks()[b].cellHi, d.bricks()[b].cellHi);
+            }
+            for (int k = 0; k < 20; ++k) {
+                const dvec3 eye(3.0 * u(rng), 3.0 * u(rng), 3.0 * u(rng));
+                EXPECT_EQ(e.visibilityOrder(eye), d.visibilityOrder(eye));
+            }
+        }
+    }
+    std::vector<double> words = Decomposition::ofPoints(p, box, 4).toWords();
+    words.pop_back();
+    EXPECT_THROW(Decomposition::fromWords(words), Error);
+}
+
 }  // namespace
 }  // namespace vmls

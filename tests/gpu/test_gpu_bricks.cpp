@@ -21,8 +21,9 @@ struct Loaded {
 };
 
 Loaded load(const std::string& name, std::vector<std::string> overrides) {
-    for (const char* o : {"camera.width=48", "camera.height=48", "integration.scheme=standard",
-                          "integration.opacity_cutoff=1"})
+    // The default opacity cutoff: each brick continues the rays of the bricks in front, so a
+    // ray stops where one render's does.
+    for (const char* o : {"camera.width=48", "camera.height=48", "integration.scheme=standard"})
         overrides.emplace_back(o);
     Loaded s{prepare(std::string(VMLS_SOURCE_DIR) + "/scenes/" + name, overrides, false), {}, {}};
     double ms = 0.0;

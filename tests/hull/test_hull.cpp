@@ -272,3 +272,34 @@ TEST(HullIo, ReadsOff) {
     EXPECT_DOUBLE_EQ(v[0].tIn, 4.0);
     EXPECT_DOUBLE_EQ(v[0].tOut, 6.0);
 }
+
+TEST(HullPart, HoldsExactlyTheTrianglesReachingItsRegion) {
+    // A data-parallel brick's part of a hull: the triangles whose boxes overlap the region, with
+    // a BVH over them; none reaching it: no part.
+    const HullSurface torus = torusSurface(1.0, 0.4, 48, 16);
+    const Box region{dvec3(-0.2, -2.0, -1.0), dvec3(0.6, 0.1, 1.0)};
+    const std::unique_ptr<Hull> part = Hull::part(torus, region);
+    ASSERT_NE(part, nullptr);
+    auto boxOf = [](const HullSurface& s, const glm::uvec3& t) {
+        Box b{s.vertices[t.x], s.vertices[t.x]};
+        for (int k = 1; k < 3; ++k) {
+            b.lo = glm::min(b.lo, s.vertices[t[k]]);
+            b.hi = glm::max(b.hi, s.vertices[t[k]]);
+        }
+        return b;
+    };
+    auto reaches = [&](const Box& b) {
+        return glm::all(glm::lessThanEqual(b.lo, region.hi)) &&
+               glm::all(glm::greaterThanEqual(b.hi, region.lo));
+    };
+    size_t expected = 0;
+    for (const glm::uvec3& t : torus.triangles) expected += reaches(boxOf(torus, t));
+    const HullSurface& s = part->surface();
+    EXPECT_EQ(s.triangles.size(), expected);
+    EXPECT_LT(s.triangles.size(), torus.triangles.size());
+    for (const glm::uvec3& t : s.triangles) EXPECT_TRUE(reaches(boxOf(s, t)));
+    EXPECT_EQ(Hull::part(torus, {dvec3(5.0), dvec3(6.0)}), nullptr);
+    // The whole region: every triangle.
+    EXPECT_EQ(Hull::part(torus, {dvec3(-9.0), dvec3(9.0)})->surface().triangles.size(),
+              torus.triangles.size());
+}
