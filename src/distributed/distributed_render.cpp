@@ -546,11 +546,12 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
             std::vector<uint8_t> finished(pixels, 1u);
             for (size_t i = 0; i < pixels; ++i) {
                 const float a = front[i].a;
+                // (With nothing in front the first pass already stopped where one process's
+                // ray does.)
                 if (a >= cutoff) {
                     local.image.pixels[i] = vec4(0.0f);
                 } else if (a > 0.0f && a + (1.0f - a) * local.image.pixels[i].a >= cutoff &&
                            chain) {
-                    // (Nothing in front: the first pass already stopped where one process does.)
                     finished[i] = 0u;
                     ++continued;
                 }

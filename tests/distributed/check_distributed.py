@@ -68,6 +68,16 @@ for scene, name, extra in cases:
         check(f"{name} standard, {n} ranks against one process, RMSE", compare(one, img)[0],
               lambda v: v <= 1e-5)
 
+#    A grid in a format read whole (legacy VTK structured points): rank 0 reads it and sends
+#    each rank its brick.
+iron = EXACT + ["--set", "volume.source=mesh", "--set", "volume.range=[0,255]", "--set",
+                "volume.file=" + os.path.join(os.path.dirname(scenes), "..", "shared", "data",
+                                              "iron_protein_68", "ironProt.vtk")]
+one = render("marschner_lobb.toml", "iron_one", 0, iron)
+img = render("marschner_lobb.toml", "iron_n3", 3, iron)
+check("iron protein (.vtk grid, read by rank 0), 3 ranks against one process, RMSE",
+      compare(one, img)[0], lambda v: v <= 1e-5)
+
 # 2. The adaptive scheme (predicted subdivision, the default) against the truth: as close as one
 #    process is.
 truth = render("marschner_lobb.toml", "ml_truth", 0, truth=True)
