@@ -27,6 +27,7 @@ RenderInputs BrickVolume::renderInputs(const Prepared& global) const {
     if (irregular) {
         in.volume.points = &points;
         in.volume.octree = &octree;
+        in.volume.tets = tets.tets.empty() ? nullptr : &tets;
     } else {
         in.volume.grid = &grid;
     }
@@ -61,11 +62,61 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b) {
     return v;
 }
 
+/// tet_linear: the tets whose bounding ellipsoid's ball reaches the brick widened by the margin
+/// (every tet a point there or a step beyond may lie in), their vertices (in the mesh's order)
+/// and the whole mesh's vertex gradients.
+BrickVolume selectBrickTets(const IrregularVolume& irr, const Brick& b, double margin) {
+    BrickVolume v;
+    v.irregular = true;
+    Box reach = b.own;
+    reach.lo -= dvec3(margin);
+    reach.hi += dvec3(margin);
+    const PointSet& balls = irr.tetLinear->balls;
+    const std::vector<glm::uvec4>& tets = irr.tetTexels.tets;
+    std::vector<uint32_t> index(irr.points.size(), 0u);
+    std::vector<size_t> kept;
+    for (size_t t = 0; t < tets.size(); ++t) {
+        const dvec3 r(balls.radii[t]);
+        if (!overlaps({balls.positions[t] - r, balls.positions[t] + r}, reach)) continue;
+        kept.push_back(t);
+        for (int k = 0; k < 4; ++k) index[tets[t][k]] = 1u;
+    }
+    const PointSet& all = irr.points;
+    v.points.unit = all.unit;
+    for (size_t i = 0; i < all.size(); ++i) {
+        if (!index[i]) continue;
+        index[i] = uint32_t(v.points.size());
+        v.points.positions.push_back(all.positions[i]);
+        v.points.values.push_back(all.values[i]);
+        v.points.radii.push_back(all.radii[i]);
+        v.tets.vertexGradients.push_back(irr.tetTexels.vertexGradients[i]);
+        v.ghosts += inside(all.positions[i], b.own) ? 0u : 1u;
+    }
+    v.tetBalls.unit = balls.unit;
+    for (size_t t : kept) {
+        const glm::uvec4& tet = tets[t];
+        v.tets.tets.emplace_back(index[tet.x], index[tet.y], index[tet.z], index[tet.w]);
+        v.tetBalls.positions.push_back(balls.positions[t]);
+        v.tetBalls.values.push_back(balls.values[t]);
+        v.tetBalls.radii.push_back(balls.radii[t]);
+        v.tetBalls.metrics.push_back(balls.metrics[t]);
+    }
+    v.samples = v.points.size();
+    v.held = v.empty() ? b.own : v.points.box();
+    return v;
+}
+
+const RedundantOctree& rootOctree(const IrregularVolume& v) {
+    return v.tetLinear ? v.tetLinear->octree : v.octree;
+}
+
 BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double margin, bool ghosts) {
     const IrregularVolume* irr = global.irregular.get();
-    if (irr && irr->tetLinear)
-        fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
-             "in one process or with --distribute image");
+    if (irr && irr->tetLinear) {
+        if (!ghosts)
+            fail("--no-ghosts is for MLS; method = \"tet_linear\" reads its values in one tet");
+        return selectBrickTets(*irr, b, margin);
+    }
     return selectBrickSamples(irr ? nullptr : &global.grid, irr ? &irr->points : nullptr,
                               global.scene.reconstruction.support, b, margin, ghosts);
 }
@@ -126,16 +177,21 @@ std::unique_ptr<Hull> brickHullPart(const HullSurface& whole, const SpanClip& cl
 void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells) {
     if (!v.irregular || v.empty()) return;
     OctreeParams params;
-    params.subcells = subcells;
     params.rootLo = rootLo;
     params.rootSize = rootSize;
+    if (!v.tets.tets.empty()) {
+        params.leafSamples = 16;  // as TetLinear::build's
+        v.octree = RedundantOctree::build(v.tetBalls, params);
+        return;
+    }
+    params.subcells = subcells;
     v.octree = RedundantOctree::build(v.points, params);
 }
 
 BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts) {
     BrickVolume v = selectBrickSamples(global, b, margin, ghosts);
     if (const IrregularVolume* irr = global.irregular.get())
-        buildBrickOctree(v, irr->octree.lo, irr->octree.size,
+        buildBrickOctree(v, rootOctree(*irr).lo, rootOctree(*irr).size,
                          global.scene.reconstruction.octreeSubcells);
     return v;
 }

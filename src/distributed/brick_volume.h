@@ -24,7 +24,10 @@ namespace vmls {
 struct BrickVolume {
     RegularGrid grid;  // a grid's brick: its cells' samples and the ghost layers around them
     PointSet points;   // scattered samples (mesh vertices, points): those reaching the brick
-    RedundantOctree octree;
+    RedundantOctree octree;  // over the points' supports, or (tet_linear) over tetBalls
+    TetTexels tets;          // tet_linear: the tets reaching the brick (indices into points) and
+                             // the whole mesh's vertex gradients at their vertices
+    PointSet tetBalls;       // and their bounding ellipsoids (TetLinear::balls)
     bool irregular = false;
     size_t samples = 0;  // held, ghosts included
     size_t ghosts = 0;   // held samples outside the brick (a grid: outside its cells' corners)
@@ -49,7 +52,7 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b);
 
 /// The samples of brick `b` of `global`'s volume and, with `ghosts`, those within `margin`
 /// (world: the longest interval a ray takes past a face, SpanClip) plus one support of it.
-/// Throws Error for what a brick cannot hold (tet_linear's tets).
+/// Throws Error for what a brick cannot hold (tet_linear without ghosts).
 BrickVolume makeBrickVolume(const Prepared& global, const Brick& b, double margin, bool ghosts);
 
 /// makeBrickVolume without the octree: the samples alone (what the reading rank sends).
@@ -59,9 +62,14 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
 BrickVolume selectBrickSamples(const RegularGrid* grid, const PointSet* points, double support,
                                const Brick& b, double margin, bool ghosts);
 
-/// An irregular brick's octree over its held samples in the whole data's root cube (its leaves
-/// are the whole tree's); nothing for a grid or an empty brick.
+/// An irregular brick's octree over its held samples (tet_linear: its tets' ellipsoids) in the
+/// whole data's root cube (its leaves are the whole tree's); nothing for a grid or an empty
+/// brick.
 void buildBrickOctree(BrickVolume& v, const dvec3& rootLo, double rootSize, uint32_t subcells);
+
+/// The octree a brick's octree takes its root cube from: the points' (MLS) or the tets'
+/// (tet_linear).
+const RedundantOctree& rootOctree(const IrregularVolume& v);
 
 /// The part of `whole` a brick holds: the triangles reaching its reach (SpanClip brickReach)
 /// widened by hullPartMargin, for `clip` (the brick's own box, the domain and the step).

@@ -78,7 +78,7 @@ BrickChain::BrickChain(const GpuContext& ctx, const Prepared& whole, const Prein
             BrickVolume sub = selectBrickSamples(grid, points, whole.scene.reconstruction.support,
                                                  b, m_step * (1.0 + 1e-3), true);
             if (irr)
-                buildBrickOctree(sub, irr->octree.lo, irr->octree.size,
+                buildBrickOctree(sub, rootOctree(*irr).lo, rootOctree(*irr).size,
                                  whole.scene.reconstruction.octreeSubcells);
             if (!sub.empty() &&
                 largestArray(sub.irregular ? nullptr : &sub.grid, &sub.points, &sub.octree) > limit) {

@@ -211,6 +211,13 @@ void putBrick(Packet& out, const BrickVolume& v) {
         out.putVector(v.points.values);
         out.putVector(v.points.radii);
         out.putVector(v.points.metrics);
+        out.putVector(v.tets.tets);
+        out.putVector(v.tets.vertexGradients);
+        out.put(v.tetBalls.unit);
+        out.putVector(v.tetBalls.positions);
+        out.putVector(v.tetBalls.values);
+        out.putVector(v.tetBalls.radii);
+        out.putVector(v.tetBalls.metrics);
     } else {
         out.put(v.grid.dims);
         out.put(v.grid.origin);
@@ -241,6 +248,13 @@ BrickVolume getBrick(Packet& in) {
         v.points.values = in.getVector<float>();
         v.points.radii = in.getVector<double>();
         v.points.metrics = in.getVector<glm::dmat3>();
+        v.tets.tets = in.getVector<glm::uvec4>();
+        v.tets.vertexGradients = in.getVector<vec4>();
+        v.tetBalls.unit = in.get<double>();
+        v.tetBalls.positions = in.getVector<dvec3>();
+        v.tetBalls.values = in.getVector<float>();
+        v.tetBalls.radii = in.getVector<double>();
+        v.tetBalls.metrics = in.getVector<glm::dmat3>();
     } else {
         v.grid.dims = in.get<glm::uvec3>();
         v.grid.origin = in.get<dvec3>();
@@ -312,9 +326,6 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
     if (rank == 0) {
         p = prepareScene(std::move(scene), truth);
         const IrregularVolume* irr = p.irregular.get();
-        if (irr && irr->tetLinear)
-            fail("[reconstruction] method = \"tet_linear\" does not run data-parallel yet; run it "
-                 "in one process or with --distribute image");
         d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
                 : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
         head.put(uint8_t(irr != nullptr));
@@ -327,8 +338,8 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
         if (irr) {
             head.put(irr->box);
             head.put(irr->points.unit);
-            head.put(irr->octree.lo);
-            head.put(irr->octree.size);
+            head.put(rootOctree(*irr).lo);
+            head.put(rootOctree(*irr).size);
         }
         head.put(uint8_t(p.ranges != nullptr));
         if (p.ranges) {
@@ -398,7 +409,7 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
         mine = getBrick(brick);
     }
     if (p.irregular)
-        buildBrickOctree(mine, p.irregular->octree.lo, p.irregular->octree.size,
+        buildBrickOctree(mine, rootOctree(*p.irregular).lo, rootOctree(*p.irregular).size,
                          p.scene.reconstruction.octreeSubcells);
     out.brick = std::make_shared<const BrickVolume>(std::move(mine));
     out.split = std::make_shared<const Decomposition>(std::move(*d));

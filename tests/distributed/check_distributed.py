@@ -78,6 +78,14 @@ img = render("marschner_lobb.toml", "iron_n3", 3, iron)
 check("iron protein (.vtk grid, read by rank 0), 3 ranks against one process, RMSE",
       compare(one, img)[0], lambda v: v <= 1e-5)
 
+#    method = "tet_linear": each rank holds the tets reaching its brick, with the whole mesh's
+#    vertex gradients at their vertices.
+linear = EXACT + ["--set", "lighting.enabled=true", "--set", "reconstruction.method=tet_linear"]
+one = render("torso.toml", "torso_linear_one", 0, linear)
+img = render("torso.toml", "torso_linear_n3", 3, linear)
+check("torso tet_linear, 3 ranks against one process, RMSE", compare(one, img)[0],
+      lambda v: v <= 1e-5)
+
 # 2. The adaptive scheme (predicted subdivision, the default) against the truth: as close as one
 #    process is.
 truth = render("marschner_lobb.toml", "ml_truth", 0, truth=True)
