@@ -11,7 +11,7 @@ pybind11_add_module(vmls_python MODULE module.cpp)
 set_target_properties(vmls_python PROPERTIES OUTPUT_NAME _vmls
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/vmls)
 target_compile_definitions(vmls_python PRIVATE VMLS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(vmls_python PRIVATE vmls_scene vmls_warnings)
+target_link_libraries(vmls_python PRIVATE vmls_scene vmls_distributed vmls_warnings)
 
 set(VMLS_PYTHON_SOURCES vmls/__init__.py)
 foreach(file ${VMLS_PYTHON_SOURCES})

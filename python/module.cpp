@@ -19,6 +19,7 @@
 #include "base/scene_settings.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "distributed/bricked_render.h"
 #include "gpu/vulkan_context.h"
 #include "io/image_io.h"
 #include "io/scene_file.h"
@@ -293,7 +294,7 @@ RenderResult render(const PyScene& s, bool reference, bool truth, int device, bo
         const CameraBasis camera = makeCameraBasis(p.scene.camera);
         Rendering rendering = reference
                                   ? renderReference(p.field(), tables, p.settings(), camera)
-                                  : renderOnGpu(p, tables, camera, gpu);
+                                  : renderFitting(GpuContext(gpu), p, tables, camera);
         rendering.stats.tableMs = tableMs;
         JsonObject stats = statsJson(p, rendering.stats, reference ? "cpu-reference" : "gpu");
         if (!p.irregular || p.irregular->fromGrid) {

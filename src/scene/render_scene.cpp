@@ -15,13 +15,4 @@ void checkGpuRendering(const GpuContext& ctx, const Rendering& r) {
              " passes; this is a bug, please report it");
 }
 
-Rendering renderOnGpu(const Prepared& p, const PreintTables& tables, const CameraBasis& camera,
-                      const GpuOptions& gpu) {
-    GpuContext ctx(gpu);
-    SceneRenderer renderer(ctx, p.renderInputs(), tables);
-    Rendering rendering = renderer.render(camera);
-    checkGpuRendering(ctx, rendering);
-    return rendering;
-}
-
 }  // namespace vmls
