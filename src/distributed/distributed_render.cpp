@@ -193,6 +193,25 @@ Packet receivePacket(int from) {
     return packet;
 }
 
+/// A point set (positions, values, supports) into a packet and back.
+void putPoints(Packet& out, const PointSet& p) {
+    out.put(p.unit);
+    out.putVector(p.positions);
+    out.putVector(p.values);
+    out.putVector(p.radii);
+    out.putVector(p.metrics);
+}
+
+PointSet getPoints(Packet& in) {
+    PointSet p;
+    p.unit = in.get<double>();
+    p.positions = in.getVector<dvec3>();
+    p.values = in.getVector<float>();
+    p.radii = in.getVector<double>();
+    p.metrics = in.getVector<glm::dmat3>();
+    return p;
+}
+
 /// A brick's samples (no octree) into a packet and back.
 void putBrick(Packet& out, const BrickVolume& v) {
     out.put(uint8_t(v.hulled));
@@ -206,18 +225,10 @@ void putBrick(Packet& out, const BrickVolume& v) {
     out.put(uint64_t(v.ghosts));
     out.put(v.held);
     if (v.irregular) {
-        out.put(v.points.unit);
-        out.putVector(v.points.positions);
-        out.putVector(v.points.values);
-        out.putVector(v.points.radii);
-        out.putVector(v.points.metrics);
+        putPoints(out, v.points);
         out.putVector(v.tets.tets);
         out.putVector(v.tets.vertexGradients);
-        out.put(v.tetBalls.unit);
-        out.putVector(v.tetBalls.positions);
-        out.putVector(v.tetBalls.values);
-        out.putVector(v.tetBalls.radii);
-        out.putVector(v.tetBalls.metrics);
+        putPoints(out, v.tetBalls);
     } else {
         out.put(v.grid.dims);
         out.put(v.grid.origin);
@@ -243,18 +254,10 @@ BrickVolume getBrick(Packet& in) {
     v.ghosts = size_t(in.get<uint64_t>());
     v.held = in.get<Box>();
     if (v.irregular) {
-        v.points.unit = in.get<double>();
-        v.points.positions = in.getVector<dvec3>();
-        v.points.values = in.getVector<float>();
-        v.points.radii = in.getVector<double>();
-        v.points.metrics = in.getVector<glm::dmat3>();
+        v.points = getPoints(in);
         v.tets.tets = in.getVector<glm::uvec4>();
         v.tets.vertexGradients = in.getVector<vec4>();
-        v.tetBalls.unit = in.get<double>();
-        v.tetBalls.positions = in.getVector<dvec3>();
-        v.tetBalls.values = in.getVector<float>();
-        v.tetBalls.radii = in.getVector<double>();
-        v.tetBalls.metrics = in.getVector<glm::dmat3>();
+        v.tetBalls = getPoints(in);
     } else {
         v.grid.dims = in.get<glm::uvec3>();
         v.grid.origin = in.get<dvec3>();
