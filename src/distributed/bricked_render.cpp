@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "distributed/decomposition.h"
+#include "distributed/mpi_session.h"
 #include "render/scene_renderer.h"
 #include "scene/render_scene.h"
 #include "shared/raycast_layout.h"
@@ -88,7 +89,7 @@ BrickChain::BrickChain(const GpuContext& ctx, const Prepared& whole, const Prein
             m_parts.emplace_back(b, std::move(sub));
         }
         if (!fits) continue;
-        std::cerr << "vmls: the volume's largest array has " << largest << " elements, more than "
+        std::cerr << "vmls: " << MpiSession::current().prefix() << "the volume's largest array has " << largest << " elements, more than "
                   << "one binding holds (" << limit << "); rendering it in " << bricks
                   << " bricks\n";
         m_split = std::make_unique<Decomposition>(std::move(*split));
