@@ -62,18 +62,18 @@ BrickVolume gridBrick(RegularGrid part, const Brick& b) {
     return v;
 }
 
-/// tet_linear: the tets whose bounding ellipsoid's ball reaches the brick widened by the margin
-/// (every tet a point there or a step beyond may lie in), their vertices (in the mesh's order)
-/// and the whole mesh's vertex gradients.
-BrickVolume selectBrickTets(const IrregularVolume& irr, const Brick& b, double margin) {
+/// The tets whose bounding ellipsoid's ball reaches the brick widened by the margin (every tet a
+/// point there or a step beyond may lie in), their vertices (in the mesh's order) and the mesh's
+/// vertex gradients at them.
+BrickVolume selectBrickTets(const PointSet& all, const TetTexels& texels, const PointSet& balls,
+                            const Brick& b, double margin) {
     BrickVolume v;
     v.irregular = true;
     Box reach = b.own;
     reach.lo -= dvec3(margin);
     reach.hi += dvec3(margin);
-    const PointSet& balls = irr.tetLinear->balls;
-    const std::vector<glm::uvec4>& tets = irr.tetTexels.tets;
-    std::vector<uint32_t> index(irr.points.size(), 0u);
+    const std::vector<glm::uvec4>& tets = texels.tets;
+    std::vector<uint32_t> index(all.size(), 0u);
     std::vector<size_t> kept;
     for (size_t t = 0; t < tets.size(); ++t) {
         const dvec3 r(balls.radii[t]);
@@ -81,7 +81,6 @@ BrickVolume selectBrickTets(const IrregularVolume& irr, const Brick& b, double m
         kept.push_back(t);
         for (int k = 0; k < 4; ++k) index[tets[t][k]] = 1u;
     }
-    const PointSet& all = irr.points;
     v.points.unit = all.unit;
     for (size_t i = 0; i < all.size(); ++i) {
         if (!index[i]) continue;
@@ -89,7 +88,7 @@ BrickVolume selectBrickTets(const IrregularVolume& irr, const Brick& b, double m
         v.points.positions.push_back(all.positions[i]);
         v.points.values.push_back(all.values[i]);
         v.points.radii.push_back(all.radii[i]);
-        v.tets.vertexGradients.push_back(irr.tetTexels.vertexGradients[i]);
+        v.tets.vertexGradients.push_back(texels.vertexGradients[i]);
         v.ghosts += inside(all.positions[i], b.own) ? 0u : 1u;
     }
     v.tetBalls.unit = balls.unit;
@@ -115,7 +114,7 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
     if (irr && irr->tetLinear) {
         if (!ghosts)
             fail("--no-ghosts is for MLS; method = \"tet_linear\" reads its values in one tet");
-        return selectBrickTets(*irr, b, margin);
+        return selectBrickTets(irr->points, irr->tetTexels, irr->tetLinear->balls, b, margin);
     }
     return selectBrickSamples(irr ? nullptr : &global.grid, irr ? &irr->points : nullptr,
                               global.scene.reconstruction.support, b, margin, ghosts);

@@ -62,6 +62,12 @@ BrickVolume selectBrickSamples(const Prepared& global, const Brick& b, double ma
 BrickVolume selectBrickSamples(const RegularGrid* grid, const PointSet* points, double support,
                                const Brick& b, double margin, bool ghosts);
 
+/// tet_linear: the tets of a mesh (its vertices, their tets and the tets' bounding ellipsoids
+/// `balls`: the whole mesh's or a brick's that holds b and its margin) whose ball reaches b
+/// widened by `margin`, with their vertices and those vertices' gradients.
+BrickVolume selectBrickTets(const PointSet& vertices, const TetTexels& tets, const PointSet& balls,
+                            const Brick& b, double margin);
+
 /// An irregular brick's octree over its held samples (tet_linear: its tets' ellipsoids) in the
 /// whole data's root cube (its leaves are the whole tree's); nothing for a grid or an empty
 /// brick.

@@ -17,9 +17,11 @@ namespace vmls {
 namespace {
 
 /// The largest texel array of a grid (its samples per part) or of points with their octree.
-size_t largestArray(const RegularGrid* grid, const PointSet* points, const RedundantOctree* octree) {
+size_t largestArray(const RegularGrid* grid, const PointSet* points, const RedundantOctree* octree,
+                    const TetTexels* tets) {
     if (grid) return (grid->samples().size() + VMLS_VOLUME_PARTS - 1) / VMLS_VOLUME_PARTS;
-    return std::max({octree->refs.size(), octree->nodes.size(), points->size()});
+    return std::max({octree->refs.size(), octree->nodes.size(), points->size(),
+                     tets ? tets->tets.size() : size_t(0)});
 }
 
 bool inside(const dvec3& p, const Box& b) {
@@ -31,7 +33,7 @@ bool inside(const dvec3& p, const Box& b) {
 
 size_t largestVolumeArray(const Prepared& p) {
     const RenderInputs in = p.renderInputs();
-    return largestArray(in.volume.grid, in.volume.points, in.volume.octree);
+    return largestArray(in.volume.grid, in.volume.points, in.volume.octree, in.volume.tets);
 }
 
 BrickChain::BrickChain(const GpuContext& ctx, const Prepared& whole, const PreintTables& tables,
@@ -40,11 +42,10 @@ BrickChain::BrickChain(const GpuContext& ctx, const Prepared& whole, const Prein
     m_step = double(float(tables.lengths[0]) * float(whole.unit()));
     const size_t limit = elementLimit > 0 ? elementLimit : size_t(ctx.limits().maxTexelBufferElements);
     const RenderVolume& v = m_region.inputs.volume;
-    const size_t largest = largestArray(v.grid, v.points, v.octree);
+    const size_t largest = largestArray(v.grid, v.points, v.octree, v.tets);
     if (largest <= limit && minBricks <= 1) return;
-    if (v.tets)
-        fail("the octree of method = \"tet_linear\" has ", largest, " elements, more than one "
-             "binding holds (", limit, "); only method = \"mls\" renders in bricks");
+    if (v.tets && !(m_region.tets && m_region.tetBalls && m_region.points))
+        fail("internal: a tet_linear region to split without its tets");
     // Sub-bricks enough for the arrays plus their ghosts; more where one still does not fit.
     const Brick& own = m_region.own;
     const RegularGrid* grid = m_region.grid;
@@ -76,13 +77,18 @@ BrickChain::BrickChain(const GpuContext& ctx, const Prepared& whole, const Prein
         for (Brick b : split->bricks()) {
             b.cellLo += own.cellLo;  // a grid's cells in its indices
             b.cellHi += own.cellLo;
-            BrickVolume sub = selectBrickSamples(grid, points, whole.scene.reconstruction.support,
-                                                 b, m_step * (1.0 + 1e-3), true);
+            const double margin = m_step * (1.0 + 1e-3);
+            BrickVolume sub =
+                m_region.tets
+                    ? selectBrickTets(*points, *m_region.tets, *m_region.tetBalls, b, margin)
+                    : selectBrickSamples(grid, points, whole.scene.reconstruction.support, b,
+                                         margin, true);
             if (irr)
                 buildBrickOctree(sub, rootOctree(*irr).lo, rootOctree(*irr).size,
                                  whole.scene.reconstruction.octreeSubcells);
             if (!sub.empty() &&
-                largestArray(sub.irregular ? nullptr : &sub.grid, &sub.points, &sub.octree) > limit) {
+                largestArray(sub.irregular ? nullptr : &sub.grid, &sub.points, &sub.octree,
+                             &sub.tets) > limit) {
                 fits = false;
                 break;
             }
@@ -158,7 +164,7 @@ Rendering BrickChain::render(const CameraBasis& camera, const std::vector<vec4>&
         in.volume.grid = sub.irregular ? nullptr : &sub.grid;
         in.volume.points = sub.irregular ? &sub.points : nullptr;
         in.volume.octree = sub.irregular ? &sub.octree : nullptr;
-        in.volume.tets = nullptr;
+        in.volume.tets = sub.tets.tets.empty() ? nullptr : &sub.tets;
         SceneRenderer renderer(m_ctx, in, m_tables);
         SpanClip clip = clipOf(j);
         if (m_region.hullPart) clip.depthAtEntry = [&](const std::vector<int32_t>&) { return depth[j]; };
@@ -201,6 +207,10 @@ Rendering renderFitting(const GpuContext& ctx, const Prepared& p, const PreintTa
     const IrregularVolume* irr = p.irregular.get();
     region.grid = irr ? nullptr : &p.grid;
     region.points = irr ? &irr->points : nullptr;
+    if (irr && irr->tetLinear) {
+        region.tets = &irr->tetTexels;
+        region.tetBalls = &irr->tetLinear->balls;
+    }
     region.own.own = irr ? irr->box : p.grid.box();
     region.own.cellHi = glm::max(p.grid.dims, glm::uvec3(1u)) - glm::uvec3(1u);
     BrickChain chain(ctx, p, tables, region, elementLimit, minBricks);

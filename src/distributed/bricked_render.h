@@ -19,8 +19,8 @@ namespace vmls {
 
 class SceneRenderer;
 
-/// The largest texel-buffer array the volume needs on the GPU (octree references, nodes or
-/// samples; a grid's samples count per part of its VMLS_VOLUME_PARTS), in elements.
+/// The largest texel-buffer array the volume needs on the GPU (octree references, nodes,
+/// samples or tets; a grid's samples count per part of its VMLS_VOLUME_PARTS), in elements.
 size_t largestVolumeArray(const Prepared& p);
 
 /// A region of the volume rendered on one device as a chain of bricks front to back: the
@@ -33,7 +33,8 @@ class BrickChain {
 public:
     /// What the chain renders: `inputs` at once (the region's data, settings and hull), or, past
     /// the binding limit, sub-bricks of `own` (its box; for a grid its cells in `grid`'s
-    /// indices) selected from `grid` or `points` (which hold the ghosts `own` needs). `whole`:
+    /// indices) selected from `grid` or `points` (which hold the ghosts `own` needs; tet_linear:
+    /// the tets reaching each sub-brick, from `tets`). `whole`:
     /// the scene's preparation (settings, the whole data's box and octree root). `hullPart`:
     /// the region holds a part of the hull (SpanClip::depthAtEntry), else the inputs' hull is
     /// whole. `elementLimit` 0: the device's maxTexelBufferElements. Throws Error when no split
@@ -42,6 +43,8 @@ public:
         RenderInputs inputs;
         const RegularGrid* grid = nullptr;
         const PointSet* points = nullptr;
+        const TetTexels* tets = nullptr;      // tet_linear: the region's tets (indices into
+        const PointSet* tetBalls = nullptr;   // points) and their bounding ellipsoids
         Brick own;
         bool hullPart = false;
         bool clip = false;  // cut rays to `own` even as one brick (a rank's brick)

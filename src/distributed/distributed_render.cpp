@@ -528,6 +528,10 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
             region.inputs = inputs;
             region.grid = v.irregular ? nullptr : &v.grid;
             region.points = v.irregular ? &v.points : nullptr;
+            if (!v.tets.tets.empty()) {
+                region.tets = &v.tets;
+                region.tetBalls = &v.tetBalls;
+            }
             region.own = brick;
             if (!v.irregular) {
                 // The brick's cells in the indices of its part of the grid.

@@ -161,6 +161,14 @@ check("torso, 2 ranks in sub-bricks of 500000 texels, against one process, RMSE"
 per = [json.load(open(os.path.join(out, "torso_split_n2.json")))["distributed"][f"rank_{r}"]
        ["bricks"] for r in range(2)]
 check(f"torso sub-bricks per rank {per}, fewest", float(min(per)), lambda v: v >= 2)
+#    The same with method = "tet_linear": the sub-bricks split the rank's tets.
+one = os.path.join(out, "torso_linear_one.exr")
+img = render("torso.toml", "torso_linear_split_n2", 2, linear + ["--brick-texels", "3000000"])
+check("torso tet_linear, 2 ranks in sub-bricks of 3000000 texels, against one process, RMSE",
+      compare(one, img)[0], lambda v: v <= 1e-5)
+per = [json.load(open(os.path.join(out, "torso_linear_split_n2.json")))["distributed"]
+       [f"rank_{r}"]["bricks"] for r in range(2)]
+check(f"torso tet_linear sub-bricks per rank {per}, fewest", float(min(per)), lambda v: v >= 2)
 
 # 8. More ranks than the data splits into: a clear error, non-zero exit; more ranks than image
 #    rows in image mode: ranks without rows render nothing, the image is whole.

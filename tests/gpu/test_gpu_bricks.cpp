@@ -1,6 +1,7 @@
 // Data past one binding on one device: a volume whose arrays exceed the binding limit renders in
 // bricks one after the other (distributed/bricked_render), equal to the image of one render.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "distributed/bricked_render.h"
@@ -39,14 +40,20 @@ class GpuBricks : public GpuTest {};
 TEST_F(GpuBricks, ArraysPastTheBindingRenderInBricksAsOne) {
     // The binding limit lowered below the volume's largest array (the octree's references, the
     // grid's samples per part): the render splits the volume into bricks that fit.
-    for (const char* name : {"torso.toml", "torus_tets.toml", "marschner_lobb.toml"}) {
-        Loaded s = load(name, {"lighting.enabled=true"});
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"torso.toml", "reconstruction.method=mls"},
+        {"torso.toml", "reconstruction.method=tet_linear"},  // the tets split, not the vertices
+        {"torus_tets.toml", "reconstruction.method=mls"},
+        {"marschner_lobb.toml", "reconstruction.method=mls"}};
+    for (const auto& [file, method] : cases) {
+        const std::string name = file + " " + method;
+        Loaded s = load(file, {"lighting.enabled=true", method});
         const Rendering whole = renderFitting(ctx(), s.p, s.tables, s.camera);
         EXPECT_EQ(whole.stats.bricks, 1u) << name;
         const size_t largest = largestVolumeArray(s.p);
         const Rendering split = renderFitting(ctx(), s.p, s.tables, s.camera, largest / 3);
         const ImageDiff d = compareImages(split.image, whole.image);
-        std::printf("%s: %u bricks (largest array %zu, limit %zu), RMSE %.3g, max %.3g\n", name,
+        std::printf("%s: %u bricks (largest array %zu, limit %zu), RMSE %.3g, max %.3g\n", name.c_str(),
                     split.stats.bricks, largest, largest / 3, d.rmse, d.maxAbs);
         EXPECT_GE(split.stats.bricks, 3u) << name;
         EXPECT_LE(d.rmse, 1e-5) << name;  // fails on NaN
