@@ -26,4 +26,13 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
     stats.laneOccupancy = lanes ? double(stats.mlsEvaluations) / double(lanes) : 1.0;
 }
 
+void addWork(RenderStats& into, const RenderStats& part) {
+    into.renderMs += part.renderMs;
+    into.fallbacks += part.fallbacks;
+    into.candidatesVisited += part.candidatesVisited;
+    into.neighboursUsed += part.neighboursUsed;
+    into.passes += part.passes;
+    into.tiles += part.tiles;
+}
+
 }  // namespace vmls

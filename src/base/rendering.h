@@ -70,4 +70,9 @@ struct Rendering {
 void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t width,
                           RenderStats& stats);
 
+/// Adds the work of `part` (a brick's render, a continued ray's second one) to `into`: GPU time,
+/// fallbacks, the MLS walks' counts, passes and tiles. Evaluations come from the per-pixel
+/// counts (summarizeEvaluations).
+void addWork(RenderStats& into, const RenderStats& part);
+
 }  // namespace vmls

@@ -178,12 +178,7 @@ Rendering BrickChain::render(const CameraBasis& camera, const std::vector<vec4>&
         m_volumeBytes = std::max(m_volumeBytes, renderer.renderer().volumeBytes());
         acc = r.image.pixels;
         for (size_t i = 0; i < pixels; ++i) out.evaluations[i] += r.evaluations[i];
-        stats.renderMs += r.stats.renderMs;
-        stats.fallbacks += r.stats.fallbacks;
-        stats.candidatesVisited += r.stats.candidatesVisited;
-        stats.neighboursUsed += r.stats.neighboursUsed;
-        stats.passes += r.stats.passes;
-        stats.tiles += r.stats.tiles;
+        addWork(stats, r.stats);
         stats.skipEmpty = r.stats.skipEmpty;
         stats.transparentCells = r.stats.transparentCells;
         stats.stepsPerPass = r.stats.stepsPerPass;

@@ -2,28 +2,29 @@
 // compositing ("over" front to back) and the gather to rank 0.
 #include "distributed/distributed_render.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
-#include <sys/resource.h>
+#include <cstring>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <type_traits>
-#include <limits>
-#include <cstring>
 
 #include "core/error.h"
 #include "distributed/brick_volume.h"
 #include "distributed/bricked_render.h"
 #include "distributed/decomposition.h"
 #include "distributed/mpi_session.h"
-#include "render/scene_renderer.h"
-#include "scene/render_scene.h"
-#include "scene/grid_loading.h"
-#include "scene/value_ranges.h"
-#include "scene/camera_resolution.h"
 #include "hull/hull.h"
+#include "render/scene_renderer.h"
+#include "scene/camera_resolution.h"
+#include "scene/grid_loading.h"
+#include "scene/render_scene.h"
+#include "scene/value_ranges.h"
 
 #ifdef VMLS_HAVE_MPI
 #include <mpi.h>
@@ -193,6 +194,23 @@ Packet receivePacket(int from) {
     return packet;
 }
 
+/// A grid's geometry and value range (not its samples) into a packet and back.
+void putGridGeometry(Packet& out, const RegularGrid& g) {
+    out.put(g.dims);
+    out.put(g.origin);
+    out.put(g.spacing);
+    out.put(g.minValue);
+    out.put(g.maxValue);
+}
+
+void getGridGeometry(Packet& in, RegularGrid& g) {
+    g.dims = in.get<glm::uvec3>();
+    g.origin = in.get<dvec3>();
+    g.spacing = in.get<dvec3>();
+    g.minValue = in.get<double>();
+    g.maxValue = in.get<double>();
+}
+
 /// A point set (positions, values, supports) into a packet and back.
 void putPoints(Packet& out, const PointSet& p) {
     out.put(p.unit);
@@ -230,11 +248,7 @@ void putBrick(Packet& out, const BrickVolume& v) {
         out.putVector(v.tets.vertexGradients);
         putPoints(out, v.tetBalls);
     } else {
-        out.put(v.grid.dims);
-        out.put(v.grid.origin);
-        out.put(v.grid.spacing);
-        out.put(v.grid.minValue);
-        out.put(v.grid.maxValue);
+        putGridGeometry(out, v.grid);
         out.putVector(v.grid.values);
     }
 }
@@ -259,11 +273,7 @@ BrickVolume getBrick(Packet& in) {
         v.tets.vertexGradients = in.getVector<vec4>();
         v.tetBalls = getPoints(in);
     } else {
-        v.grid.dims = in.get<glm::uvec3>();
-        v.grid.origin = in.get<dvec3>();
-        v.grid.spacing = in.get<dvec3>();
-        v.grid.minValue = in.get<double>();
-        v.grid.maxValue = in.get<double>();
+        getGridGeometry(in, v.grid);
         v.grid.values = in.getVector<float>();
     }
     return v;
@@ -332,11 +342,7 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
         d = irr ? Decomposition::ofPoints(irr->points.positions, irr->box, n)
                 : Decomposition::ofGrid(p.grid.dims, p.grid.origin, p.grid.spacing, n);
         head.put(uint8_t(irr != nullptr));
-        head.put(p.grid.dims);
-        head.put(p.grid.origin);
-        head.put(p.grid.spacing);
-        head.put(p.grid.minValue);
-        head.put(p.grid.maxValue);
+        putGridGeometry(head, p.grid);
         head.put(p.range);
         if (irr) {
             head.put(irr->box);
@@ -360,11 +366,7 @@ PartPrepared prepareByOneReader(Scene scene, bool truth, bool ghosts) {
     if (rank != 0) {
         const bool irregular = head.get<uint8_t>() != 0;
         if (irregular) p.grid = placeholderGrid();
-        p.grid.dims = head.get<glm::uvec3>();
-        p.grid.origin = head.get<dvec3>();
-        p.grid.spacing = head.get<dvec3>();
-        p.grid.minValue = head.get<double>();
-        p.grid.maxValue = head.get<double>();
+        getGridGeometry(head, p.grid);
         p.range = head.get<dvec2>();
         if (irregular) {
             auto v = std::make_shared<IrregularVolume>();
@@ -584,10 +586,7 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                     local.evaluations[i] += again.evaluations[i];
                 }
                 local.stats.mlsEvaluations += again.stats.mlsEvaluations;
-                local.stats.renderMs += again.stats.renderMs;
-                local.stats.fallbacks += again.stats.fallbacks;
-                local.stats.candidatesVisited += again.stats.candidatesVisited;
-                local.stats.neighboursUsed += again.stats.neighboursUsed;
+                addWork(local.stats, again.stats);
             }
             MPI_Barrier(MPI_COMM_WORLD);
             t0 = Clock::now();

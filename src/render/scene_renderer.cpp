@@ -129,6 +129,7 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
             hull = m_hull->intervals(camera);
             m_hullMs = hull.gpuMs;
         }
+        const Box reach = part ? brickReach(*m_clip) : Box{};
         std::vector<shared::RaySpans> spans(pixels);
         std::vector<dvec2> ray;
         size_t clipped = 0;
@@ -140,7 +141,7 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
             if (part) {
                 // Paired from the depth at the stretch's start: a span open there began in
                 // front of the brick (so the face cuts it at a sample, as the whole hull's).
-                const dvec2 r = boxRange(brickReach(*m_clip), camera.eye, dir);
+                const dvec2 r = boxRange(reach, camera.eye, dir);
                 if (r.x < r.y) {
                     int d = depth[i];
                     double open = r.x - 1.0;
