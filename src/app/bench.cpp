@@ -398,7 +398,8 @@ private:
     /// The paper's Table 1 per scene, reconstruction and subdivision: the first adaptive
     /// configuration (the paper's parameters) against the standard scheme at the same RMSE,
     /// interpolated between the steps of the sweep, and against the largest step of at most
-    /// that RMSE.
+    /// that RMSE; and the adaptive configuration of the sweep with the lowest time ratio at
+    /// equal RMSE (the standard scheme too is a sweep, of which the best step is found).
     void writeTable1() const {
         const fs::path path = m_options.out / "table1.md";
         std::ofstream f(path);
@@ -408,25 +409,37 @@ private:
              "the smallest grid spacing. *At equal RMSE*: the standard scheme's evaluations and "
              "time interpolated log-log between the two steps of the sweep whose RMSE brackets "
              "the adaptive one (ratios below 1: adaptive is cheaper). *Matched step*: the "
-             "largest step of the sweep whose RMSE is at most the adaptive scheme's.\n\n"
+             "largest step of the sweep whose RMSE is at most the adaptive scheme's. *Best "
+             "setting*: of the scene's adaptive configurations (bench.csv), the one with the "
+             "lowest time ratio at equal RMSE, as the paper chose its parameters per data set.\n\n"
           << "| Data set | Grid | Size | Reconstruction | Subdivision | FPS std | FPS adapt | "
              "Evaluations std | Evaluations adapt | l_min/l_max | eps | RMSE adapt | Evaluations "
              "adapt/std at equal RMSE | Time adapt/std at equal RMSE | Matched step (RMSE) | "
-             "Evaluations, time adapt/std at it |\n"
-          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+             "Evaluations, time adapt/std at it | Best setting (RMSE) | Evaluations, time "
+             "adapt/std at equal RMSE, best setting |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const BenchScene& scene : m_bench.scenes) {
             for (const std::string& rec : scene.reconstructions)
             for (Subdivision sub : scene.subdivisions) {
                 const Row* adaptive = nullptr;
-                std::vector<const Row*> standard;
+                std::vector<const Row*> standard, adaptives;
                 for (const Row& r : m_rows) {
                     if (r.scene != scene.name || r.reconstruction != rec) continue;
-                    if (r.scheme == toString(Scheme::Adaptive) && r.subdivision == toString(sub) &&
-                        !adaptive)
-                        adaptive = &r;
+                    if (r.scheme == toString(Scheme::Adaptive) && r.subdivision == toString(sub))
+                        adaptives.push_back(&r);
                     if (r.scheme == toString(Scheme::Standard)) standard.push_back(&r);
                 }
-                if (!adaptive || standard.empty()) continue;
+                if (adaptives.empty() || standard.empty()) continue;
+                adaptive = adaptives.front();
+                const Row* best = nullptr;
+                double bestRatio = NAN;
+                for (const Row* a : adaptives) {
+                    const double ratio = a->gpuMs / costAtRmse(standard, a->rmse, true);
+                    if (!std::isnan(ratio) && (!best || ratio < bestRatio)) {
+                        best = a;
+                        bestRatio = ratio;
+                    }
+                }
                 const Row* match = nullptr;
                 for (const Row* s : standard)
                     if (s->rmse <= adaptive->rmse && (!match || s->step > match->step)) match = s;
@@ -449,7 +462,15 @@ private:
                   << sci(match->rmse)
                   << (matched ? "" : ", none of the sweep reached the adaptive RMSE") << ") | "
                   << fixed(double(adaptive->evaluations) / double(match->evaluations), 2) << ", "
-                  << fixed(adaptive->gpuMs / match->gpuMs, 2) << " |\n";
+                  << fixed(adaptive->gpuMs / match->gpuMs, 2) << " | ";
+                if (best)
+                    f << num(best->lMin) << "/" << num(best->lMax) << "/" << num(best->epsilon)
+                      << " (" << sci(best->rmse) << ") | "
+                      << fixed(double(best->evaluations) /
+                                   costAtRmse(standard, best->rmse, false), 2)
+                      << ", " << fixed(bestRatio, 2) << " |\n";
+                else
+                    f << "- | - |\n";
             }
         }
         std::cout << "wrote " << path.string() << "\n";

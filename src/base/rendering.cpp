@@ -28,6 +28,7 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
 
 void addWork(RenderStats& into, const RenderStats& part) {
     into.renderMs += part.renderMs;
+    into.hullMs += part.hullMs;
     into.fallbacks += part.fallbacks;
     into.candidatesVisited += part.candidatesVisited;
     into.neighboursUsed += part.neighboursUsed;

@@ -49,6 +49,7 @@ struct RenderStats {
                                      // transparent
     double tableMs = 0.0;            // preintegration table build, host wall time
     double renderMs = 0.0;           // GPU timestamps summed over passes (reference: wall time)
+    double hullMs = 0.0;             // of renderMs, the hull pass (meshes: each ray's spans)
     std::string device;
     // Multi-process renders: "data" or "image", and each rank's figures (rank order); renderMs
     // is then the slowest rank's render plus the slowest compositing.

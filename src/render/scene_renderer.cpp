@@ -187,6 +187,7 @@ Rendering SceneRenderer::render(const CameraBasis& camera) {
     }
     Rendering out = m_renderer->render(camera);
     out.stats.renderMs += m_hullMs;
+    out.stats.hullMs += m_hullMs;
     return out;
 }
 

@@ -84,9 +84,8 @@ class SceneRenderer {
 public:
     SceneRenderer(const GpuContext& ctx, const RenderInputs& inputs, const PreintTables& tables);
     ~SceneRenderer();
-    /// renderMs includes the hull pass; hullMs is that part.
+    /// The stats' renderMs includes the hull pass; their hullMs is that part.
     Rendering render(const CameraBasis& camera);
-    double hullMs() const { return m_hullMs; }
     Renderer& renderer() { return *m_renderer; }
     /// Rays integrate only inside a brick (data-parallel rendering); none: everywhere.
     void setSpanClip(std::optional<SpanClip> clip) { m_clip = std::move(clip); }

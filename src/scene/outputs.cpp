@@ -46,6 +46,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     j.set("fallbacks", stats.fallbacks);
     j.set("table_ms", stats.tableMs);
     j.set("render_ms", stats.renderMs);
+    if (stats.hullMs > 0) j.set("hull_ms", stats.hullMs);
     j.set("evaluations_per_second",
           stats.renderMs > 0 ? double(stats.mlsEvaluations) / (stats.renderMs * 1e-3) : 0.0);
     if (stats.candidatesVisited > 0 && stats.mlsEvaluations > 0) {

@@ -254,8 +254,12 @@ TEST_F(GpuIrregular, NonconvexTorusMesh) {
     Rendering gpu = renderer.render(camera);
     Rendering cpu = renderReference(p.field(), tables, p.settings(), camera);
     ImageDiff d = compareImages(gpu.image, cpu.image);
-    std::printf("torus mesh render 128x128: GPU vs CPU RMSE %.3g\n", d.rmse);
+    std::printf("torus mesh render 128x128: GPU vs CPU RMSE %.3g; hull pass %.3g of %.3g ms\n",
+                d.rmse, gpu.stats.hullMs, gpu.stats.renderMs);
     EXPECT_LE(d.rmse, 1e-3);
+    // The hull pass is timed, as a part of the render's GPU time.
+    EXPECT_GT(gpu.stats.hullMs, 0.0);
+    EXPECT_LT(gpu.stats.hullMs, gpu.stats.renderMs);
 }
 
 // method = "tet_linear": exact barycentric interpolation (CPU), a linear field reproduced with its
