@@ -123,15 +123,20 @@ print(f"New: `{new}`  ")
 print(f"{size}x{size}, {repeats} render(s) per scene and build, alternating; "
       f"GPU ms: the {'best' if best else 'median'}.\n")
 print("| scene | scheme | old ms | new ms | time ratio old/new | old evals | new evals | "
-      "eval ratio | evals/s old | evals/s new | RMSE old vs new | skipped share |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "eval ratio | evals/s old | evals/s new | RMSE old vs new | skipped share | "
+      "hull ms old | hull ms new |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in scenes:
     o, n = runs("old", name), runs("new", name)
     if len(o) < repeats or len(n) < repeats:
-        print(f"| {name} | render failed | | | | | | | | | | |")
+        print(f"| {name} | render failed | | | | | | | | | | | | |")
         continue
     oms = pick([r["render_ms"] for r in o])
     nms = pick([r["render_ms"] for r in n])
+    def hull(rs):
+        # A mesh's hull pass, part of render_ms (absent for grids and before the key existed).
+        ms = [r["hull_ms"] for r in rs if "hull_ms" in r]
+        return f"{pick(ms):.1f}" if len(ms) == len(rs) else "-"
     oev, nev = o[-1]["mls_evaluations"], n[-1]["mls_evaluations"]
     def integration(stats):
         # The scheme, and the adaptive scheme's subdivision where the stats name one.
@@ -148,6 +153,6 @@ for name in scenes:
                 rmse = line.split()[1]
     print(f"| {name} | {scheme} | {oms:.1f} | {nms:.1f} | {ratio(oms, nms)} | {oev} | {nev} | "
           f"{ratio(oev, nev)} | {oev / oms * 1e3:.3g} | {nev / nms * 1e3:.3g} | {rmse} | "
-          f"{skipped(n[-1])} |")
+          f"{skipped(n[-1])} | {hull(o)} | {hull(n)} |")
 EOF
 exit "$failed"
