@@ -29,11 +29,17 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
 void addWork(RenderStats& into, const RenderStats& part) {
     into.renderMs += part.renderMs;
     into.hullMs += part.hullMs;
+    into.enteredLength += part.enteredLength;
+    into.skippedLength += part.skippedLength;
     into.fallbacks += part.fallbacks;
     into.candidatesVisited += part.candidatesVisited;
     into.neighboursUsed += part.neighboursUsed;
     into.passes += part.passes;
     into.tiles += part.tiles;
+}
+
+void setSkippedShare(RenderStats& stats) {
+    stats.skippedShare = stats.enteredLength > 0.0 ? stats.skippedLength / stats.enteredLength : 0.0;
 }
 
 }  // namespace vmls

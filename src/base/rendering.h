@@ -45,6 +45,8 @@ struct RenderStats {
     uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
     bool skipEmpty = false;          // empty-space skipping was on
     double skippedShare = 0.0;       // of the ray length inside the domain, the share leapt over
+    double enteredLength = 0.0;      // that length summed over the rays (world units)
+    double skippedLength = 0.0;      // and of it the length leapt over: skippedShare's parts
     double transparentCells = 0.0;   // share of the macrocells the transfer function makes
                                      // transparent
     double tableMs = 0.0;            // preintegration table build, host wall time
@@ -75,5 +77,8 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
 /// fallbacks, the MLS walks' counts, passes and tiles. Evaluations come from the per-pixel
 /// counts (summarizeEvaluations).
 void addWork(RenderStats& into, const RenderStats& part);
+
+/// skippedShare from the summed lengths (over bricks and ranks: weighted by length).
+void setSkippedShare(RenderStats& stats);
 
 }  // namespace vmls

@@ -182,8 +182,8 @@ Rendering BrickChain::render(const CameraBasis& camera, const std::vector<vec4>&
         stats.skipEmpty = r.stats.skipEmpty;
         stats.transparentCells = r.stats.transparentCells;
         stats.stepsPerPass = r.stats.stepsPerPass;
-        stats.skippedShare += r.stats.skippedShare / double(m_parts.size());
     }
+    setSkippedShare(stats);
     out.image.width = camera.width;
     out.image.height = camera.height;
     out.image.pixels = std::move(acc);

@@ -121,7 +121,7 @@ void overOp(void* in, void* inout, int* len, MPI_Datatype*) {
 struct RankFigures {
     double samples, ghosts, deviceBytes, volumeBytes, hostPeakBytes, evaluations, bricks,
         hullTriangles, continued, renderMs, compositeMs;
-    double fallbacks, candidates, neighbours, passes, skipped, transparent;
+    double fallbacks, candidates, neighbours, passes, enteredLength, skippedLength, transparent;
 };
 
 /// Bytes in one buffer, written and read back in order: what one rank sends another.
@@ -646,7 +646,8 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
                            double(s.candidatesVisited),
                            double(s.neighboursUsed),
                            double(s.passes),
-                           s.skippedShare,
+                           s.enteredLength,
+                           s.skippedLength,
                            s.transparentCells};
     constexpr int kFigures = int(sizeof(RankFigures) / sizeof(double));
     std::vector<RankFigures> all(rank == 0 ? size_t(n) : 0);
@@ -680,12 +681,14 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         stats.candidatesVisited += uint64_t(f.candidates);
         stats.neighboursUsed += uint64_t(f.neighbours);
         stats.passes = std::max(stats.passes, uint32_t(f.passes));
-        stats.skippedShare += f.skipped / n;
+        stats.enteredLength += f.enteredLength;
+        stats.skippedLength += f.skippedLength;
         stats.transparentCells = f.transparent;
         renderMax = std::max(renderMax, f.renderMs);
         compositeMax = std::max(compositeMax, f.compositeMs);
     }
     stats.renderMs = renderMax + compositeMax;
+    setSkippedShare(stats);
     summarizeEvaluations(out.evaluations, camera.width, stats);
     return out;
 }

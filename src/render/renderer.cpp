@@ -547,7 +547,9 @@ Rendering Renderer::render(const CameraBasis& camera) {
     }
     progress.finish();
     stats.renderMs = timer.elapsedMs();
-    stats.skippedShare = entered > 0.0 ? skipped / entered : 0.0;
+    stats.enteredLength = entered;
+    stats.skippedLength = skipped;
+    setSkippedShare(stats);
     summarizeEvaluations(out.evaluations, width, stats);
     return out;
 }

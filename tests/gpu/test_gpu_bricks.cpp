@@ -61,6 +61,23 @@ TEST_F(GpuBricks, ArraysPastTheBindingRenderInBricksAsOne) {
     }
 }
 
+TEST_F(GpuBricks, SkippedShareIsWeightedByLength) {
+    // Without early termination every ray crosses every brick on its path: the bricks' ray
+    // lengths add up to the whole render's, and the share leapt over is theirs summed (each
+    // brick's own macrocells may skip a little more than the whole volume's).
+    Loaded s = load("headsq.toml", {"integration.opacity_cutoff=1.0"});
+    const Rendering whole = renderFitting(ctx(), s.p, s.tables, s.camera);
+    const Rendering split = renderFitting(ctx(), s.p, s.tables, s.camera, largestVolumeArray(s.p) / 3);
+    std::printf("headsq: %u bricks, ray length %.6g in bricks, %.6g whole; skipped share %.4f, "
+                "%.4f whole\n", split.stats.bricks, split.stats.enteredLength,
+                whole.stats.enteredLength, split.stats.skippedShare, whole.stats.skippedShare);
+    EXPECT_GE(split.stats.bricks, 3u);
+    EXPECT_GT(whole.stats.skippedShare, 0.1);
+    EXPECT_NEAR(split.stats.enteredLength, whole.stats.enteredLength, 0.01 * whole.stats.enteredLength);
+    EXPECT_DOUBLE_EQ(split.stats.skippedShare, split.stats.skippedLength / split.stats.enteredLength);
+    EXPECT_NEAR(split.stats.skippedShare, whole.stats.skippedShare, 0.01);
+}
+
 TEST_F(GpuBricks, NoSplitThatFitsIsAClearError) {
     Loaded s = load("marschner_lobb.toml", {});
     try {
