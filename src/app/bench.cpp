@@ -421,7 +421,6 @@ private:
         for (const BenchScene& scene : m_bench.scenes) {
             for (const std::string& rec : scene.reconstructions)
             for (Subdivision sub : scene.subdivisions) {
-                const Row* adaptive = nullptr;
                 std::vector<const Row*> standard, adaptives;
                 for (const Row& r : m_rows) {
                     if (r.scene != scene.name || r.reconstruction != rec) continue;
@@ -430,7 +429,7 @@ private:
                     if (r.scheme == toString(Scheme::Standard)) standard.push_back(&r);
                 }
                 if (adaptives.empty() || standard.empty()) continue;
-                adaptive = adaptives.front();
+                const Row* adaptive = adaptives.front();
                 const Row* best = nullptr;
                 double bestRatio = NAN;
                 for (const Row* a : adaptives) {

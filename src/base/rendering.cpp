@@ -38,8 +38,4 @@ void addWork(RenderStats& into, const RenderStats& part) {
     into.tiles += part.tiles;
 }
 
-void setSkippedShare(RenderStats& stats) {
-    stats.skippedShare = stats.enteredLength > 0.0 ? stats.skippedLength / stats.enteredLength : 0.0;
-}
-
 }  // namespace vmls

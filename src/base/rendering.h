@@ -44,9 +44,9 @@ struct RenderStats {
                                      // neighbouring rays): the share of SIMD lanes kept busy
     uint32_t stepsPerPass = 0;       // bound on loop steps of one invocation in one pass
     bool skipEmpty = false;          // empty-space skipping was on
-    double skippedShare = 0.0;       // of the ray length inside the domain, the share leapt over
-    double enteredLength = 0.0;      // that length summed over the rays (world units)
-    double skippedLength = 0.0;      // and of it the length leapt over: skippedShare's parts
+    double enteredLength = 0.0;      // ray length inside the domain, summed over the rays (world
+                                     // units; over bricks and ranks too)
+    double skippedLength = 0.0;      // and of it the length leapt over
     double transparentCells = 0.0;   // share of the macrocells the transfer function makes
                                      // transparent
     double tableMs = 0.0;            // preintegration table build, host wall time
@@ -59,6 +59,9 @@ struct RenderStats {
     uint32_t bricks = 1;  // one process: bricks rendered one after the other (data past a binding)
     std::string compositing;  // data-parallel: "direct" (all-to-all) or "reduce_scatter"
     std::vector<RankStats> ranks;
+
+    /// Of the ray length inside the domain, the share leapt over (weighted by length).
+    double skippedShare() const { return enteredLength > 0.0 ? skippedLength / enteredLength : 0.0; }
 };
 
 /// An image with what it cost: MLS evaluations per pixel (row-major like the image) and totals.
@@ -77,8 +80,5 @@ void summarizeEvaluations(const std::vector<uint32_t>& evaluations, uint32_t wid
 /// fallbacks, the MLS walks' counts, passes and tiles. Evaluations come from the per-pixel
 /// counts (summarizeEvaluations).
 void addWork(RenderStats& into, const RenderStats& part);
-
-/// skippedShare from the summed lengths (over bricks and ranks: weighted by length).
-void setSkippedShare(RenderStats& stats);
 
 }  // namespace vmls

@@ -183,7 +183,6 @@ Rendering BrickChain::render(const CameraBasis& camera, const std::vector<vec4>&
         stats.transparentCells = r.stats.transparentCells;
         stats.stepsPerPass = r.stats.stepsPerPass;
     }
-    setSkippedShare(stats);
     out.image.width = camera.width;
     out.image.height = camera.height;
     out.image.pixels = std::move(acc);

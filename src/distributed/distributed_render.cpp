@@ -688,7 +688,6 @@ Rendering renderDistributed(const Prepared& p, const PreintTables& tables,
         compositeMax = std::max(compositeMax, f.compositeMs);
     }
     stats.renderMs = renderMax + compositeMax;
-    setSkippedShare(stats);
     summarizeEvaluations(out.evaluations, camera.width, stats);
     return out;
 }

@@ -549,7 +549,6 @@ Rendering Renderer::render(const CameraBasis& camera) {
     stats.renderMs = timer.elapsedMs();
     stats.enteredLength = entered;
     stats.skippedLength = skipped;
-    setSkippedShare(stats);
     summarizeEvaluations(out.evaluations, width, stats);
     return out;
 }

@@ -56,7 +56,7 @@ JsonObject statsJson(const Prepared& p, const RenderStats& stats, std::string_vi
     }
     j.set("lane_occupancy", stats.laneOccupancy);
     j.set("skip_empty", stats.skipEmpty);
-    j.set("skipped_share", stats.skippedShare);
+    j.set("skipped_share", stats.skippedShare());
     j.set("transparent_macrocells", stats.transparentCells);
     j.set("passes", uint64_t(stats.passes));
     j.set("tiles", uint64_t(stats.tiles));

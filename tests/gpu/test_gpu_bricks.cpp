@@ -70,12 +70,12 @@ TEST_F(GpuBricks, SkippedShareIsWeightedByLength) {
     const Rendering split = renderFitting(ctx(), s.p, s.tables, s.camera, largestVolumeArray(s.p) / 3);
     std::printf("headsq: %u bricks, ray length %.6g in bricks, %.6g whole; skipped share %.4f, "
                 "%.4f whole\n", split.stats.bricks, split.stats.enteredLength,
-                whole.stats.enteredLength, split.stats.skippedShare, whole.stats.skippedShare);
+                whole.stats.enteredLength, split.stats.skippedShare(), whole.stats.skippedShare());
     EXPECT_GE(split.stats.bricks, 3u);
-    EXPECT_GT(whole.stats.skippedShare, 0.1);
+    EXPECT_GT(whole.stats.skippedShare(), 0.1);
     EXPECT_NEAR(split.stats.enteredLength, whole.stats.enteredLength, 0.01 * whole.stats.enteredLength);
-    EXPECT_DOUBLE_EQ(split.stats.skippedShare, split.stats.skippedLength / split.stats.enteredLength);
-    EXPECT_NEAR(split.stats.skippedShare, whole.stats.skippedShare, 0.01);
+    // 3e-4 apart here; a mean of the bricks' shares is 5e-3 off.
+    EXPECT_NEAR(split.stats.skippedShare(), whole.stats.skippedShare(), 0.002);
 }
 
 TEST_F(GpuBricks, NoSplitThatFitsIsAClearError) {

@@ -224,7 +224,7 @@ TEST_F(GpuSkip, SameImagesWithFewerEvaluations) {
         const double twins = compareImages(b.image, cpuSkip.image).rmse;
         std::printf("%s: skipped %.0f%% of the ray length; evaluations GPU %llu -> %llu, CPU %llu "
                     "-> %llu; RMSE with/without GPU %.3g, CPU %.3g; GPU vs CPU %.3g\n",
-                    c.name, 100.0 * b.stats.skippedShare, (unsigned long long)a.stats.mlsEvaluations,
+                    c.name, 100.0 * b.stats.skippedShare(), (unsigned long long)a.stats.mlsEvaluations,
                     (unsigned long long)b.stats.mlsEvaluations,
                     (unsigned long long)cpuPlain.stats.mlsEvaluations,
                     (unsigned long long)cpuSkip.stats.mlsEvaluations, gpuRmse, cpuRmse, twins);
@@ -232,7 +232,7 @@ TEST_F(GpuSkip, SameImagesWithFewerEvaluations) {
         EXPECT_LE(gpuRmse, 1e-6);
         EXPECT_LE(cpuRmse, 1e-9);
         EXPECT_LE(twins, 1e-3);
-        EXPECT_GT(b.stats.skippedShare, 0.3);
+        EXPECT_GT(b.stats.skippedShare(), 0.3);
         EXPECT_LT(double(b.stats.mlsEvaluations), 0.8 * double(a.stats.mlsEvaluations));
         EXPECT_LT(double(cpuSkip.stats.mlsEvaluations), 0.8 * double(cpuPlain.stats.mlsEvaluations));
         EXPECT_NEAR(double(b.stats.mlsEvaluations), double(cpuSkip.stats.mlsEvaluations),
@@ -284,9 +284,9 @@ TEST_F(GpuSkip, ThinFeatureInEmptySpaceIsKept) {
                         ? "predicted"
                         : toString(settings.integration.scheme).data(),
                     meanAlpha(a.image),
-                    100.0 * b.stats.skippedShare, safeRmse, c.stats.passes, cutRmse, unsafeRmse);
+                    100.0 * b.stats.skippedShare(), safeRmse, c.stats.passes, cutRmse, unsafeRmse);
         EXPECT_GT(meanAlpha(a.image), 0.2);
-        EXPECT_GT(b.stats.skippedShare, 0.3);
+        EXPECT_GT(b.stats.skippedShare(), 0.3);
         EXPECT_LE(safeRmse, 1e-6);
         EXPECT_LE(cutRmse, 1e-6);
         EXPECT_GT(c.stats.passes, b.stats.passes);
@@ -326,7 +326,7 @@ TEST_F(GpuSkip, SceneKeyAndRealData) {
         const double e = compareImages(a.image, b.image).rmse;
         std::printf("%s %s: transparent macrocells %.0f%%, skipped %.0f%%, evaluations %llu -> "
                     "%llu, RMSE %.3g\n", c.scene, c.overrides[0].c_str(),
-                    100.0 * a.stats.transparentCells, 100.0 * a.stats.skippedShare,
+                    100.0 * a.stats.transparentCells, 100.0 * a.stats.skippedShare(),
                     (unsigned long long)b.stats.mlsEvaluations,
                     (unsigned long long)a.stats.mlsEvaluations, e);
         EXPECT_FALSE(b.stats.skipEmpty);
