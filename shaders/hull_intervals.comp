@@ -2,6 +2,7 @@
 // Every interval of a ray inside the hull (Sec. 5), one invocation per ray: pinhole camera rays
 // of RenderParams (as the ray casters make them) or rays from a buffer.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "lib/bindings.glsl"
 #include "lib/camera.glsl"
@@ -12,6 +13,10 @@ layout(std430, set = 0, binding = VMLS_BINDING_HULL_OUT) writeonly buffer HullOu
     HullRayIntervals hullOut[];
 };
 layout(push_constant) uniform Push { HullPush push; };
+
+uint gIndex;  // this invocation's ray
+
+void hullEmitInterval(uint k, vec2 interval) { hullOut[gIndex].intervals[k] = interval; }
 
 void main() {
     uint index;
@@ -45,11 +50,14 @@ void main() {
         count = min(hullHitCount, uint(VMLS_HULL_MAX_INTERVALS));
         if (hullHitCount > count) hullFlags |= VMLS_HULL_FLAG_INTERVAL_OVERFLOW;
         hullOut[index].info = uvec4(count, hullFlags, hullTrips, hullHitsTotal);
-        for (uint i = 0u; i < count; ++i) hullOut[index].intervals[i] = hullHitList[i];
+        [[unroll]] for (int k = 0; k < kHullNear; ++k)
+            if (uint(k) < count) hullOut[index].intervals[k] = hullNear[k];
+        for (uint i = uint(kHullNear); i < count; ++i)
+            hullOut[index].intervals[i] = hullFar[i - uint(kHullNear)];
         return;
     }
     hullCollect(origin, dir, push.mode.y);
-    hullPair();
-    hullOut[index].info = uvec4(hullIntervalCount, hullFlags, hullTrips, hullHitsTotal);
-    for (uint i = 0u; i < hullIntervalCount; ++i) hullOut[index].intervals[i] = hullIntervalList[i];
+    gIndex = index;
+    uint count = hullPair();
+    hullOut[index].info = uvec4(count, hullFlags, hullTrips, hullHitsTotal);
 }

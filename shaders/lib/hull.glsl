@@ -1,9 +1,11 @@
-// The hull of irregular data on the GPU (Sec. 5): BVH traversal with a small fixed stack and the
+// The hull of irregular data on the GPU (Sec. 5): stackless BVH traversal by miss links and the
 // watertight ray-triangle test of Woop, Benthin and Wald (2013) in float, collecting the nearest
 // VMLS_HULL_MAX_HITS crossings sorted by t, then pairing them into the intervals inside the hull.
 // The same algorithm as src/hull/hull.cpp (there in double); see src/hull/README.md.
 #ifndef VMLS_HULL_GLSL
 #define VMLS_HULL_GLSL
+
+#extension GL_EXT_control_flow_attributes : require
 
 #include "shared/hull_layout.h"
 
@@ -22,16 +24,24 @@ struct HullRaySpace {
     vec3 s;   // sx, sy, sz: the shear and scale to ray space
 };
 
-// Results of hullCollect and hullPair (private to the invocation).
-vec2 hullHitList[VMLS_HULL_MAX_HITS];  // (t, 1 = entering), sorted by t
+// Results of hullCollect (private to the invocation). The nearest kHullNear hits are indexed by
+// constants only (unrolled loops), so that they live in registers: indexed at run time they
+// would be scratch memory on lavapipe, where each access is a gather (this took half the hull
+// pass's time). The rest, up to VMLS_HULL_MAX_HITS in all, are in hullFar: few rays have them.
+const int kHullNear = 8;
+const int kHullFar = VMLS_HULL_MAX_HITS - kHullNear;
+vec2 hullNear[kHullNear];  // (t, 1 = entering), sorted by t; (inf, 0) past the count
+vec2 hullFar[kHullFar];    // hits kHullNear.., sorted by t
 uint hullHitCount;    // stored hits
 uint hullHitsTotal;   // all hits found
 int hullDepth0;       // leaving minus entering over all hits: 1 when the origin is inside
 uint hullFlags;       // VMLS_HULL_FLAG_*
 uint hullTrips;       // loop trips so far
-vec2 hullIntervalList[VMLS_HULL_MAX_INTERVALS];
-uint hullIntervalCount;
 vec2 hullTRange;  // crossings outside [x, y] are not counted (set before hullCollect)
+
+// Where hullPair puts the k-th interval inside the hull (k < VMLS_HULL_MAX_INTERVALS): defined by
+// the shader that includes this file, so the intervals go straight to its output.
+void hullEmitInterval(uint k, vec2 interval);
 
 HullRaySpace hullRaySpace(vec3 origin, vec3 dir) {
     HullRaySpace r;
@@ -108,22 +118,39 @@ void hullInsert(float t, bool entering) {
     if (hullHitCount == VMLS_HULL_MAX_HITS) {
         // Keep the nearest: the farthest stored hit (or this one) is lost.
         hullFlags |= VMLS_HULL_FLAG_HIT_OVERFLOW;
-        if (t >= hullHitList[VMLS_HULL_MAX_HITS - 1].x) return;
+        if (t >= hullFar[kHullFar - 1].x) return;
         hullHitCount--;
     }
-    uint j = hullHitCount;
-    while (j > 0u && hullHitList[j - 1u].x > t) {
-        hullTrips++;
-        hullHitList[j] = hullHitList[j - 1u];
-        j--;
+    // Into the near hits by a chain of compare-and-swaps: the new hit settles after the stored
+    // hits of equal t, and the farthest of them (or an empty slot) falls out.
+    vec2 carry = vec2(t, entering ? 1.0 : 0.0);
+    bool placed = false;  // the new hit is among the near ones, and carry a stored hit
+    [[unroll]] for (int k = 0; k < kHullNear; ++k) {
+        vec2 stored = hullNear[k];
+        bool before = carry.x < stored.x;
+        hullNear[k] = before ? carry : stored;
+        carry = before ? stored : carry;
+        placed = placed || before;
     }
-    hullHitList[j] = vec2(t, entering ? 1.0 : 0.0);
+    // A hit that fell out goes into the far ones, by insertion: a stored one before the far hits
+    // of equal t (they came after it), the new one after them.
+    if (hullHitCount >= uint(kHullNear)) {
+        uint j = hullHitCount - uint(kHullNear);
+        while (j > 0u && (placed ? hullFar[j - 1u].x >= carry.x : hullFar[j - 1u].x > carry.x)) {
+            hullTrips++;
+            hullFar[j] = hullFar[j - 1u];
+            j--;
+        }
+        hullFar[j] = carry;
+    }
     hullHitCount++;
 }
 
 // Every crossing of the ray with the surface at t >= 0, within `budget` loop trips.
 void hullCollect(vec3 origin, vec3 dir, uint budget) {
     hullHitCount = 0u;
+    [[unroll]] for (int k = 0; k < kHullNear; ++k)
+        hullNear[k] = vec2(uintBitsToFloat(0x7f800000u), 0.0);
     hullHitsTotal = 0u;
     hullDepth0 = 0;
     hullFlags = 0u;
@@ -133,8 +160,7 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
     vec3 invDir;
     for (int k = 0; k < 3; ++k)
         invDir[k] = dir[k] != 0.0 ? 1.0 / dir[k] : ((floatBitsToUint(dir[k]) >> 31) != 0u ? -1e30 : 1e30);
-    uint stack[VMLS_HULL_STACK];
-    uint sp = 0u;
+    // Stackless: a private stack is scratch memory on lavapipe, each push and pop a gather.
     uint node = 0u;
     while (true) {
         hullTrips++;
@@ -145,13 +171,8 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
         uvec4 n0 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node));
         uvec4 n1 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node + 1u));
         if (hullBoxHit(hullNodeLo(n0), hullNodeHi(n1), origin, invDir)) {
-            uint index = hullNodeIndex(n0), count = hullNodeCount(n1);
+            uint first = hullNodeFirst(n1), count = hullNodeCount(n1);
             if (count == 0u) {
-                if (sp == VMLS_HULL_STACK) {
-                    hullFlags |= VMLS_HULL_FLAG_STACK_OVERFLOW;
-                    break;
-                }
-                stack[sp++] = index;
                 node++;
                 continue;
             }
@@ -159,43 +180,64 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
                 hullTrips++;
                 float t;
                 bool entering;
-                if (hullIntersect(r, index + i, t, entering)) hullInsert(t, entering);
+                if (hullIntersect(r, first + i, t, entering)) hullInsert(t, entering);
             }
         }
-        if (sp == 0u) break;
-        node = stack[--sp];
-    }
-}
-
-void hullAddInterval(float open, float close) {
-    if (!(close > open)) return;  // zero length
-    if (hullIntervalCount > 0u && hullIntervalList[hullIntervalCount - 1u].y >= open) {
-        hullIntervalList[hullIntervalCount - 1u].y = close;  // leave and re-enter at one point
-    } else if (hullIntervalCount == VMLS_HULL_MAX_INTERVALS) {
-        hullFlags |= VMLS_HULL_FLAG_INTERVAL_OVERFLOW;
-    } else {
-        hullIntervalList[hullIntervalCount++] = vec2(open, close);
+        node = hullNodeMiss(n0);
+        if (node == 0u) break;
     }
 }
 
 // The stored hits as intervals inside the surface (the union: an interval opens when the depth
-// rises to 1 and closes when it falls to 0). After a hit overflow the intervals are exact up to
-// the last stored hit, where an open one is closed.
-void hullPair() {
-    hullIntervalCount = 0u;
-    int depth = hullDepth0;
-    float open = 0.0;
-    for (uint i = 0u; i < hullHitCount; ++i) {
-        hullTrips++;
-        vec2 h = hullHitList[i];
-        if (h.y > 0.5) {
-            if (++depth == 1) open = h.x;
-        } else if (depth-- == 1) {
-            hullAddInterval(open, h.x);
-        }
+// rises to 1 and closes when it falls to 0), given to hullEmitInterval in ray order; returns
+// their count. Touching intervals are merged, so the last one is held back until the next opens.
+// After a hit overflow the intervals are exact up to the last stored hit, where an open one is
+// closed.
+// The state of hullPair's walk over the hits.
+struct HullPairing {
+    uint count;   // emitted intervals, plus the held one
+    bool held;    // an interval waiting for what follows (touching intervals are merged)
+    vec2 last;    // that interval
+    int depth;
+    float open;
+    float lastT;  // the last hit's t
+};
+
+void hullPairClose(inout HullPairing p, float close) {
+    if (!(close > p.open)) return;  // zero length
+    if (p.held && p.last.y >= p.open) {
+        p.last.y = close;  // leave and re-enter at one point
+    } else if (p.count == VMLS_HULL_MAX_INTERVALS) {
+        hullFlags |= VMLS_HULL_FLAG_INTERVAL_OVERFLOW;
+    } else {
+        if (p.held) hullEmitInterval(p.count - 1u, p.last);
+        p.last = vec2(p.open, close);
+        p.held = true;
+        p.count++;
     }
-    if ((hullFlags & VMLS_HULL_FLAG_HIT_OVERFLOW) != 0u && depth > 0 && hullHitCount > 0u)
-        hullAddInterval(open, hullHitList[hullHitCount - 1u].x);
+}
+
+void hullPairHit(inout HullPairing p, vec2 h) {
+    p.lastT = h.x;
+    if (h.y > 0.5) {
+        if (++p.depth == 1) p.open = h.x;
+    } else if (p.depth-- == 1) {
+        hullPairClose(p, h.x);
+    }
+}
+
+uint hullPair() {
+    HullPairing p = HullPairing(0u, false, vec2(0.0), hullDepth0, 0.0, 0.0);
+    [[unroll]] for (int k = 0; k < kHullNear; ++k)
+        if (uint(k) < hullHitCount) hullPairHit(p, hullNear[k]);
+    for (uint i = uint(kHullNear); i < hullHitCount; ++i) {
+        hullTrips++;
+        hullPairHit(p, hullFar[i - uint(kHullNear)]);
+    }
+    if ((hullFlags & VMLS_HULL_FLAG_HIT_OVERFLOW) != 0u && p.depth > 0 && hullHitCount > 0u)
+        hullPairClose(p, p.lastT);
+    if (p.held) hullEmitInterval(p.count - 1u, p.last);
+    return p.count;
 }
 
 #endif

@@ -18,14 +18,14 @@
 // beyond those (or beyond VMLS_HULL_MAX_INTERVALS) are lost and the ray is flagged.
 #define VMLS_HULL_MAX_HITS 32
 #define VMLS_HULL_MAX_INTERVALS 16
-// Traversal stack entries; the builder keeps the BVH depth (root to leaf) at or below it.
-#define VMLS_HULL_STACK 32
 #define VMLS_HULL_LEAF_SIZE 4
 
-// The flattened BVH (Hull::gpuData packs it, lib/hull.glsl traverses it): node 0 is the root; an
-// inner node's children are the next node and the node of its index; a leaf's triangles are
-// entries index .. index + count - 1 of the triangle texels. Box corners are relative to the
-// hull's origin, rounded outwards to float.
+// The flattened BVH (Hull::gpuData packs it, lib/hull.glsl traverses it) in depth-first order:
+// node 0 is the root, an inner node's first child is the next node, and every node holds its miss
+// link, the node that follows its subtree (0 past the last). A walk without a stack goes to the
+// next node where a box is hit and follows the miss link where it is missed or a leaf is done. A
+// leaf's triangles are entries first .. first + count - 1 of the triangle texels. Box corners are
+// relative to the hull's origin, rounded outwards to float.
 #define VMLS_HULL_NODE_TEXELS 2u
 #define VMLS_HULL_TRIANGLE_TEXELS 3u
 
@@ -33,7 +33,6 @@
 #define VMLS_HULL_FLAG_HIT_OVERFLOW 1u       // more hits than VMLS_HULL_MAX_HITS: far ones lost
 #define VMLS_HULL_FLAG_INTERVAL_OVERFLOW 2u  // more intervals than VMLS_HULL_MAX_INTERVALS
 #define VMLS_HULL_FLAG_TRUNCATED 4u          // the loop-trip budget ran out: traversal incomplete
-#define VMLS_HULL_FLAG_STACK_OVERFLOW 8u     // the BVH was deeper than VMLS_HULL_STACK
 
 // HullPush.mode.x.
 #define VMLS_HULL_MODE_CAMERA 0u  // pinhole rays of RenderParams (lib/camera.glsl)
@@ -46,16 +45,24 @@
 
 VMLS_SHARED_BEGIN
 
-/// The first texel of a BVH node: the float bits of its box's lowest corner, and its index (inner
-/// node: the right child; leaf: the first triangle).
-VMLS_INLINE uvec4 hullNodeTexel0(vec3 lo, uint index) { return uvec4(floatBitsToUint(lo), index); }
-/// The second texel: the float bits of its box's highest corner, and its triangle count (0 for an
-/// inner node, at most VMLS_HULL_LEAF_SIZE).
-VMLS_INLINE uvec4 hullNodeTexel1(vec3 hi, uint count) { return uvec4(floatBitsToUint(hi), count); }
+// Bits of a leaf's second texel that hold its triangle count (at most VMLS_HULL_LEAF_SIZE); the
+// first triangle above them, so a hull has fewer than 2^29 triangles.
+#define VMLS_HULL_COUNT_BITS 3u
+
+/// The first texel of a BVH node: the float bits of its box's lowest corner, and its miss link.
+VMLS_INLINE uvec4 hullNodeTexel0(vec3 lo, uint miss) { return uvec4(floatBitsToUint(lo), miss); }
+/// The second texel: the float bits of its box's highest corner, and a leaf's first triangle and
+/// triangle count (0 for an inner node).
+VMLS_INLINE uvec4 hullNodeTexel1(vec3 hi, uint first, uint count) {
+    return uvec4(floatBitsToUint(hi), (first << VMLS_HULL_COUNT_BITS) | count);
+}
 VMLS_INLINE vec3 hullNodeLo(uvec4 texel0) { return uintBitsToFloat(uvec3(texel0)); }
-VMLS_INLINE uint hullNodeIndex(uvec4 texel0) { return texel0.w; }
+VMLS_INLINE uint hullNodeMiss(uvec4 texel0) { return texel0.w; }
 VMLS_INLINE vec3 hullNodeHi(uvec4 texel1) { return uintBitsToFloat(uvec3(texel1)); }
-VMLS_INLINE uint hullNodeCount(uvec4 texel1) { return texel1.w; }
+VMLS_INLINE uint hullNodeFirst(uvec4 texel1) { return texel1.w >> VMLS_HULL_COUNT_BITS; }
+VMLS_INLINE uint hullNodeCount(uvec4 texel1) {
+    return texel1.w & ((1u << VMLS_HULL_COUNT_BITS) - 1u);
+}
 
 /// One ray: origin and direction (need not be normalized; t is in units of |dir|).
 struct HullRay {

@@ -14,7 +14,7 @@ namespace vmls {
 namespace {
 
 constexpr uint32_t kLeafSize = VMLS_HULL_LEAF_SIZE;
-constexpr uint32_t kMaxDepth = VMLS_HULL_STACK;  // root-to-leaf edges, bounded by the GPU stack
+constexpr uint32_t kMaxDepth = kHullMaxDepth;
 constexpr int kBins = 16;
 
 Box emptyBox() {
@@ -71,8 +71,8 @@ struct Builder {
             return index;
         }
         uint32_t mid = sahSplit(begin, end, cbox);
-        // Keep the depth within the GPU stack: fall back to an even split when the SAH's larger
-        // child could not be finished in the levels left.
+        // Keep the depth bounded: fall back to an even split when the SAH's larger child could
+        // not be finished in the levels left.
         uint32_t left = depth + 1 >= kMaxDepth ? 0 : kMaxDepth - depth - 1;
         if (mid == begin || mid == end ||
             levelsNeeded(std::max(mid - begin, end - mid)) > left) {
@@ -289,7 +289,8 @@ std::unique_ptr<Hull> Hull::part(const HullSurface& whole, const Box& region) {
 void Hull::build(const std::string& what) {
     const double t1 = nowMs();
     const size_t n = m_surface.triangles.size();
-    if (n >= (size_t(1) << 31)) fail(what, ": too many triangles (", n, ")");
+    if (n >= (size_t(1) << (32 - VMLS_HULL_COUNT_BITS)))
+        fail(what, ": too many triangles (", n, ")");
     Box all = emptyBox();
     double maxAbs = 0.0;
     for (const dvec3& v : m_surface.vertices) {
@@ -312,13 +313,19 @@ void Hull::build(const std::string& what) {
         m_order[t] = uint32_t(t);
     }
     b.build(0, uint32_t(n), 0);
+    // Miss links, from the back: a leaf's is the next node, an inner node's its right child's.
+    for (size_t i = m_nodes.size(); i-- > 0;) {
+        BvhNode& node = m_nodes[i];
+        node.miss = node.count > 0 ? uint32_t(i + 1) : m_nodes[node.index].miss;
+        if (node.miss == m_nodes.size()) node.miss = 0;
+    }
     m_stats.buildMs = nowMs() - t1;
     m_stats.nodes = uint32_t(m_nodes.size());
     m_stats.leaves = b.leaves;
     m_stats.depth = b.maxDepth;
     m_stats.gpuBytes = m_nodes.size() * VMLS_HULL_NODE_TEXELS * sizeof(glm::uvec4) +
                        n * VMLS_HULL_TRIANGLE_TEXELS * sizeof(vec4);
-    if (m_stats.depth > kMaxDepth) fail("internal: BVH depth ", m_stats.depth, " over the stack");
+    if (m_stats.depth > kMaxDepth) fail("internal: BVH depth ", m_stats.depth, " over ", kMaxDepth);
 }
 
 HullGpuData Hull::gpuData(const dvec3& origin) const {
@@ -330,8 +337,8 @@ HullGpuData Hull::gpuData(const dvec3& origin) const {
             lo[k] = floatDown(node.box.lo[k] - origin[k]);
             hi[k] = floatUp(node.box.hi[k] - origin[k]);
         }
-        d.nodes.push_back(shared::hullNodeTexel0(lo, node.index));
-        d.nodes.push_back(shared::hullNodeTexel1(hi, node.count));
+        d.nodes.push_back(shared::hullNodeTexel0(lo, node.miss));
+        d.nodes.push_back(shared::hullNodeTexel1(hi, node.count > 0 ? node.index : 0u, node.count));
     }
     d.triangles.reserve(m_order.size() * VMLS_HULL_TRIANGLE_TEXELS);
     for (uint32_t t : m_order)
@@ -416,15 +423,14 @@ std::vector<HullHit> hullHits(const Hull& hull, const dvec3& origin, const dvec3
     const auto& nodes = hull.nodes();
     const auto& order = hull.triangleOrder();
     const auto& s = hull.surface();
-    uint32_t stack[VMLS_HULL_STACK + 1];
-    int sp = 0;
+    // The walk of lib/hull.glsl: next node where a box is hit, the miss link where it is missed
+    // or a leaf is done.
     uint32_t node = 0;
-    while (true) {
+    do {
         const BvhNode& n = nodes[node];
         if (boxHit(n.box, origin, inv)) {
             if (n.count == 0) {
-                stack[sp++] = n.index;
-                node = node + 1;
+                ++node;
                 continue;
             }
             for (uint32_t i = n.index; i < n.index + n.count; ++i) {
@@ -437,9 +443,8 @@ std::vector<HullHit> hullHits(const Hull& hull, const dvec3& origin, const dvec3
                 }
             }
         }
-        if (sp == 0) break;
-        node = stack[--sp];
-    }
+        node = n.miss;
+    } while (node != 0);
     sortHits(hits);
     return hits;
 }

@@ -24,11 +24,17 @@ struct HullSurface {
 /// inconsistently oriented edge, or an inward orientation (negative enclosed volume).
 void validateHullSurface(const HullSurface& surface, const std::string& what = "hull surface");
 
-/// One BVH node as the builder keeps it; children of an inner node are (index + 1, right).
+/// Root-to-leaf edges of a BVH at most: the builder splits evenly where the SAH would go deeper.
+constexpr uint32_t kHullMaxDepth = 32;
+
+/// One BVH node as the builder keeps it, in depth-first order; children of an inner node are
+/// (index + 1, right).
 struct BvhNode {
     Box box;             // padded so float ray-box tests are conservative
     uint32_t index = 0;  // inner: right child; leaf: first entry of Hull::triangleOrder
     uint32_t count = 0;  // 0 for an inner node, else triangles in the leaf (<= 4)
+    uint32_t miss = 0;   // the node after this one's subtree: where a walk goes on when it
+                         // misses the box or has tested the leaf (0 past the last node)
 };
 
 /// The flattened BVH as GPU buffers: texel arrays with no pointers (shaders/shared/hull_layout.h).

@@ -158,7 +158,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     }
     out.gpuMs = timer.elapsedMs();
     for (const auto& r : out.rays) {
-        if (r.info.y & (VMLS_HULL_FLAG_TRUNCATED | VMLS_HULL_FLAG_STACK_OVERFLOW)) out.truncated++;
+        if (r.info.y & VMLS_HULL_FLAG_TRUNCATED) out.truncated++;
         if (r.info.y & (VMLS_HULL_FLAG_HIT_OVERFLOW | VMLS_HULL_FLAG_INTERVAL_OVERFLOW))
             out.overflowed++;
         out.maxTrips = std::max(out.maxTrips, r.info.z);

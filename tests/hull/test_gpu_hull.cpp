@@ -236,6 +236,41 @@ TEST_F(GpuHull, FineTorusGrazingWithinLoopCap) {
     for (const auto& r : cut.rays) EXPECT_LE(r.info.z, 400u);
 }
 
+TEST_F(GpuHull, HitsPastTheNearOnesStaySorted) {
+    // 7 separate cubes along z: 14 crossings, past the 8 the shader keeps in registers, so hits
+    // 9..14 go through its second list. Rays from below, from inside the 4th cube, and with the
+    // cubes at the far end; every interval as the geometry gives it.
+    std::vector<glm::ivec3> voxels;
+    for (int k = 0; k < 7; ++k) voxels.push_back({0, 0, 2 * k});
+    Hull hull(voxelSurface(voxels));
+    HullGpu gpu(ctx(), hull);
+    std::vector<shared::HullRay> rays = {{vec4(0.3f, 0.6f, -1.0f, 0.0f), vec4(0, 0, 1, 0)},
+                                         {vec4(0.3f, 0.6f, 6.5f, 0.0f), vec4(0, 0, 1, 0)},
+                                         {vec4(0.7f, 0.2f, 20.0f, 0.0f), vec4(0, 0, -1, 0)}};
+    HullGpuResult res = gpu.intervals(rays);
+    const auto& below = res.rays[0];
+    EXPECT_EQ(below.info.w, 14u);
+    EXPECT_EQ(below.info.y, 0u);
+    ASSERT_EQ(below.info.x, 7u);
+    for (uint32_t i = 0; i < 7; ++i) {
+        EXPECT_FLOAT_EQ(below.intervals[i].x, 1.0f + 2.0f * float(i));
+        EXPECT_FLOAT_EQ(below.intervals[i].y, 2.0f + 2.0f * float(i));
+    }
+    const auto& inside = res.rays[1];
+    EXPECT_EQ(inside.info.y, 0u);
+    ASSERT_EQ(inside.info.x, 4u);
+    EXPECT_EQ(inside.intervals[0].x, 0.0f);
+    EXPECT_FLOAT_EQ(inside.intervals[0].y, 0.5f);
+    EXPECT_FLOAT_EQ(inside.intervals[3].y, 6.5f);
+    const auto& above = res.rays[2];
+    ASSERT_EQ(above.info.x, 7u);
+    for (uint32_t i = 0; i < 7; ++i) {
+        EXPECT_FLOAT_EQ(above.intervals[i].x, 7.0f + 2.0f * float(i));
+        EXPECT_FLOAT_EQ(above.intervals[i].y, 8.0f + 2.0f * float(i));
+    }
+    EXPECT_EQ(res.overflowed, 0u);
+}
+
 TEST_F(GpuHull, OverflowIsFlaggedAndNearIntervalsKept) {
     // 20 separate cubes along z: 40 crossings, 20 intervals, over both limits.
     std::vector<glm::ivec3> voxels;

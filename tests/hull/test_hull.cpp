@@ -242,7 +242,7 @@ TEST(HullBvh, BuildFigures) {
                     "%u nodes, %u leaves, depth %u, %.2f MB on the GPU (%zu B/triangle)\n",
                     s.triangles.size(), st.buildMs, st.validateMs, total, st.nodes, st.leaves,
                     st.depth, double(st.gpuBytes) / 1e6, st.gpuBytes / s.triangles.size());
-        EXPECT_LE(st.depth, uint32_t(VMLS_HULL_STACK));
+        EXPECT_LE(st.depth, kHullMaxDepth);
         EXPECT_EQ(hull.gpuData().bytes(), st.gpuBytes);
         // The BVH finds what brute force finds.
         for (int i = 0; i < 20; ++i) {
