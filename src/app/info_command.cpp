@@ -119,6 +119,9 @@ void printIrregular(std::ostream& out, const Prepared& p) {
         out << "hull:         " << v.boundaryFaces << " boundary faces, BVH of "
             << v.hull->nodes().size() << " nodes, " << v.hull->gpuData().bytes()
             << " bytes, built in " << v.hullMs << " ms\n";
+    else if (v.hullIsBox)
+        out << "hull:         the box (" << v.boundaryFaces << " boundary faces, all on its faces): "
+            << "rays integrate over the box, without a hull pass\n";
     else
         out << "hull:         none (scattered points): rays integrate over the box\n";
 }

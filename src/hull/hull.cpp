@@ -328,6 +328,25 @@ void Hull::build(const std::string& what) {
     if (m_stats.depth > kMaxDepth) fail("internal: BVH depth ", m_stats.depth, " over ", kMaxDepth);
 }
 
+bool isBoxBoundary(const HullSurface& s, const Box& box) {
+    const dvec3 e = box.hi - box.lo;
+    if (!(e.x > 0.0 && e.y > 0.0 && e.z > 0.0)) return false;
+    const double tol = 1e-9 * glm::length(e);
+    double volume = 0.0;
+    for (const glm::uvec3& t : s.triangles) {
+        const dvec3 &a = s.vertices[t.x], &b = s.vertices[t.y], &c = s.vertices[t.z];
+        bool onFace = false;
+        for (int k = 0; k < 3 && !onFace; ++k)
+            for (double plane : {box.lo[k], box.hi[k]})
+                onFace = onFace || (std::abs(a[k] - plane) <= tol && std::abs(b[k] - plane) <= tol &&
+                                    std::abs(c[k] - plane) <= tol);
+        if (!onFace) return false;
+        volume += glm::dot(a - box.lo, glm::cross(b - box.lo, c - box.lo)) / 6.0;
+    }
+    const double boxVolume = e.x * e.y * e.z;
+    return std::abs(volume - boxVolume) <= 1e-9 * boxVolume;
+}
+
 HullGpuData Hull::gpuData(const dvec3& origin) const {
     HullGpuData d;
     d.nodes.reserve(m_nodes.size() * VMLS_HULL_NODE_TEXELS);

@@ -27,6 +27,12 @@ void validateHullSurface(const HullSurface& surface, const std::string& what = "
 /// Root-to-leaf edges of a BVH at most: the builder splits evenly where the SAH would go deeper.
 constexpr uint32_t kHullMaxDepth = 32;
 
+/// Whether a surface is the boundary of `box`: each triangle lies in one of the box's faces (to
+/// 1e-9 of its diagonal), and the surface, taken as closed and outward, encloses the box's volume
+/// (pieces of the box's boundary that make a closed surface once over are all of it). A mesh
+/// whose hull this is needs no hull pass: the box's ray ranges are its spans.
+bool isBoxBoundary(const HullSurface& surface, const Box& box);
+
 /// One BVH node as the builder keeps it, in depth-first order; children of an inner node are
 /// (index + 1, right).
 struct BvhNode {

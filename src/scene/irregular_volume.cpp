@@ -14,22 +14,18 @@ namespace vmls {
 
 namespace {
 
-/// The hull of a tet mesh: its boundary faces over the vertices they use.
-std::unique_ptr<Hull> meshHull(const TetMesh& mesh, size_t& faces) {
-    std::vector<Tri> boundary = boundaryFaces(mesh);
-    faces = boundary.size();
-    HullSurface surface;
-    std::unordered_map<uint32_t, uint32_t> index;
-    for (const Tri& t : boundary) {
-        glm::uvec3 tri;
-        for (int c = 0; c < 3; ++c) {
-            auto [it, added] = index.try_emplace(t[size_t(c)], uint32_t(surface.vertices.size()));
-            if (added) surface.vertices.push_back(mesh.points[t[size_t(c)]]);
-            tri[c] = it->second;
-        }
-        surface.triangles.push_back(tri);
+/// The hull of a tet mesh: its boundary surface; none (the box's ray ranges are exact) where that
+/// makes up `box`, the mesh's box.
+std::unique_ptr<Hull> meshHull(const TetMesh& mesh, const Box& box, size_t& faces, bool& isBox) {
+    HullSurface surface = meshBoundary(mesh);
+    faces = surface.triangles.size();
+    const std::string what = mesh.file.string() + " (its boundary)";
+    isBox = isBoxBoundary(surface, box);
+    if (isBox) {
+        validateHullSurface(surface, what);
+        return nullptr;
     }
-    return std::make_unique<Hull>(std::move(surface), mesh.file.string() + " (its boundary)");
+    return std::make_unique<Hull>(std::move(surface), what);
 }
 
 /// The samples of v->mesh with their supports (balls, or ellipsoids from `rings`: the grid's
@@ -63,6 +59,21 @@ void assignMeshSupports(IrregularVolume& v, const Scene& scene,
 
 }  // namespace
 
+HullSurface meshBoundary(const TetMesh& mesh) {
+    HullSurface surface;
+    std::unordered_map<uint32_t, uint32_t> index;
+    for (const Tri& t : boundaryFaces(mesh)) {
+        glm::uvec3 tri;
+        for (int c = 0; c < 3; ++c) {
+            auto [it, added] = index.try_emplace(t[size_t(c)], uint32_t(surface.vertices.size()));
+            if (added) surface.vertices.push_back(mesh.points[t[size_t(c)]]);
+            tri[c] = it->second;
+        }
+        surface.triangles.push_back(tri);
+    }
+    return surface;
+}
+
 std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData data) {
     auto v = std::make_shared<IrregularVolume>();
     std::vector<std::vector<uint32_t>> gridRings;
@@ -90,7 +101,7 @@ std::shared_ptr<IrregularVolume> buildIrregular(const Scene& scene, VolumeData d
     }
     if (!v->mesh.scattered()) {
         const double start = nowMs();
-        v->hull = meshHull(v->mesh, v->boundaryFaces);
+        v->hull = meshHull(v->mesh, v->box, v->boundaryFaces, v->hullIsBox);
         v->hullMs = nowMs() - start;
     }
     return v;

@@ -25,7 +25,10 @@ struct IrregularVolume {
     PointSet points;
     SupportStats supports;
     RedundantOctree octree;
-    std::unique_ptr<Hull> hull;  // tet meshes; scattered points integrate over their box
+    // Tet meshes whose boundary is not their box; scattered points and box-shaped meshes (a
+    // tetrahedralized grid box) integrate over the box, exactly and without a hull pass.
+    std::unique_ptr<Hull> hull;
+    bool hullIsBox = false;  // a mesh whose boundary faces make up its box
     std::unique_ptr<TetLinear> tetLinear;  // method = "tet_linear": point location and normals
     TetTexels tetTexels;                   // and their GPU form
     Box box;
@@ -44,6 +47,9 @@ struct IrregularVolume {
     /// The spans of a ray inside the domain (CPU, double precision).
     std::vector<dvec2> spans(const dvec3& eye, const dvec3& dir) const;
 };
+
+/// A tet mesh's boundary faces (those of one tet) over the vertices they use, not validated.
+HullSurface meshBoundary(const TetMesh& mesh);
 
 /// The mesh, curvilinear grid or points of `data` (irregular), translated by scene.volume, with
 /// the supports and octree of scene.reconstruction (and tet_linear's tets). Throws Error naming

@@ -262,6 +262,47 @@ TEST_F(GpuIrregular, NonconvexTorusMesh) {
     EXPECT_LT(gpu.stats.hullMs, gpu.stats.renderMs);
 }
 
+// A mesh of a box (the bucky ball's, as scenes/bucky_tets.toml) integrates over its box with no
+// hull pass, as the hull of its boundary faces would give.
+TEST_F(GpuIrregular, BoxMeshNeedsNoHullPass) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vmls_box_mesh_test";
+    std::filesystem::create_directories(dir);
+    writeTetGen(buckyMesh(20000), dir / "box");
+    const std::filesystem::path scenePath = dir / "box.toml";
+    {
+        std::ofstream f(scenePath);
+        f << "[camera]\neye = [60.0, -38.0, 44.0]\ntarget = [15.5, 15.5, 15.5]\nup = [0, 0, 1]\n"
+             "fov = 36\nwidth = 96\nheight = 96\n[volume]\nsource = \"mesh\"\nfile = \"box.node\"\n"
+             "[transfer]\npoints = [[0.0, 0.0, 0.0, 0.0, 0.0], [255.0, 0.6, 0.6, 0.8, 0.05]]\n"
+             "[integration]\nscheme = \"standard\"\nstep = 0.5\n";
+    }
+    Prepared p = prepare(scenePath, {}, false);
+    ASSERT_TRUE(p.irregular);
+    EXPECT_TRUE(p.irregular->hullIsBox);
+    EXPECT_EQ(p.irregular->hull, nullptr);
+    double ms = 0.0;
+    PreintTables tables = buildTables(p, ms);
+    CameraBasis camera = makeCameraBasis(p.scene.camera);
+    SceneRenderer boxed(ctx(), p.renderInputs(), tables);
+    Rendering box = boxed.render(camera);
+    // The same mesh with the hull of its boundary faces, as before the box was recognized.
+    Hull hull(meshBoundary(p.irregular->mesh), "box mesh");
+    RenderInputs withHull = p.renderInputs();
+    withHull.volume.hull = &hull;
+    SceneRenderer hulled(ctx(), withHull, tables);
+    Rendering viaHull = hulled.render(camera);
+    Rendering cpu = renderReference(p.field(), tables, p.settings(), camera);
+    ImageDiff d = compareImages(box.image, viaHull.image);
+    ImageDiff dc = compareImages(box.image, cpu.image);
+    std::printf("box mesh (%zu boundary faces) 96x96: box domain against the hull pass RMSE %.3g, "
+                "against the CPU reference %.3g; hull pass %.3g ms, none with the box\n",
+                p.irregular->boundaryFaces, d.rmse, dc.rmse, viaHull.stats.hullMs);
+    EXPECT_LE(d.rmse, 1e-5);
+    EXPECT_LE(dc.rmse, 1e-3);
+    EXPECT_GT(viaHull.stats.hullMs, 0.0);
+    EXPECT_EQ(box.stats.hullMs, 0.0);
+}
+
 // method = "tet_linear": exact barycentric interpolation (CPU), a linear field reproduced with its
 // gradient, and the GPU equal to the CPU.
 TEST_F(GpuIrregular, TetLinearInterpolatesExactlyAndGpuMatchesCpu) {

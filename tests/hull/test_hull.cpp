@@ -89,6 +89,22 @@ TEST(HullValidate, IndicesEmptyDegenerateNaN) {
     EXPECT_NO_THROW(Hull(voxelSurface(uShapeVoxels())));
 }
 
+TEST(HullBox, BoundaryOfItsBoxOrNot) {
+    // A cube, and two stacked voxels (a 1 x 1 x 2 box of 4 faces' worth more triangles): boxes.
+    EXPECT_TRUE(isBoxBoundary(cubeSurface(), {dvec3(-1.0), dvec3(1.0)}));
+    const HullSurface two = voxelSurface({{0, 0, 0}, {0, 0, 1}});
+    EXPECT_TRUE(isBoxBoundary(two, {dvec3(0.0), dvec3(1.0, 1.0, 2.0)}));
+    // Not: a larger box than the surface's, an L of three voxels (two triangles inside its box),
+    // a torus, and the cube turned inside out (its volume negative).
+    EXPECT_FALSE(isBoxBoundary(cubeSurface(), {dvec3(-1.0), dvec3(1.0, 1.0, 1.5)}));
+    EXPECT_FALSE(isBoxBoundary(voxelSurface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}),
+                               {dvec3(0.0), dvec3(2.0, 2.0, 1.0)}));
+    EXPECT_FALSE(isBoxBoundary(torusSurface(1.0, 0.4, 24, 12), {dvec3(-1.4, -1.4, -0.4), dvec3(1.4, 1.4, 0.4)}));
+    HullSurface inverted = cubeSurface();
+    for (glm::uvec3& t : inverted.triangles) std::swap(t.y, t.z);
+    EXPECT_FALSE(isBoxBoundary(inverted, {dvec3(-1.0), dvec3(1.0)}));
+}
+
 TEST(HullPairing, InsideOriginMergeAndZeroLength) {
     // Origin inside: the first crossing leaves.
     auto v = pairHits({{1.0, false, 0}, {2.0, true, 1}, {3.0, false, 2}});
