@@ -65,6 +65,23 @@ PointSet samplesOf(const TetMesh& mesh) {
     return p;
 }
 
+/// A scene of `mesh`, written as TetGen files NAME.node/.ele beside NAME.toml in the temporary
+/// directory `dir`: the camera and transfer sections of `sections`, integrated by the standard
+/// scheme at step 0.5.
+Prepared prepareMeshScene(const std::string& dir, const std::string& name, const TetMesh& mesh,
+                          const std::string& sections) {
+    const std::filesystem::path d = std::filesystem::temp_directory_path() / dir;
+    std::filesystem::create_directories(d);
+    writeTetGen(mesh, d / name);
+    const std::filesystem::path scenePath = d / (name + ".toml");
+    {
+        std::ofstream f(scenePath);
+        f << sections << "[volume]\nsource = \"mesh\"\nfile = \"" << name << ".node\"\n"
+          << "[integration]\nscheme = \"standard\"\nstep = 0.5\n";
+    }
+    return prepare(scenePath, {}, false);
+}
+
 /// A prepared scene rendered on the GPU and by the CPU reference with the same tables.
 struct RenderPair {
     Rendering gpu, cpu;
@@ -205,18 +222,11 @@ TEST_F(GpuIrregular, TorsoRenderMatchesCpuReference) {
 // The torus mesh's hull: GPU spans equal the CPU's for every ray of a 128 x 128 image; rays
 // through the hole get two spans; the render over those spans matches the CPU reference.
 TEST_F(GpuIrregular, NonconvexTorusMesh) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vmls_torus_test";
-    std::filesystem::create_directories(dir);
-    writeTetGen(torusMesh(20000), dir / "torus");
-    const std::filesystem::path scenePath = dir / "torus.toml";
-    {
-        std::ofstream f(scenePath);
-        f << "[camera]\neye = [0.0, -3.4, 0.9]\ntarget = [0.0, 0.0, 0.0]\nfov = 40\n"
-             "width = 128\nheight = 128\n[volume]\nsource = \"mesh\"\nfile = \"torus.node\"\n"
-             "[transfer]\npoints = [[-1.0, 0.2, 0.4, 1.0, 0.3], [1.0, 1.0, 0.5, 0.2, 0.3]]\n"
-             "[integration]\nscheme = \"standard\"\nstep = 0.5\n";
-    }
-    Prepared p = prepare(scenePath, {}, false);
+    Prepared p = prepareMeshScene("vmls_torus_test", "torus", torusMesh(20000),
+                                  "[camera]\neye = [0.0, -3.4, 0.9]\ntarget = [0.0, 0.0, 0.0]\n"
+                                  "fov = 40\nwidth = 128\nheight = 128\n"
+                                  "[transfer]\npoints = [[-1.0, 0.2, 0.4, 1.0, 0.3], "
+                                  "[1.0, 1.0, 0.5, 0.2, 0.3]]\n");
     ASSERT_TRUE(p.irregular && p.irregular->hull);
     CameraBasis camera = makeCameraBasis(p.scene.camera);
     HullGpu hullGpu(ctx(), *p.irregular->hull);
@@ -265,18 +275,11 @@ TEST_F(GpuIrregular, NonconvexTorusMesh) {
 // A mesh of a box (the bucky ball's, as scenes/bucky_tets.toml) integrates over its box with no
 // hull pass, as the hull of its boundary faces would give.
 TEST_F(GpuIrregular, BoxMeshNeedsNoHullPass) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vmls_box_mesh_test";
-    std::filesystem::create_directories(dir);
-    writeTetGen(buckyMesh(20000), dir / "box");
-    const std::filesystem::path scenePath = dir / "box.toml";
-    {
-        std::ofstream f(scenePath);
-        f << "[camera]\neye = [60.0, -38.0, 44.0]\ntarget = [15.5, 15.5, 15.5]\nup = [0, 0, 1]\n"
-             "fov = 36\nwidth = 96\nheight = 96\n[volume]\nsource = \"mesh\"\nfile = \"box.node\"\n"
-             "[transfer]\npoints = [[0.0, 0.0, 0.0, 0.0, 0.0], [255.0, 0.6, 0.6, 0.8, 0.05]]\n"
-             "[integration]\nscheme = \"standard\"\nstep = 0.5\n";
-    }
-    Prepared p = prepare(scenePath, {}, false);
+    Prepared p = prepareMeshScene("vmls_box_mesh_test", "box", buckyMesh(20000),
+                                  "[camera]\neye = [60.0, -38.0, 44.0]\ntarget = [15.5, 15.5, 15.5]\n"
+                                  "up = [0, 0, 1]\nfov = 36\nwidth = 96\nheight = 96\n"
+                                  "[transfer]\npoints = [[0.0, 0.0, 0.0, 0.0, 0.0], "
+                                  "[255.0, 0.6, 0.6, 0.8, 0.05]]\n");
     ASSERT_TRUE(p.irregular);
     EXPECT_TRUE(p.irregular->hullIsBox);
     EXPECT_EQ(p.irregular->hull, nullptr);
