@@ -21,8 +21,9 @@ void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
     if (pixel.x >= params.image.x || gl_GlobalInvocationID.y >= band.rows.y) return;
     uint index = gl_GlobalInvocationID.y * params.image.x + pixel.x;  // within the tile
+    // A finished ray (or one the host found no span for) reads one word, not its state.
+    if (rays[index].info.x == VMLS_RAY_DONE) return;
     RayState ray = rays[index];
-    if (ray.info.x == VMLS_RAY_DONE) return;
 
     vec3 eye = params.eye.xyz;
     vec3 dir = cameraRayDirection(pixel);

@@ -65,7 +65,7 @@ private:
     std::unique_ptr<ComputeKernel> m_kernels[2];  // rays given, rays of a camera
     dvec3 m_origin{0.0};
     uint32_t m_tripBudget = 60000;
-    uint32_t m_tileRays = 1u << 17;
+    uint32_t m_tileRays = 1u << 18;  // a 512 x 512 image in one dispatch (each costs ~5 ms on lavapipe)
 };
 
 }  // namespace vmls

@@ -442,8 +442,12 @@ Rendering Renderer::render(const CameraBasis& camera) {
     const uint32_t width = camera.width;
     // No more rows than the image has (rounded to whole workgroups): the ray states are
     // allocated and cleared per render, which for a small preview cost more than its rays.
+    // Tiles as large as one storage buffer of ray states allows: each pass over a tile is a
+    // dispatch, and on lavapipe one costs about 5 ms beyond its rays' work.
+    const uint32_t stateRays = uint32_t(std::min<size_t>(
+        m_tileRays, m_ctx.limits().maxStorageBufferRange / stateBytes));
     const uint32_t tileRows =
-        std::min(std::max(kWorkgroup, m_tileRays / std::max(width, 1u) / kWorkgroup * kWorkgroup),
+        std::min(std::max(kWorkgroup, stateRays / std::max(width, 1u) / kWorkgroup * kWorkgroup),
                  (camera.height + kWorkgroup - 1) / kWorkgroup * kWorkgroup);
     const size_t tileRays = size_t(tileRows) * width;
     if (tileRays * stateBytes > m_ctx.limits().maxStorageBufferRange)
@@ -495,13 +499,21 @@ Rendering Renderer::render(const CameraBasis& camera) {
         const size_t rayCount = size_t(rows) * width;
         static_assert(VMLS_RAY_START == 0u, "cleared ray states start their first span");
         rays.fill(0);
+        const glm::uvec4 done(VMLS_RAY_DONE, 0u, 0u, 0u);
+        // A ray with no span (it misses the hull) is finished before it starts: its invocation
+        // then reads one word and leaves its colour (transparent, or what lies in front) as is.
+        if (!m_spans.empty()) {
+            auto* base = static_cast<char*>(rays.mapped());
+            for (size_t r = 0; r < rayCount; ++r)
+                if (m_spans[size_t(row0) * width + r].info.x == 0u)
+                    std::memcpy(base + r * stateBytes + layout.info, &done, sizeof(done));
+        }
         if (!m_startColors.empty()) {
             if (m_startColors.size() != size_t(width) * camera.height)
                 fail("internal: ", m_startColors.size(), " ray start colours for a ", width, "x",
                      camera.height, " image");
             // The colour comes first in every state; a finished ray is marked done.
             auto* base = static_cast<char*>(rays.mapped());
-            const glm::uvec4 done(VMLS_RAY_DONE, 0u, 0u, 0u);
             for (size_t r = 0; r < rayCount; ++r) {
                 const size_t p = size_t(row0) * width + r;
                 std::memcpy(base + r * stateBytes, &m_startColors[p], sizeof(vec4));

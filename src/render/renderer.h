@@ -174,7 +174,7 @@ private:
     std::unique_ptr<GpuBuffer> m_skipBuffer;   // one placeholder texel without skipping
     vk::raii::BufferView m_skipView{nullptr};
     uint32_t m_tripBudget = 60000;
-    uint32_t m_tileRays = 65536;
+    uint32_t m_tileRays = 1u << 19;  // at most, and what one storage buffer of states holds
     uint32_t m_rowFirst = 0, m_rowCount = 0;  // setRows
     std::vector<vec4> m_startColors;          // setRayStarts
     std::vector<uint8_t> m_startFinished;
