@@ -440,10 +440,10 @@ Rendering Renderer::render(const CameraBasis& camera) {
     if (!m_spans.empty()) maxPasses += 2 * VMLS_MAX_SPANS;
 
     const uint32_t width = camera.width;
-    // No more rows than the image has (rounded to whole workgroups): the ray states are
-    // allocated and cleared per render, which for a small preview cost more than its rays.
-    // Tiles as large as one storage buffer of ray states allows: each pass over a tile is a
-    // dispatch, and on lavapipe one costs about 5 ms beyond its rays' work.
+    // Tiles as large as m_tileRays and one storage buffer of ray states allow (each pass over a
+    // tile is a dispatch, and on lavapipe one costs about 5 ms beyond its rays' work), but no
+    // more rows than the image has (rounded to whole workgroups): the ray states are allocated
+    // and cleared per render, which for a small preview cost more than its rays.
     const uint32_t stateRays = uint32_t(std::min<size_t>(
         m_tileRays, m_ctx.limits().maxStorageBufferRange / stateBytes));
     const uint32_t tileRows =
