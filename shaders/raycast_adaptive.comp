@@ -22,14 +22,14 @@
 #include "lib/shading.glsl"
 #include "lib/skip.glsl"
 #include "lib/counters.glsl"
+#include "lib/band.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { AdaptiveRayState rays[]; };
-layout(push_constant) uniform Band { BandPush band; };
 
 void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
-    if (pixel.x >= params.image.x || gl_GlobalInvocationID.y >= band.rows.y) return;
-    uint index = gl_GlobalInvocationID.y * params.image.x + pixel.x;
+    uvec2 pixel;
+    uint index;  // within the tile
+    if (!bandRay(pixel, index)) return;
     uint state = rays[index].info.x;
     if (state == VMLS_RAY_DONE) return;
 

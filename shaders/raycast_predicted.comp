@@ -24,9 +24,9 @@
 #include "lib/shading.glsl"
 #include "lib/skip.glsl"
 #include "lib/counters.glsl"
+#include "lib/band.glsl"
 
 layout(std430, set = 0, binding = VMLS_BINDING_RAYS) buffer Rays { PredictedRayState rays[]; };
-layout(push_constant) uniform Band { BandPush band; };
 
 // An interval's colour and opacity for q times its table length (opacity correction).
 vec4 corrected(vec4 c, float q) {
@@ -43,9 +43,9 @@ int predictedLevel(int p0, int finest, float rho) {
 }
 
 void main() {
-    uvec2 pixel = gl_GlobalInvocationID.xy + uvec2(0u, band.rows.x);
-    if (pixel.x >= params.image.x || gl_GlobalInvocationID.y >= band.rows.y) return;
-    uint index = gl_GlobalInvocationID.y * params.image.x + pixel.x;
+    uvec2 pixel;
+    uint index;  // within the tile
+    if (!bandRay(pixel, index)) return;
     // A finished ray (or one the host found no span for) reads one word, not its state.
     if (rays[index].info.x == VMLS_RAY_DONE) return;
     PredictedRayState ray = rays[index];

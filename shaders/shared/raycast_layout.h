@@ -227,7 +227,8 @@ VMLS_ASSERT_SIZE(PassCounters, 32);
 /// Push constants of one ray-casting dispatch: the image is rendered in tiles (bands of rows),
 /// each with its own ray states, so memory is bounded and long renders report progress.
 struct BandPush {
-    uvec4 rows;  // x = first image row of the tile, y = number of rows, zw unused
+    uvec4 rows;  // x = first image row of the tile, y = number of rows, z, w = the column and the
+                 // row within the tile where the pass's dispatch starts (lib/band.glsl)
 };
 VMLS_ASSERT_SIZE(BandPush, 16);
 

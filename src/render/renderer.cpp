@@ -493,20 +493,29 @@ Rendering Renderer::render(const CameraBasis& camera) {
     Progress progress("render", double(size_t(rowEnd - rowBegin) * width));
     GpuTimer timer(m_ctx);
     auto* live = static_cast<shared::PassCounters*>(counters.mapped());
-    const uint32_t gx = (width + kWorkgroup - 1) / kWorkgroup;
     for (uint32_t row0 = rowBegin; row0 < rowEnd; row0 += tileRows) {
         const uint32_t rows = std::min(tileRows, rowEnd - row0);
         const size_t rayCount = size_t(rows) * width;
         static_assert(VMLS_RAY_START == 0u, "cleared ray states start their first span");
         rays.fill(0);
         const glm::uvec4 done(VMLS_RAY_DONE, 0u, 0u, 0u);
-        // A ray with no span (it misses the hull) is finished before it starts: its invocation
-        // then reads one word and leaves its colour (transparent, or what lies in front) as is.
+        // A ray with no span (it misses the hull) is finished before it starts and keeps its
+        // colour (transparent, or what lies in front); the passes dispatch only the rectangle
+        // of the tile that holds the rays with spans (none: no pass).
+        glm::uvec2 rectLo(0u), rectHi(width, rows);  // columns, rows within the tile
         if (!m_spans.empty()) {
             auto* base = static_cast<char*>(rays.mapped());
-            for (size_t r = 0; r < rayCount; ++r)
-                if (m_spans[size_t(row0) * width + r].info.x == 0u)
+            rectLo = glm::uvec2(width, rows);
+            rectHi = glm::uvec2(0u);
+            for (size_t r = 0; r < rayCount; ++r) {
+                if (m_spans[size_t(row0) * width + r].info.x == 0u) {
                     std::memcpy(base + r * stateBytes + layout.info, &done, sizeof(done));
+                    continue;
+                }
+                const glm::uvec2 at(uint32_t(r % width), uint32_t(r / width));
+                rectLo = glm::min(rectLo, at);
+                rectHi = glm::max(rectHi, at + 1u);
+            }
         }
         if (!m_startColors.empty()) {
             if (m_startColors.size() != size_t(width) * camera.height)
@@ -520,14 +529,17 @@ Rendering Renderer::render(const CameraBasis& camera) {
                 if (m_startFinished[p]) std::memcpy(base + r * stateBytes + layout.info, &done, sizeof(done));
             }
         }
-        shared::BandPush push{glm::uvec4(row0, rows, 0u, 0u)};
-        uint32_t liveRays = uint32_t(rayCount);
+        shared::BandPush push{glm::uvec4(row0, rows, rectLo.x, rectLo.y)};
+        uint32_t liveRays = rectHi.x > rectLo.x ? uint32_t(rayCount) : 0u;
+        const glm::uvec2 groups = rectHi.x > rectLo.x
+                                      ? (rectHi - rectLo + kWorkgroup - 1u) / kWorkgroup
+                                      : glm::uvec2(0u);
         for (uint32_t pass = 0; pass < maxPasses && liveRays > 0; ++pass) {
             *live = shared::PassCounters{glm::uvec4(0u), glm::uvec4(0u)};
             m_ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {
                 timer.begin(cmd);
                 kernel.pushConstants(cmd, &push);
-                kernel.dispatch(cmd, gx, (rows + kWorkgroup - 1) / kWorkgroup, 1);
+                kernel.dispatch(cmd, groups.x, groups.y, 1);
                 timer.end(cmd);
                 barrierToHost(cmd);
             });
