@@ -14,6 +14,7 @@ namespace vmls {
 namespace {
 
 constexpr uint32_t kLeafSize = VMLS_HULL_LEAF_SIZE;
+static_assert(kLeafSize < (1u << VMLS_HULL_COUNT_BITS), "a leaf's count must fit its bits of the node texel");
 constexpr uint32_t kMaxDepth = kHullMaxDepth;
 constexpr int kBins = 16;
 
