@@ -11,12 +11,9 @@
 
 layout(set = 0, binding = VMLS_BINDING_HULL_NODES) uniform usamplerBuffer hullNodes;
 layout(set = 0, binding = VMLS_BINDING_HULL_TRIANGLES) uniform samplerBuffer hullTriangles;
+layout(set = 0, binding = VMLS_BINDING_HULL_BINS) uniform usamplerBuffer hullBins;
 
-// Loop trips kept free for what follows the traversal (pairing, writing) and for the last
-// traversal step (a leaf of up to VMLS_HULL_LEAF_SIZE triangles, each inserted with up to
-// VMLS_HULL_MAX_HITS shifts).
-const uint kHullReserve =
-    uint(VMLS_HULL_LEAF_SIZE) * (VMLS_HULL_MAX_HITS + 1u) + 2u * VMLS_HULL_MAX_HITS + 16u;
+const uint kHullReserve = uint(VMLS_HULL_TRIP_RESERVE);
 
 struct HullRaySpace {
     vec3 origin;
@@ -146,8 +143,8 @@ void hullInsert(float t, bool entering) {
     hullHitCount++;
 }
 
-// Every crossing of the ray with the surface at t >= 0, within `budget` loop trips.
-void hullCollect(vec3 origin, vec3 dir, uint budget) {
+// The state hullCollect and hullCollectList start from: no hits yet.
+void hullCollectBegin() {
     hullHitCount = 0u;
     [[unroll]] for (int k = 0; k < kHullNear; ++k)
         hullNear[k] = vec2(uintBitsToFloat(0x7f800000u), 0.0);
@@ -155,6 +152,24 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
     hullDepth0 = 0;
     hullFlags = 0u;
     hullTrips = 0u;
+}
+
+// Whether the walk must stop before its next step; flags the ray then.
+bool hullOutOfTrips(uint budget) {
+    if (hullTrips + kHullReserve <= budget) return false;
+    hullFlags |= VMLS_HULL_FLAG_TRUNCATED;
+    return true;
+}
+
+void hullTestTriangle(HullRaySpace r, uint tri) {
+    float t;
+    bool entering;
+    if (hullIntersect(r, tri, t, entering)) hullInsert(t, entering);
+}
+
+// Every crossing of the ray with the surface at t >= 0, within `budget` loop trips.
+void hullCollect(vec3 origin, vec3 dir, uint budget) {
+    hullCollectBegin();
     HullRaySpace r = hullRaySpace(origin, dir);
     // Zero components become huge finite ones of the same sign: no 0 * inf in the slab test.
     vec3 invDir;
@@ -164,10 +179,7 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
     uint node = 0u;
     while (true) {
         hullTrips++;
-        if (hullTrips + kHullReserve > budget) {
-            hullFlags |= VMLS_HULL_FLAG_TRUNCATED;
-            break;
-        }
+        if (hullOutOfTrips(budget)) break;
         uvec4 n0 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node));
         uvec4 n1 = texelFetch(hullNodes, int(VMLS_HULL_NODE_TEXELS * node + 1u));
         if (hullBoxHit(hullNodeLo(n0), hullNodeHi(n1), origin, invDir)) {
@@ -178,14 +190,40 @@ void hullCollect(vec3 origin, vec3 dir, uint budget) {
             }
             for (uint i = 0u; i < count; ++i) {
                 hullTrips++;
-                float t;
-                bool entering;
-                if (hullIntersect(r, first + i, t, entering)) hullInsert(t, entering);
+                hullTestTriangle(r, first + i);
             }
         }
         node = hullNodeMiss(n0);
         if (node == 0u) break;
     }
+}
+
+// The same crossings from a tile's list (texels first .. first + count - 1 of hullBins, triangles
+// in leaf order: the order in which the walk meets them, so ties in t come out as they do there).
+void hullCollectList(vec3 origin, vec3 dir, uint first, uint count, uint budget) {
+    hullCollectBegin();
+    HullRaySpace r = hullRaySpace(origin, dir);
+    for (uint i = 0u; i < count; ++i) {
+        hullTrips++;
+        if (hullOutOfTrips(budget)) break;
+        hullTestTriangle(r, texelFetch(hullBins, int(first + i)).r);
+    }
+}
+
+// The crossings of the ray of `pixel`: from its tile's list (`binned`, VMLS_BINDING_HULL_BINS) or
+// by the walk.
+void hullCollectPixel(uvec2 pixel, uint width, bool binned, vec3 origin, vec3 dir, uint budget) {
+    if (binned) {
+        uint tilesX = (width + VMLS_HULL_BIN_TILE - 1u) / VMLS_HULL_BIN_TILE;
+        uvec2 tile = pixel / VMLS_HULL_BIN_TILE;
+        int k = int(2u * (tile.y * tilesX + tile.x));
+        uint count = texelFetch(hullBins, k + 1).r;
+        if (count != VMLS_HULL_BIN_WALK) {
+            hullCollectList(origin, dir, texelFetch(hullBins, k).r, count, budget);
+            return;
+        }
+    }
+    hullCollect(origin, dir, budget);
 }
 
 // The stored hits as intervals inside the surface (the union: an interval opens when the depth

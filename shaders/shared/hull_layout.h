@@ -13,12 +13,19 @@
                                        // per triangle in leaf order, xyz of v0, v1, v2 (w unused)
 #define VMLS_BINDING_HULL_RAYS 9       // storage buffer HullRay[]: input rays (or echoed rays)
 #define VMLS_BINDING_HULL_OUT 10       // storage buffer HullRayIntervals[]
+#define VMLS_BINDING_HULL_BINS 11      // uniform texel buffer R32UI: the triangles of each screen
+                                       // tile of a camera (HullTileBins below)
 
 // Limits of one ray. Hits are kept sorted, the nearest VMLS_HULL_MAX_HITS of them; intervals
 // beyond those (or beyond VMLS_HULL_MAX_INTERVALS) are lost and the ray is flagged.
 #define VMLS_HULL_MAX_HITS 32
 #define VMLS_HULL_MAX_INTERVALS 16
 #define VMLS_HULL_LEAF_SIZE 4
+// Loop trips an invocation keeps free for what follows a traversal step (pairing, writing) and
+// for the last step (a leaf of up to VMLS_HULL_LEAF_SIZE triangles, each inserted with up to
+// VMLS_HULL_MAX_HITS shifts): a walk stops where its trips plus these would pass the budget.
+#define VMLS_HULL_TRIP_RESERVE \
+    (VMLS_HULL_LEAF_SIZE * (VMLS_HULL_MAX_HITS + 1) + 2 * VMLS_HULL_MAX_HITS + 16)
 
 // The flattened BVH (Hull::gpuData packs it, lib/hull.glsl traverses it) in depth-first order:
 // node 0 is the root, an inner node's first child is the next node, and every node holds its miss
@@ -28,6 +35,16 @@
 // relative to the hull's origin, rounded outwards to float.
 #define VMLS_HULL_NODE_TEXELS 2u
 #define VMLS_HULL_TRIANGLE_TEXELS 3u
+
+// A camera's triangles by screen tile (src/hull/hull_bins.h builds them per view): the image is
+// cut into tiles of VMLS_HULL_BIN_TILE x VMLS_HULL_BIN_TILE pixels, row-major, and tile k holds
+// texels 2k (first) and 2k + 1 (count) at VMLS_BINDING_HULL_BINS; its list, texels first ..
+// first + count - 1, names in leaf order (ascending) every triangle that the ray of one of its
+// pixels may cross. A tile whose list would be longer than the walk is worth gets the count
+// VMLS_HULL_BIN_WALK: its rays walk the BVH. A tile is one camera workgroup, so its rays read the
+// same list.
+#define VMLS_HULL_BIN_TILE 8u
+#define VMLS_HULL_BIN_WALK 0xffffffffu
 
 // HullRayIntervals.info.y flags.
 #define VMLS_HULL_FLAG_HIT_OVERFLOW 1u       // more hits than VMLS_HULL_MAX_HITS: far ones lost
@@ -80,14 +97,18 @@ VMLS_ASSERT_SIZE(HullRayIntervals, 16 + 8 * VMLS_HULL_MAX_INTERVALS);
 
 /// Push constants of one dispatch (a tile of rays).
 struct HullPush {
-    uvec4 rays;  // x = first image row (camera) or first ray (rays), y = rows or rays in the
-                 // tile, z = image width (camera), w = 1 to write the camera rays to HullRay
+    uvec4 rays;  // x = first image row of the dispatch (camera) or first ray (rays), y = its
+                 // rows or rays, z = image width (camera), w = 1 to write the camera rays to
+                 // HullRay
     uvec4 mode;  // x = VMLS_HULL_MODE_*, y = loop-trip budget of one invocation, z =
                  // VMLS_HULL_OUTPUT_*, w unused
     vec4 clipLo;  // VMLS_HULL_OUTPUT_HITS: the box whose crossings are kept (relative to the
     vec4 clipHi;  // hull's origin; w unused)
+    uvec4 rect;   // camera: x = the dispatch's first column, y = its columns (rays.x and rays.y
+                  // give its rows), z = 1 to read the tile lists at VMLS_BINDING_HULL_BINS (0:
+                  // every ray walks the BVH), w = the first row of the output (the tile of rays)
 };
-VMLS_ASSERT_SIZE(HullPush, 64);
+VMLS_ASSERT_SIZE(HullPush, 80);
 
 VMLS_SHARED_END
 

@@ -1,6 +1,9 @@
 // The hull on the GPU: uploads a Hull's flattened BVH and triangles as texel buffers and runs
 // shaders/hull_intervals.comp for camera rays or explicit rays, in tiles, reading the intervals
-// back. The renderer of irregular data binds the same views (VMLS_BINDING_HULL_*).
+// back. A camera's rays test the triangles of their screen tile (hull/hull_bins.h, binned on the
+// host for every view) and walk the BVH only where a tile's list would be long; the dispatch
+// covers only the tiles that hold triangles. The renderer of irregular data binds the same views
+// (VMLS_BINDING_HULL_*).
 #pragma once
 
 #include <memory>
@@ -22,6 +25,10 @@ struct HullGpuResult {
     uint32_t truncated = 0;   // rays whose traversal ran out of loop trips (flag TRUNCATED)
     uint32_t overflowed = 0;  // rays with more hits or intervals than the limits
     uint32_t maxTrips = 0;    // most loop trips of one invocation
+    // Camera rays: the dispatched pixels (the tiles that hold triangles), the tiles' list
+    // entries and the tiles that walk the BVH (every tile when the lists are off).
+    size_t dispatched = 0, listed = 0;
+    uint32_t walkedTiles = 0;
 };
 
 class HullGpu {
@@ -47,6 +54,11 @@ public:
     ComputeKernel& prepareKernel(bool camera);
     /// Rays per tile (output buffers are allocated for one tile).
     void setTileRays(uint32_t rays) { m_tileRays = rays; }
+    /// Camera rays: whether they test their screen tile's triangles (true, the default) or all
+    /// walk the BVH over the whole image; the intervals are the same. Tests compare the two.
+    void setTileLists(bool on) { m_tileLists = on; }
+    /// Most triangles of a tile's list (within the trip budget); a tile with more walks the BVH.
+    void setTileListCap(uint32_t triangles) { m_tileListCap = triangles; }
 
     vk::BufferView nodeView() const { return *m_nodeView; }
     vk::BufferView triangleView() const { return *m_triangleView; }
@@ -59,13 +71,18 @@ private:
     const GpuContext& m_ctx;
     GpuBuffer m_nodes;
     GpuBuffer m_triangles;
+    GpuBuffer m_noBins;  // bound where no tile lists are read: one tile that walks
     vk::raii::BufferView m_nodeView{nullptr};
     vk::raii::BufferView m_triangleView{nullptr};
+    vk::raii::BufferView m_noBinsView{nullptr};
+    std::vector<vec4> m_leafTriangles;  // the triangle texels, for binning on the host
     size_t m_bytes = 0;
     std::unique_ptr<ComputeKernel> m_kernels[2];  // rays given, rays of a camera
     dvec3 m_origin{0.0};
     uint32_t m_tripBudget = 60000;
     uint32_t m_tileRays = 1u << 18;  // a 512 x 512 image in one dispatch (each costs ~5 ms on lavapipe)
+    bool m_tileLists = true;
+    uint32_t m_tileListCap = 256;
 };
 
 }  // namespace vmls

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 
 #include "gpu/gpu_fixture.h"
@@ -313,4 +314,72 @@ TEST_F(GpuHull, LargeImageNoRayCutShort) {
         EXPECT_EQ(res.truncated, 0u);
         EXPECT_EQ(res.overflowed, 0u);
     }
+}
+
+// Camera rays that test their tile's list give exactly what the walk gives (the lists hold every
+// triangle a ray may cross, in the walk's order): counts, flags, hits and every interval's bits,
+// for views from outside, inside the tube, on the surface and through an image whose sides are
+// no multiple of the tile, at full budget and with tiles past the cap walking. Also the
+// crossings a brick keeps (hits within a clip box).
+TEST_F(GpuHull, TileListsEqualTheWalk) {
+    Hull hull(quantized(torusSurface(kR, kr, 100, 50)));
+    HullGpu gpu(ctx(), hull);
+    struct View {
+        dvec3 eye, target;
+        double fov;
+        uint32_t w, h;
+    };
+    const View views[] = {{{2.2, -2.6, 1.7}, {0.0, 0.0, 0.0}, 40.0, 512, 512},
+                          {{1.0, 0.0, 0.1}, {0.0, 1.0, 0.0}, 90.0, 64, 64},
+                          {{0.0, -1.0, 0.4}, {0.3, 0.0, 0.4}, 60.0, 77, 45},
+                          {{0.2, -6.0, 3.0}, {0.0, 0.0, 0.0}, 12.0, 203, 131}};
+    for (const View& v : views) {
+        CameraBasis cam = camera(v.eye, v.target, v.fov, v.w, v.h);
+        for (bool clip : {false, true}) {
+            const Box box{dvec3(-2.0, -2.0, -0.1), dvec3(0.3, 2.0, 1.0)};
+            gpu.setTileLists(false);
+            HullGpuResult walk = clip ? gpu.hits(cam, box) : gpu.intervals(cam);
+            gpu.setTileLists(true);
+            HullGpuResult lists = clip ? gpu.hits(cam, box) : gpu.intervals(cam);
+            ASSERT_EQ(walk.rays.size(), lists.rays.size());
+            size_t differ = 0, crossed = 0;
+            for (size_t i = 0; i < walk.rays.size(); ++i) {
+                const auto &a = walk.rays[i], &b = lists.rays[i];
+                crossed += a.info.w > 0;
+                bool same = a.info.x == b.info.x && a.info.y == b.info.y && a.info.w == b.info.w;
+                for (uint32_t k = 0; same && k < std::min<uint32_t>(a.info.x, VMLS_HULL_MAX_INTERVALS); ++k)
+                    same = std::memcmp(&a.intervals[k], &b.intervals[k], sizeof(a.intervals[k])) == 0;
+                if (!same && differ++ == 0)
+                    ADD_FAILURE() << "pixel " << i % v.w << "," << i / v.w << ": " << a.info.x
+                                  << " intervals by the walk, " << b.info.x << " by the list";
+            }
+            std::printf("%ux%u from (%g, %g, %g)%s: %zu rays cross, %zu differ; walk %.1f ms, "
+                        "lists %.1f ms (%zu of %zu rays dispatched, %.1f triangles per tile, %u "
+                        "tiles walk)\n",
+                        v.w, v.h, v.eye.x, v.eye.y, v.eye.z, clip ? ", clipped" : "", crossed,
+                        differ, walk.gpuMs, lists.gpuMs, lists.dispatched, lists.rays.size(),
+                        double(lists.listed) / std::max(1.0, double((v.w + 7) / 8 * ((v.h + 7) / 8))),
+                        lists.walkedTiles);
+            EXPECT_GT(crossed, 100u);
+            EXPECT_EQ(differ, 0u);
+            EXPECT_EQ(lists.truncated, 0u);
+        }
+    }
+    // Lists of at most 4 triangles: most tiles walk, the results are the same.
+    CameraBasis cam = camera(views[0].eye, views[0].target, 40.0, 128, 128);
+    gpu.setTileListCap(4);
+    gpu.setTileLists(true);
+    HullGpuResult capped = gpu.intervals(cam);
+    gpu.setTileListCap(256);
+    gpu.setTileLists(false);
+    HullGpuResult walk = gpu.intervals(cam);
+    EXPECT_GT(capped.walkedTiles, 100u);
+    EXPECT_GT(capped.listed, 0u);
+    size_t differ = 0;
+    for (size_t i = 0; i < walk.rays.size(); ++i)
+        differ += std::memcmp(&walk.rays[i].info.x, &capped.rays[i].info.x, 8) != 0 ||
+                  std::memcmp(&walk.rays[i].info.w, &capped.rays[i].info.w, 4) != 0 ||
+                  std::memcmp(walk.rays[i].intervals, capped.rays[i].intervals,
+                              8 * std::min<uint32_t>(walk.rays[i].info.x, VMLS_HULL_MAX_INTERVALS)) != 0;
+    EXPECT_EQ(differ, 0u);
 }

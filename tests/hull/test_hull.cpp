@@ -10,6 +10,7 @@
 #include "core/progress.h"
 #include "support/test_surfaces.h"
 #include "hull_test_rays.h"
+#include "hull/hull_bins.h"
 #include "shared/hull_layout.h"
 
 using namespace vmls;
@@ -318,4 +319,73 @@ TEST(HullPart, HoldsExactlyTheTrianglesReachingItsRegion) {
     // The whole region: every triangle.
     EXPECT_EQ(Hull::part(torus, {dvec3(-9.0), dvec3(9.0)})->surface().triangles.size(),
               torus.triangles.size());
+}
+
+// The tile lists of a view hold every triangle that the ray of one of the tile's pixels crosses
+// (brute force in double), for views from outside, from inside the tube, from a point on the
+// surface's plane, and for an image whose sides are no multiple of the tile.
+TEST(HullBins, ListsHoldEveryCrossedTriangle) {
+    Hull hull(quantized(torusSurface(kR, kr, 48, 24)));
+    const HullGpuData data = hull.gpuData();
+    const size_t n = hull.triangleOrder().size();
+    std::vector<uint32_t> leafOf(n);
+    for (size_t k = 0; k < n; ++k) leafOf[hull.triangleOrder()[k]] = uint32_t(k);
+    struct View {
+        dvec3 eye, target;
+        double fov;
+        uint32_t w, h;
+    };
+    const View views[] = {{{2.4, -2.9, 0.8}, {0.0, 0.0, 0.0}, 45.0, 61, 47},
+                          {{1.0, 0.0, 0.1}, {0.0, 1.0, 0.0}, 90.0, 64, 64},   // inside the tube
+                          {{0.0, -1.0, 0.4}, {0.3, 0.0, 0.4}, 60.0, 40, 33},  // on the top's plane
+                          {{0.2, -6.0, 3.0}, {0.0, 0.0, 0.0}, 12.0, 96, 80}};
+    for (const View& v : views) {
+        CameraParams c;
+        c.eye = v.eye;
+        c.target = v.target;
+        c.fov = v.fov;
+        c.width = v.w;
+        c.height = v.h;
+        const CameraBasis cam = makeCameraBasis(c);
+        const HullTileBins bins = binHullTriangles(data.triangles, cam, 1u << 30);
+        ASSERT_EQ(bins.walked, 0u);
+        size_t crossings = 0, missing = 0, outside = 0;
+        for (uint32_t j = 0; j < v.h; ++j)
+            for (uint32_t i = 0; i < v.w; ++i) {
+                const size_t t = size_t(j / VMLS_HULL_BIN_TILE) * bins.tilesX + i / VMLS_HULL_BIN_TILE;
+                const uint32_t first = bins.texels[2 * t], count = bins.texels[2 * t + 1];
+                const auto begin = bins.texels.begin() + first, end = begin + count;
+                ASSERT_TRUE(std::is_sorted(begin, end));
+                const auto hits = hullHitsBruteForce(hull.surface(), cam.eye, cam.rayDirection(i, j));
+                for (const HullHit& hit : hits) {
+                    crossings++;
+                    if (!std::binary_search(begin, end, leafOf[hit.triangle])) missing++;
+                }
+                if (!hits.empty() && !(i >= bins.x0 && i < bins.x1 && j >= bins.y0 && j < bins.y1))
+                    outside++;
+            }
+        const size_t tiles = size_t(bins.tilesX) * bins.tilesY;
+        std::printf("view from (%g, %g, %g), %ux%u: %zu crossings, %zu not listed, %zu outside the "
+                    "rectangle; %.1f triangles per tile of %zu\n",
+                    v.eye.x, v.eye.y, v.eye.z, v.w, v.h, crossings, missing, outside,
+                    double(bins.listed) / double(tiles), n);
+        EXPECT_GT(crossings, 100u);
+        EXPECT_EQ(missing, 0u);
+        EXPECT_EQ(outside, 0u);
+    }
+    // From outside, a tile lists a small share of the triangles; a tile past the cap walks.
+    CameraParams c;
+    c.eye = dvec3(2.4, -2.9, 0.8);
+    c.target = dvec3(0.0);
+    c.width = c.height = 64;
+    const HullTileBins bins = binHullTriangles(data.triangles, makeCameraBasis(c), 1u << 30);
+    EXPECT_LT(double(bins.listed) / double(bins.tilesX * bins.tilesY), 0.1 * double(n));
+    uint32_t longest = 0;
+    for (size_t t = 0; t < size_t(bins.tilesX) * bins.tilesY; ++t)
+        longest = std::max(longest, bins.texels[2 * t + 1]);
+    const HullTileBins capped = binHullTriangles(data.triangles, makeCameraBasis(c), longest - 1);
+    EXPECT_GT(capped.walked, 0u);
+    EXPECT_LT(capped.listed, bins.listed);
+    for (size_t t = 0; t < size_t(bins.tilesX) * bins.tilesY; ++t)
+        EXPECT_EQ(capped.texels[2 * t + 1] == VMLS_HULL_BIN_WALK, bins.texels[2 * t + 1] == longest);
 }
