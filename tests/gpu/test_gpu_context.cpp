@@ -54,6 +54,7 @@ TEST_F(ComputeKernelTest, BindingOutsideTheLayoutIsAnError) {
                          {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
                           {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
                           {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
+                          {VMLS_BINDING_HULL_BINS, T::eUniformTexelBuffer},
                           {VMLS_BINDING_HULL_RAYS, T::eStorageBuffer},
                           {VMLS_BINDING_HULL_OUT, T::eStorageBuffer}},
                          {{VMLS_SC_WORKGROUP_X, 8u}, {VMLS_SC_WORKGROUP_Y, 8u}},
