@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "gpu/gpu_timer.h"
 #include "hull/hull_bins.h"
 #include "shader_registry.h"
@@ -120,12 +121,15 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     // (all of them where the lists are off, or the GPU's rays are echoed).
     const bool lists = cam && m_tileLists;
     HullTileBins bins;
+    double binMs = 0.0;
     uint32_t rx0 = 0, ry0 = 0, rx1 = width, ry1 = cam ? camera->height : 0;
     if (lists) {
         const uint32_t reserve = VMLS_HULL_TRIP_RESERVE;
         const uint32_t cap =
             std::min(m_tileListCap, m_tripBudget > reserve ? m_tripBudget - reserve : 0u);
+        const double start = nowMs();
         bins = binHullTriangles(m_leafTriangles, relative, cap);
+        binMs = nowMs() - start;
         checkedTexels(m_ctx, bins.texels.size(), "tile-list");
         if (!echo) rx0 = bins.x0, ry0 = bins.y0, rx1 = bins.x1, ry1 = bins.y1;
     }
@@ -156,6 +160,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
     if (echo) out.echoed.resize(total);
     if (cam) {
         out.listed = bins.listed;
+        out.binMs = binMs;
         out.walkedTiles = lists ? bins.walked : (width + VMLS_HULL_BIN_TILE - 1) / VMLS_HULL_BIN_TILE *
                                                     ((camera->height + VMLS_HULL_BIN_TILE - 1) / VMLS_HULL_BIN_TILE);
     }

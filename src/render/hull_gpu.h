@@ -29,6 +29,7 @@ struct HullGpuResult {
     // entries and the tiles that walk the BVH (every tile when the lists are off).
     size_t dispatched = 0, listed = 0;
     uint32_t walkedTiles = 0;
+    double binMs = 0.0;  // the host's binning of this view
 };
 
 class HullGpu {

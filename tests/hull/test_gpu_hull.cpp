@@ -307,10 +307,11 @@ TEST_F(GpuHull, LargeImageNoRayCutShort) {
         uint64_t trips = 0;
         for (const auto& r : res.rays) trips += r.info.z;
         std::printf("512x512 hull intervals, torus of %zu triangles (%.1f MB on the GPU): GPU %.1f "
-                    "ms in %u tiles, mean loop trips %.0f, max %u, %s\n",
+                    "ms in %u tiles (binned on the host in %.1f ms, %u of 4096 screen tiles walk), "
+                    "mean loop trips %.0f, max %u, %s\n",
                     hull.surface().triangles.size(), double(gpu.bytes()) / 1e6, res.gpuMs,
-                    res.tiles, double(trips) / double(res.rays.size()), res.maxTrips,
-                    ctx().deviceName().c_str());
+                    res.tiles, res.binMs, res.walkedTiles, double(trips) / double(res.rays.size()),
+                    res.maxTrips, ctx().deviceName().c_str());
         EXPECT_EQ(res.truncated, 0u);
         EXPECT_EQ(res.overflowed, 0u);
     }
