@@ -19,6 +19,7 @@ void main() {
     uint found = 0u;
     uint i;
     while (octreeNext(cursor, i)) {
+        if (i == kOctreeNone) continue;
         vec3 dw, md;
         if (supportQ(int(i), x, dw, md) >= 1.0) continue;
         if (found + 1u < uint(VMLS_OCTREE_PROBE_STRIDE)) words[base + 1u + found] = i;

@@ -202,6 +202,7 @@ void mlsOctree(const int pass, vec3 x, inout MlsSums s, inout MlsQuadSums qs, Ml
     float invUnit = 1.0 / unit;
     uint entry;
     while (octreeNext(cursor, entry)) {
+        if (entry == kOctreeNone) continue;
         int i = int(entry);
         vec3 dw, md;
         float q = supportQ(i, x, dw, md);

@@ -1,14 +1,15 @@
 // The query of the redundant octree (src/points/octree.h, encoding in shared/octree_layout.h): the
 // descent from the root to the leaf that holds a point, and the walk over the entries of its list
 // that the mask of the point's sub-cell names: every sample whose support holds the point (or,
-// for tet_linear, every tet that may). No stack, no backtracking.
+// for tet_linear, every tet that may). No stack, no backtracking, no nested loop.
 #ifndef VMLS_OCTREE_GLSL
 #define VMLS_OCTREE_GLSL
 
 #include "shared/octree_layout.h"
 
 // The walk over one query's candidates: octreeCursor finds the leaf and the sub-cell, and each
-// octreeNext yields the next candidate in list order, visiting each mask word once.
+// octreeNext yields the next candidate in list order (or kOctreeNone, to be passed over),
+// visiting each mask word once.
 struct OctreeCursor {
     uint masks;  // offset of the sub-cell's mask words in the references
     uint list;   // offset of the leaf's list
@@ -57,16 +58,25 @@ OctreeCursor octreeCursor(vec3 x) {
     return c;
 }
 
-// The next candidate of the walk (an index into the samples, or the tets), false past the last.
-// Loop trips over a whole walk: the candidates plus the mask words.
+// What octreeNext yields for a mask word with no candidate: the caller goes on to the next call.
+const uint kOctreeNone = 0xffffffffu;
+
+// The next candidate of the walk (an index into the samples, or the tets; kOctreeNone after a
+// mask word without one), false past the last. No loop inside: on lavapipe a loop nested in the
+// walk's loop costs its control on every candidate (its removal made bucky_tets 1.15x faster).
+// Loop trips of the caller over a whole walk: at most the candidates plus the mask words.
 bool octreeNext(inout OctreeCursor c, out uint entry) {
-    while (c.bits == 0u) {
+    if (c.bits == 0u) {
         if (c.word + 1u >= c.words) {
             entry = 0u;
             return false;
         }
         c.word += 1u;
         c.bits = texelFetch(octreeRefs, int(c.masks + c.word)).r;
+        if (c.bits == 0u) {
+            entry = kOctreeNone;
+            return true;
+        }
     }
     uint k = uint(findLSB(c.bits));
     c.bits &= c.bits - 1u;

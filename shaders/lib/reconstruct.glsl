@@ -35,6 +35,7 @@ MlsResult tetLinear(vec3 x) {
     uint entry;
     bool found = false;
     while (octreeNext(cursor, entry)) {
+        if (entry == kOctreeNone) continue;
         found = true;
         uvec4 t = texelFetch(tetIndices, int(entry));
         vec3 a = texelFetch(pointSamples, int(t.x)).xyz;
