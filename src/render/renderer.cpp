@@ -14,7 +14,7 @@
 namespace vmls {
 namespace {
 
-constexpr uint32_t kWorkgroup = 8;  // 8 x 8 rays, each subgroup of 8 on a 4 x 2 block (lib/band.glsl)
+constexpr uint32_t kWorkgroup = 8;  // 8 x 8 rays, a subgroup of 8 on a row or a 4 x 2 block (lib/band.glsl)
 
 vk::BufferUsageFlags texelUsage() { return vk::BufferUsageFlagBits::eUniformTexelBuffer; }
 
