@@ -43,8 +43,7 @@ HullTileBins binHullTriangles(std::span<const vec4> triangles, const CameraBasis
     const double w = camera.width, h = camera.height;
     for (size_t k = 0; k < n; ++k) {
         dvec3 q[3];
-        bool behind = true, onPlane = false;
-        // (q: camera space, x right, y up, z forward)
+        bool behind = true, onPlane = false;  // q: camera space (x right, y up, z forward)
         for (int v = 0; v < 3; ++v) {
             const dvec3 p = dvec3(vec3(triangles[VMLS_HULL_TRIANGLE_TEXELS * k + v])) - camera.eye;
             q[v] = dvec3(glm::dot(p, camera.right), glm::dot(p, camera.up),
