@@ -29,7 +29,7 @@ void main() {
         if (local.x >= push.rect.y || local.y >= push.rays.y) return;
         pixel = uvec2(push.rect.x, push.rays.x) + local;
         index = (pixel.y - push.rect.w) * push.rays.z + pixel.x;
-        origin = params.eye.xyz;
+        origin = viewParams.eye.xyz;
         dir = cameraRayDirection(pixel);
         if (push.rays.w != 0u) {
             hullRays[index].origin = vec4(origin, 0.0);

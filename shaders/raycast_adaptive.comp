@@ -33,7 +33,7 @@ void main() {
     uint state = rays[index].info.x;
     if (state == VMLS_RAY_DONE) return;
 
-    vec3 eye = params.eye.xyz;
+    vec3 eye = viewParams.eye.xyz;
     vec3 dir = cameraRayDirection(pixel);
     float unit = params.eye.w;
     float lMax = params.tableRange.z;

@@ -50,7 +50,7 @@ void main() {
     if (rays[index].info.x == VMLS_RAY_DONE) return;
     PredictedRayState ray = rays[index];
 
-    vec3 eye = params.eye.xyz;
+    vec3 eye = viewParams.eye.xyz;
     vec3 dir = cameraRayDirection(pixel);
     float unit = params.eye.w;
     float lMax = params.tableRange.z;

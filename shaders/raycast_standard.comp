@@ -25,7 +25,7 @@ void main() {
     if (rays[index].info.x == VMLS_RAY_DONE) return;
     RayState ray = rays[index];
 
-    vec3 eye = params.eye.xyz;
+    vec3 eye = viewParams.eye.xyz;
     vec3 dir = cameraRayDirection(pixel);
     float unit = params.eye.w;
     float stepWorld = params.tableRange.z * unit;

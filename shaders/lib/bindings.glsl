@@ -19,6 +19,11 @@ layout(constant_id = VMLS_SC_SKIP) const int kSkip = 0;
 layout(constant_id = VMLS_SC_VOLUME_SHIFT) const int kVolumeShift = 0;
 
 layout(std140, set = 0, binding = VMLS_BINDING_PARAMS) uniform Params { RenderParams params; };
+// The same buffer, for the camera's fields: values read from a uniform buffer are inlined by
+// lavapipe, which would compile the shader again for every view (see RenderParams).
+layout(std430, set = 0, binding = VMLS_BINDING_VIEW) readonly buffer View {
+    RenderParams viewParams;
+};
 layout(set = 0, binding = VMLS_BINDING_VOLUME) uniform samplerBuffer volumeSamples;
 layout(set = 0, binding = VMLS_BINDING_VOLUME_PART) uniform samplerBuffer volumePart1;
 layout(set = 0, binding = VMLS_BINDING_VOLUME_PART + 1) uniform samplerBuffer volumePart2;

@@ -4,10 +4,10 @@
 
 vec3 cameraRayDirection(uvec2 pixel) {
     float w = float(params.image.x), h = float(params.image.y);
-    float tanHalf = params.forward.w;
-    float sx = (2.0 * (float(pixel.x) + 0.5) / w - 1.0) * tanHalf * params.right.w;
+    float tanHalf = viewParams.forward.w;
+    float sx = (2.0 * (float(pixel.x) + 0.5) / w - 1.0) * tanHalf * viewParams.right.w;
     float sy = (1.0 - 2.0 * (float(pixel.y) + 0.5) / h) * tanHalf;
-    return normalize(params.forward.xyz + sx * params.right.xyz + sy * params.up.xyz);
+    return normalize(viewParams.forward.xyz + sx * viewParams.right.xyz + sy * viewParams.up.xyz);
 }
 
 // Slab test against the domain box; returns (tNear, tFar) with tNear >= 0, or tNear >= tFar on a miss.

@@ -30,6 +30,8 @@
 // (VMLS_SC_VOLUME_SHIFT): part 0 at VMLS_BINDING_VOLUME, part k at VMLS_BINDING_VOLUME_PART + k - 1.
 #define VMLS_VOLUME_PARTS 4
 #define VMLS_BINDING_VOLUME_PART 22  // 22..24: uniform texel buffers R32F, parts 1..3
+// The RenderParams of VMLS_BINDING_PARAMS again, as a read-only storage buffer: the camera.
+#define VMLS_BINDING_VIEW 25
 
 // Spans inside the domain per ray, at most (a nonconvex hull gives several).
 #define VMLS_MAX_SPANS 8
@@ -111,7 +113,14 @@ VMLS_INLINE vec3 metricTimes(vec4 t0, vec4 t1, vec3 d) {
                 t1.y * d.x + t1.x * d.y + t0.z * d.z);
 }
 
-/// Per-render constants, uniform buffer at VMLS_BINDING_PARAMS.
+/// Per-render constants, a uniform buffer at VMLS_BINDING_PARAMS; the same buffer is bound again
+/// as a read-only storage buffer at VMLS_BINDING_VIEW (std140 and std430 lay it out alike), from
+/// which the shaders read the camera (eye, forward, right, up). lavapipe inlines the values of
+/// uniform-buffer scalars that decide branches and loops and compiles the shader again for every
+/// set of values it meets. The scene's constants fold away (with all of the buffer read as
+/// storage, the stent rendered 0.70x and the bucky ball 0.81x as fast, one run of 3 renders), but
+/// a camera read from here made every new view of the window's previews a full LLVM compile of
+/// about 250 ms (Mesa's disk cache hid it for views seen before). Storage buffers are not inlined.
 struct RenderParams {
     vec4 eye;             // xyz camera position (world), w = length unit u (world, smallest spacing)
     vec4 forward;         // xyz f = normalize(target - eye), w = tan(fov/2)

@@ -60,6 +60,7 @@ ComputeKernel& HullGpu::prepareKernel(bool camera) {
     if (!cached)
         cached.reset(new ComputeKernel(m_ctx, shaderSpirv(ShaderId::HullIntervals),
                                        {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                                        {VMLS_BINDING_VIEW, T::eStorageBuffer},
                                         {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
                                         {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
                                         {VMLS_BINDING_HULL_BINS, T::eUniformTexelBuffer},
@@ -141,7 +142,9 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
         binBuffer->upload(std::span<const uint32_t>(bins.texels));
         binView = binBuffer->makeView(m_ctx, vk::Format::eR32Uint);
     }
-    GpuBuffer paramBuffer(m_ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
+    GpuBuffer paramBuffer(m_ctx, sizeof(params),
+                          vk::BufferUsageFlagBits::eUniformBuffer |
+                              vk::BufferUsageFlagBits::eStorageBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     GpuBuffer rayBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRay),
                         vk::BufferUsageFlagBits::eStorageBuffer);
@@ -149,6 +152,7 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
                         vk::BufferUsageFlagBits::eStorageBuffer);
     ComputeKernel& kernel = prepareKernel(cam);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
+    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
     kernel.bindTexelView(VMLS_BINDING_HULL_NODES, *m_nodeView);
     kernel.bindTexelView(VMLS_BINDING_HULL_TRIANGLES, *m_triangleView);
     kernel.bindTexelView(VMLS_BINDING_HULL_BINS, lists ? *binView : *m_noBinsView);

@@ -28,6 +28,7 @@ std::vector<KernelBinding> reconstructionBindings(std::vector<KernelBinding> own
                        VMLS_BINDING_VERTEX_GRADIENTS, VMLS_BINDING_POINT_METRICS})
         own.push_back({b, T::eUniformTexelBuffer});
     own.push_back({VMLS_BINDING_PARAMS, T::eUniformBuffer});
+    own.push_back({VMLS_BINDING_VIEW, T::eStorageBuffer});
     return own;
 }
 
@@ -453,7 +454,9 @@ Rendering Renderer::render(const CameraBasis& camera) {
     if (tileRays * stateBytes > m_ctx.limits().maxStorageBufferRange)
         fail("an image row of ", width, " pixels needs more ray state than one storage buffer holds");
 
-    GpuBuffer paramBuffer(m_ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
+    GpuBuffer paramBuffer(m_ctx, sizeof(params),
+                          vk::BufferUsageFlagBits::eUniformBuffer |
+                              vk::BufferUsageFlagBits::eStorageBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     GpuBuffer rays(m_ctx, tileRays * stateBytes, vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer counters(m_ctx, sizeof(shared::PassCounters), vk::BufferUsageFlagBits::eStorageBuffer);
@@ -469,6 +472,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     m_gpuPoints.bind(kernel);
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
+    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, rays.buffer());
     kernel.bindBuffer(VMLS_BINDING_COUNTERS, T::eStorageBuffer, counters.buffer());
     kernel.bindTexelView(VMLS_BINDING_SKIP, *m_skipView);
@@ -594,7 +598,9 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
     shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, noCamera, origin);
     if (samples) describePoints(params, *samples, *octree, origin);
     params.image.z = uint32_t(points.size());
-    GpuBuffer paramBuffer(ctx, sizeof(params), vk::BufferUsageFlagBits::eUniformBuffer);
+    GpuBuffer paramBuffer(ctx, sizeof(params),
+                          vk::BufferUsageFlagBits::eUniformBuffer |
+                              vk::BufferUsageFlagBits::eStorageBuffer);
     paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
     std::vector<vec4> in;
     for (const auto& p : points) in.emplace_back(vec3(p - origin), 0.0f);
@@ -614,6 +620,7 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
     gpuGrid.bind(kernel);
     gpuPoints.bind(kernel);
     kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
+    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());
     kernel.bindBuffer(outBinding, T::eStorageBuffer, outBuffer.buffer());
     ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {

@@ -52,6 +52,7 @@ TEST_F(ComputeKernelTest, BindingOutsideTheLayoutIsAnError) {
     using T = vk::DescriptorType;
     ComputeKernel kernel(ctx(), shaderSpirv(ShaderId::HullIntervals),
                          {{VMLS_BINDING_PARAMS, T::eUniformBuffer},
+                          {VMLS_BINDING_VIEW, T::eStorageBuffer},
                           {VMLS_BINDING_HULL_NODES, T::eUniformTexelBuffer},
                           {VMLS_BINDING_HULL_TRIANGLES, T::eUniformTexelBuffer},
                           {VMLS_BINDING_HULL_BINS, T::eUniformTexelBuffer},
