@@ -26,9 +26,10 @@ struct HullTileBins {
 /// Bins `triangles` (VMLS_HULL_TRIANGLE_TEXELS texels per triangle in leaf order, as
 /// HullGpuData::triangles, in the coordinates of camera.eye) by the tiles of `camera`'s image.
 /// A tile lists every triangle whose projection, grown by the float error of the GPU's rays and
-/// vertices (at least 1/20 pixel), reaches one of its pixel centres: a superset of the triangles its rays cross, for rays from the eye at t >= 0. A
-/// triangle reaching the eye's plane is listed everywhere, one wholly behind the eye nowhere. A
-/// tile of more than `cap` triangles gets VMLS_HULL_BIN_WALK instead of its list.
+/// vertices (at least 1/20 pixel), reaches one of its pixel centres: a superset of the triangles
+/// its rays cross, for rays from the eye at t >= 0. A triangle reaching the eye's plane is listed
+/// everywhere, one wholly behind the eye nowhere. A tile of more than `cap` triangles gets
+/// VMLS_HULL_BIN_WALK instead of its list.
 HullTileBins binHullTriangles(std::span<const vec4> triangles, const CameraBasis& camera,
                               uint32_t cap);
 

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/gpu_timer.h"
+#include "render/render_params.h"
 #include "hull/hull_bins.h"
 #include "shader_registry.h"
 #include "shared/raycast_layout.h"
@@ -142,17 +143,13 @@ HullGpuResult HullGpu::run(uint32_t mode, const CameraBasis* camera,
         binBuffer->upload(std::span<const uint32_t>(bins.texels));
         binView = binBuffer->makeView(m_ctx, vk::Format::eR32Uint);
     }
-    GpuBuffer paramBuffer(m_ctx, sizeof(params),
-                          vk::BufferUsageFlagBits::eUniformBuffer |
-                              vk::BufferUsageFlagBits::eStorageBuffer);
-    paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
+    const GpuBuffer paramBuffer = paramsBuffer(m_ctx, params);
     GpuBuffer rayBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRay),
                         vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer outBuffer(m_ctx, std::max<size_t>(tileRays, 1) * sizeof(shared::HullRayIntervals),
                         vk::BufferUsageFlagBits::eStorageBuffer);
     ComputeKernel& kernel = prepareKernel(cam);
-    kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
-    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
+    bindParams(kernel, paramBuffer);
     kernel.bindTexelView(VMLS_BINDING_HULL_NODES, *m_nodeView);
     kernel.bindTexelView(VMLS_BINDING_HULL_TRIANGLES, *m_triangleView);
     kernel.bindTexelView(VMLS_BINDING_HULL_BINS, lists ? *binView : *m_noBinsView);

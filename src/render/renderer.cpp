@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "gpu/gpu_timer.h"
+#include "render/render_params.h"
 #include "shader_registry.h"
 
 namespace vmls {
@@ -454,10 +455,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     if (tileRays * stateBytes > m_ctx.limits().maxStorageBufferRange)
         fail("an image row of ", width, " pixels needs more ray state than one storage buffer holds");
 
-    GpuBuffer paramBuffer(m_ctx, sizeof(params),
-                          vk::BufferUsageFlagBits::eUniformBuffer |
-                              vk::BufferUsageFlagBits::eStorageBuffer);
-    paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
+    const GpuBuffer paramBuffer = paramsBuffer(m_ctx, params);
     GpuBuffer rays(m_ctx, tileRays * stateBytes, vk::BufferUsageFlagBits::eStorageBuffer);
     GpuBuffer counters(m_ctx, sizeof(shared::PassCounters), vk::BufferUsageFlagBits::eStorageBuffer);
     ComputeKernel& kernel = prepareKernel(!m_spans.empty());
@@ -471,8 +469,7 @@ Rendering Renderer::render(const CameraBasis& camera) {
     m_gpuGrid->bind(kernel);
     m_gpuPoints.bind(kernel);
     kernel.bindTexelView(VMLS_BINDING_TABLES, *m_tableView);
-    kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
-    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
+    bindParams(kernel, paramBuffer);
     kernel.bindBuffer(VMLS_BINDING_RAYS, T::eStorageBuffer, rays.buffer());
     kernel.bindBuffer(VMLS_BINDING_COUNTERS, T::eStorageBuffer, counters.buffer());
     kernel.bindTexelView(VMLS_BINDING_SKIP, *m_skipView);
@@ -598,10 +595,7 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
     shared::RenderParams params = makeRenderParams(grid, mls, nullptr, {}, noCamera, origin);
     if (samples) describePoints(params, *samples, *octree, origin);
     params.image.z = uint32_t(points.size());
-    GpuBuffer paramBuffer(ctx, sizeof(params),
-                          vk::BufferUsageFlagBits::eUniformBuffer |
-                              vk::BufferUsageFlagBits::eStorageBuffer);
-    paramBuffer.upload(std::span<const shared::RenderParams>(&params, 1));
+    const GpuBuffer paramBuffer = paramsBuffer(ctx, params);
     std::vector<vec4> in;
     for (const auto& p : points) in.emplace_back(vec3(p - origin), 0.0f);
     GpuBuffer inBuffer(ctx, std::max<size_t>(in.size(), 1) * sizeof(vec4),
@@ -619,8 +613,7 @@ GpuBuffer runProbe(const GpuContext& ctx, ShaderId id, const RegularGrid& grid,
                              mls, samples, gpuGrid, {{VMLS_SC_WORKGROUP_X, kGroup}, {VMLS_SC_WORKGROUP_Y, 1u}}));
     gpuGrid.bind(kernel);
     gpuPoints.bind(kernel);
-    kernel.bindBuffer(VMLS_BINDING_PARAMS, T::eUniformBuffer, paramBuffer.buffer());
-    kernel.bindBuffer(VMLS_BINDING_VIEW, T::eStorageBuffer, paramBuffer.buffer());
+    bindParams(kernel, paramBuffer);
     kernel.bindBuffer(VMLS_BINDING_PROBE_IN, T::eStorageBuffer, inBuffer.buffer());
     kernel.bindBuffer(outBinding, T::eStorageBuffer, outBuffer.buffer());
     ctx.submitAndWait([&](const vk::raii::CommandBuffer& cmd) {

@@ -81,7 +81,7 @@ Orbit orbit(WindowParts& parts, const OrbitCamera& start, uint32_t width, uint32
             const Rendering again = parts.session.render(next.basis(w, h));
             f.pairMs = nowMs() - t1;
             f.pairGpuMs = again.stats.renderMs;
-            paired += nowMs() - t1;
+            paired += f.pairMs;
         }
         out.frames.push_back(f);
     }
